@@ -23,6 +23,8 @@ if TYPE_CHECKING:
     from servoelastic.margins.study import MarginStudy
     from servoelastic.model.channel import ChannelModel
     from servoelastic.stability.analysis import ChannelStability
+    from servoelastic.stability.crossings import Instability
+    from servoelastic.stability.sweep import RootSweep
     from servoelastic.structure.modes import ModalResult
 
 #: ``progress(task, done, total)``: ``task`` names the work (e.g. ``"pitch: gain study"``),
@@ -69,6 +71,26 @@ class ChannelRun:
         """Nominal loop gain, or ``None`` without a loop."""
         return None if self.model.loop is None else float(self.model.loop.gain)
 
+    @property
+    def sweep(self) -> RootSweep:
+        """The tracked roots over the dynamic-pressure grid at the nominal gain."""
+        return self.stability.sweep
+
+    @property
+    def instabilities(self) -> tuple[Instability, ...]:
+        """Every crossing of the imaginary axis in the sweep, by dynamic pressure."""
+        return self.stability.instabilities
+
+    @property
+    def lowest_flutter(self) -> Instability | None:
+        """The lowest flutter onset of the sweep, or ``None`` (none in the range)."""
+        return self.stability.flutter_onset
+
+    @property
+    def lowest_divergence(self) -> Instability | None:
+        """The lowest free-flight divergence onset of the sweep, or ``None``."""
+        return self.stability.divergence_onset
+
 
 @dataclass(frozen=True)
 class RunResult:
@@ -89,7 +111,11 @@ class RunResult:
     gain_study_channel : str or None
         The channel whose gain was swept; ``None`` when no gain study ran.
     notes : tuple of str
-        Plain-language remarks for the report (skipped studies and why).
+        Plain-language remarks for the report (skipped studies and why, and every entry
+        of ``warnings`` prefixed ``"aerodynamic validity: "``).
+    warnings : tuple of str
+        The aerodynamic-validity warnings raised while computing ``aero`` (a method used
+        outside its range, :class:`~servoelastic.aero.ranges.AeroRangeWarning`), each once.
     """
 
     vehicle: Vehicle
@@ -99,6 +125,7 @@ class RunResult:
     channels: Mapping[str, ChannelRun]
     gain_study_channel: str | None
     notes: tuple[str, ...] = ()
+    warnings: tuple[str, ...] = ()
 
 
 def check_runnable(vehicle: Vehicle) -> None:
@@ -174,11 +201,13 @@ def run_pipeline(vehicle: Vehicle, progress: Progress | None = None) -> RunResul
             modes = free_free_modes(
                 vehicle.structure, analysis.bending_modes, analysis.torsion_modes
             )
-            aero = aerodynamics(aero_input, flight, modes.cg_station)
+            aero, aero_warnings = _aerodynamics_with_warnings(
+                lambda: aerodynamics(aero_input, flight, modes.cg_station)
+            )
             models = channel_models(vehicle, modes, aero)
         except ValueError as exc:
             raise CaseError(str(exc)) from None
-        notes: list[str] = []
+        notes = [f"aerodynamic validity: {message}" for message in aero_warnings]
         sweep = analysis.gain_sweep
         if not vehicle.control:
             notes.append("gain study skipped: the case has no control loop")
@@ -210,7 +239,29 @@ def run_pipeline(vehicle: Vehicle, progress: Progress | None = None) -> RunResul
         channels=MappingProxyType(channels),  # read-only: the result is frozen data
         gain_study_channel=study_channel,
         notes=tuple(notes),
+        warnings=aero_warnings,
     )
+
+
+def _aerodynamics_with_warnings(
+    compute: Callable[[], AeroResult],
+) -> tuple[AeroResult, tuple[str, ...]]:
+    # the range warnings are results (the report and results.json state them), not
+    # messages for stderr: record them, each once, in the order raised
+    import warnings
+
+    from servoelastic.aero.ranges import AeroRangeWarning
+
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", AeroRangeWarning)
+        aero = compute()
+    messages = [str(w.message) for w in caught if issubclass(w.category, AeroRangeWarning)]
+    for other in caught:
+        if not issubclass(other.category, AeroRangeWarning):  # not ours: pass it on
+            warnings.warn_explicit(
+                other.message, other.category, other.filename, other.lineno, source=other.source
+            )
+    return aero, tuple(dict.fromkeys(messages))
 
 
 def _same_model(a: ChannelModel, b: ChannelModel) -> bool:

@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import base64
 import json
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -89,7 +91,8 @@ def test_results_json_satisfies_its_schema(example_out: Path) -> None:
 
 def test_report_names_every_instability(example_out: Path) -> None:
     """Each instability of results.json appears in report.md with its branch; figures
-    referenced by relative path exist; the HTML has the same figures."""
+    referenced by relative path exist; the HTML embeds the same figures (base64 data URIs,
+    byte for byte the PNG files) and points at no file."""
     results = json.loads((example_out / "results.json").read_text())
     report = (example_out / "report.md").read_text()
     page = (example_out / "report.html").read_text()
@@ -101,7 +104,9 @@ def test_report_names_every_instability(example_out: Path) -> None:
         if line.startswith("!["):
             target = line.split("](")[1].rstrip(")")
             assert (example_out / target).is_file()
-            assert f'src="{target}"' in page
+            encoded = base64.b64encode((example_out / target).read_bytes()).decode("ascii")
+            assert f'src="data:image/png;base64,{encoded}"' in page
+    assert re.findall(r'src="(?!data:)', page) == []
 
 
 def test_roots_csv_matches_grid(example_out: Path) -> None:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import base64
 import copy
 import re
 from html.parser import HTMLParser
@@ -90,6 +91,28 @@ def _channel(name: str, loop: bool) -> dict[str, Any]:
     }
 
 
+def _verdict(name: str) -> dict[str, Any]:
+    return {
+        "channel": name,
+        "mirrored_from": "pitch" if name == "yaw" else None,
+        "pass": False,
+        "flutter_dynamic_pressure": 4.0e5,
+        "flutter_frequency_hz": 21.5,
+        "flutter_branch": "bending-1",
+        "flutter_ratio_to_limit": 5.0,
+        "divergence_dynamic_pressure": 1.1e6,
+        "divergence_branch": "rigid",
+        "divergence_ratio_to_limit": 13.75,
+        "restrained_divergence_dynamic_pressure": 2.5e6,
+        "restrained_divergence_ratio_to_limit": 31.25,
+        "limit_dynamic_pressure": 8.0e4,
+        "required_ratio_to_limit": 1.3225,
+        "sweep_stop": 2.0e6,
+        "failing_margin_rows": [{"condition": "operating"}],
+        "reasons": ["margin row operating aeroelastic at 60 kPa fails"],
+    }
+
+
 RESULTS: dict[str, Any] = {
     "schema_version": 1,
     "servoelastic_version": "0.1.0",
@@ -99,6 +122,11 @@ RESULTS: dict[str, Any] = {
         "file": "x.toml",
         "bundled": False,
         "overrides": ["control.enabled=false"],
+    },
+    "verdict": {
+        "pass": False,
+        "channels": {"pitch": _verdict("pitch"), "yaw": _verdict("yaw")},
+        "warnings": ["Mach 6 is above the range of <theory>"],
     },
     "flight": {"mach": 3.0, "speed": 1000.0},
     "analysis": {
@@ -140,7 +168,38 @@ def test_blocks_hold_every_instability_and_only_existing_figures() -> None:
     images = [b.path for b in blocks if isinstance(b, Image)]
     assert images == ["root_locus_pitch.png"]
     texts = " ".join(b.text for b in blocks if isinstance(b, Paragraph))
-    assert "yaw plane is the pitch plane by symmetry" in texts
+    assert "Yaw equals pitch by symmetry" in texts
+
+
+def test_mirrored_yaw_is_a_sentence_without_figures() -> None:
+    """The yaw channel mirrored from pitch gets one sentence, no tables and no figures
+    (even when its plot files exist); pitch keeps its section."""
+    plots = [f"{kind}_{ch}.png" for kind in ("root_locus", "margins") for ch in ("pitch", "yaw")]
+    blocks = report_blocks(RESULTS, plots=plots)
+    start = next(k for k, b in enumerate(blocks) if b == Heading(2, "Channel: yaw"))
+    section = blocks[start + 1 :]
+    end = next((k for k, b in enumerate(section) if isinstance(b, Heading) and b.level <= 2), None)
+    section = section[:end]
+    assert len(section) == 1 and isinstance(section[0], Paragraph)
+    assert "same roots, crossings and margins" in section[0].text
+    # the fixture's pitch has no margins: its one figure is the root locus
+    assert [b.path for b in blocks if isinstance(b, Image)] == ["root_locus_pitch.png"]
+
+
+def test_verdict_is_the_first_section() -> None:
+    """The first heading after the title is the verdict: FAIL, the channels' ratios to the
+    limit, the reasons and the aerodynamic-validity warning (escaped in HTML)."""
+    blocks = report_blocks(RESULTS)
+    headings = [b for b in blocks if isinstance(b, Heading)]
+    assert headings[1] == Heading(2, "Verdict")
+    text = render_markdown(blocks)
+    verdict = text.split("## Verdict")[1].split("## Case summary")[0]
+    assert "FAIL: pitch, yaw do not meet the requirements." in verdict
+    assert "| pitch | 400 (bending-1) | 5 | 1100 (rigid) | 13.8 | 1.3225 | 1 | FAIL |" in verdict
+    assert "pitch: margin row operating aeroelastic at 60 kPa fails" in verdict
+    assert "Mach 6 is above the range of <theory>" in verdict
+    page = render_html(blocks)
+    assert "&lt;theory&gt;" in page
 
 
 def test_markdown_tables_are_well_formed() -> None:
@@ -174,11 +233,17 @@ class _Collector(HTMLParser):
 def test_html_has_the_same_content_escaped() -> None:
     """The HTML page holds the same tables and figures as the Markdown; text is escaped."""
     blocks = report_blocks(RESULTS, plots=["gain_study_pitch.png", "mode_shapes.png"])
-    page = render_html(blocks, title="t")
+    figures = {"gain_study_pitch.png": b"\x89PNG one", "mode_shapes.png": b"\x89PNG two"}
+    page = render_html(blocks, title="t", figures=figures)
     assert "<b>" not in page.split("<body>")[1].split("</h1>")[0]  # escaped case name
     parser = _Collector()
     parser.feed(page)
-    assert parser.images == ["gain_study_pitch.png", "mode_shapes.png"]
+    # embedded, byte for byte: the page refers to no file
+    assert parser.images == [
+        "data:image/png;base64," + base64.b64encode(figures[name]).decode("ascii")
+        for name in ("gain_study_pitch.png", "mode_shapes.png")
+    ]
+    assert render_html(blocks, title="t").count("<img") == 0  # no contents, no figure
     n_tables = sum(isinstance(b, Table) for b in blocks)
     assert parser.tags.count("table") == n_tables
     assert "demo <b>" in "".join(parser.text)

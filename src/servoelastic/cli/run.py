@@ -14,6 +14,7 @@ from pathlib import Path
 from typing import Any
 
 import typer
+from rich.markup import escape
 
 from servoelastic.cli.common import console, err_console, load_vehicle, user_errors
 from servoelastic.pipeline import Progress
@@ -60,6 +61,8 @@ def command(
         check_target(target)
         with _progress(quiet) as progress:
             result = run_pipeline(vehicle, progress)
+        for message in result.warnings:  # recorded by the pipeline, shown once each
+            err_console.print(f"[bold yellow]warning:[/] {escape(message)}", soft_wrap=True)
         with (
             err_console.status("writing results, plots and report", spinner="dots")
             if not quiet

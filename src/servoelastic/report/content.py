@@ -66,6 +66,8 @@ def report_blocks(results: Mapping[str, Any], plots: Iterable[str] = ()) -> list
         File names of the plots written beside the report; a figure is referenced only
         when its file exists.
     """
+    from servoelastic.report.verdict import verdict_blocks  # it builds on this module's blocks
+
     available = set(plots)
     case = results["case"]
     blocks: list[Block] = [Heading(1, f"servoelastic report: {case['name']}")]
@@ -75,6 +77,7 @@ def report_blocks(results: Mapping[str, Any], plots: Iterable[str] = ()) -> list
     blocks.append(Paragraph(f"Case: {source}; servoelastic {results['servoelastic_version']}."))
     if case.get("overrides"):
         blocks.append(Bullets(tuple(f"override `--set {text}`" for text in case["overrides"])))
+    blocks += verdict_blocks(results)
     blocks += _case_summary(results)
     blocks += _summary(results)
     swept = results.get("gain_study_channel")
@@ -214,13 +217,18 @@ def _channel(
     name: str, channel: Mapping[str, Any], plots: set[str], swept: str | None = None
 ) -> list[Block]:
     blocks: list[Block] = [Heading(2, f"Channel: {name}")]
-    if channel.get("mirrored_from"):
-        blocks.append(
+    source = channel.get("mirrored_from")
+    if source:
+        # a copy of the source's section and figures would say nothing new
+        return [
+            *blocks,
             Paragraph(
-                f"The {name} plane is the {channel['mirrored_from']} plane by symmetry "
-                "(non-spinning, axisymmetric vehicle): same model, same roots."
-            )
-        )
+                f"{name.capitalize()} equals {source} by symmetry (non-spinning, "
+                f"axisymmetric vehicle, same loop): same roots, crossings and margins; see "
+                f"the {source} section. results.json keeps the {name} data "
+                f"(mirrored_from = {source!r})."
+            ),
+        ]
     loop = f"loop gain {num(channel['gain'])}" if channel["has_loop"] else "no control loop"
     blocks.append(
         Paragraph(

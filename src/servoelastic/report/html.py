@@ -1,14 +1,17 @@
 """``report.html``: the same blocks as ``report.md``, as one self-contained HTML page.
 
 Written by hand (no Markdown dependency): every text is escaped, inline ``code`` spans
-from the Markdown text become ``<code>``, figures are referenced by relative path.
+from the Markdown text become ``<code>``, figures are embedded as base64 ``data:`` URIs so
+the page can be mailed or archived alone.
 """
 
 from __future__ import annotations
 
+import base64
 import html
+import mimetypes
 import re
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 
 from servoelastic.report.content import Block, Bullets, Heading, Image, Paragraph, Table
 
@@ -30,8 +33,23 @@ def _inline(text: str) -> str:
     return re.sub(r"`([^`]+)`", r"<code>\1</code>", escaped)
 
 
-def render_html(blocks: Sequence[Block], title: str = "servoelastic report") -> str:
-    """A standalone HTML page of the report blocks."""
+def render_html(
+    blocks: Sequence[Block],
+    title: str = "servoelastic report",
+    figures: Mapping[str, bytes] | None = None,
+) -> str:
+    """A standalone HTML page of the report blocks.
+
+    Parameters
+    ----------
+    blocks : sequence of Block
+    title : str
+    figures : mapping of str to bytes, optional
+        The image files' contents by the name an :class:`Image` block gives; each is
+        embedded as a ``data:`` URI. An image without contents here is left out (the page
+        never points at a file beside it).
+    """
+    contents = figures or {}
     body: list[str] = []
     for block in blocks:
         if isinstance(block, Heading):
@@ -50,7 +68,9 @@ def render_html(blocks: Sequence[Block], title: str = "servoelastic report") -> 
             )
             body.append(f"<table><thead><tr>{head}</tr></thead><tbody>{rows}</tbody></table>")
         elif isinstance(block, Image):
-            src = html.escape(block.path, quote=True)
+            if block.path not in contents:
+                continue
+            src = _data_uri(block.path, contents[block.path])
             alt = html.escape(block.caption, quote=True)
             body.append(
                 f'<figure><img src="{src}" alt="{alt}">'
@@ -62,6 +82,11 @@ def render_html(blocks: Sequence[Block], title: str = "servoelastic report") -> 
         + "\n".join(body)
         + "\n</body>\n</html>\n"
     )
+
+
+def _data_uri(name: str, data: bytes) -> str:
+    kind = mimetypes.guess_type(name)[0] or "application/octet-stream"
+    return f"data:{kind};base64,{base64.b64encode(data).decode('ascii')}"
 
 
 __all__ = ["render_html"]

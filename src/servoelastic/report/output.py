@@ -73,7 +73,8 @@ def write_files(result: RunResult, directory: Path, source: CaseSource) -> dict[
     blocks = report_blocks(data, plots)
     (directory / "report.md").write_text(render_markdown(blocks), encoding="utf-8")
     title = f"servoelastic report: {result.vehicle.name}"
-    (directory / "report.html").write_text(render_html(blocks, title), encoding="utf-8")
+    figures = {name: (directory / name).read_bytes() for name in plots}  # embedded
+    (directory / "report.html").write_text(render_html(blocks, title, figures), encoding="utf-8")
     return data
 
 

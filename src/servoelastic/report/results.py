@@ -67,12 +67,14 @@ def results_dict(
     """
     from servoelastic.aero.summary import aero_summary
     from servoelastic.structure.summary import modal_summary
+    from servoelastic.verdict import verdict
 
     vehicle = result.vehicle
     return {
         "schema_version": SCHEMA_VERSION,
         "servoelastic_version": __version__,
         "case": _case(vehicle, source),
+        "verdict": verdict(result).to_dict(),
         "flight": _flight(vehicle),
         "analysis": _analysis(vehicle),
         "structure": modal_summary(result.modes),

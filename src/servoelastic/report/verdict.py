@@ -1,0 +1,117 @@
+"""The report's first section: does the vehicle pass (``results.json["verdict"]``)."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any
+
+from servoelastic.report.content import Block, Bullets, Heading, Paragraph, Table, kpa, num
+
+
+def verdict_blocks(results: Mapping[str, Any]) -> list[Block]:
+    """The verdict section: overall pass/fail, a per-channel table of the lowest onsets as
+    ratios to the limit dynamic pressure against the required ratio, the failing margin
+    rows, and the aerodynamic-validity warnings."""
+    verdict = results.get("verdict")
+    if not verdict:
+        return []
+    channels: Mapping[str, Mapping[str, Any]] = verdict["channels"]
+    blocks: list[Block] = [Heading(2, "Verdict")]
+    if verdict["pass"] is None:
+        blocks.append(
+            Paragraph(
+                "NOT JUDGED: the case has no [requirements] (operating and limit dynamic "
+                "pressures), so there is nothing to clear against. The lowest onsets:"
+            )
+        )
+    else:
+        failed = [name for name, item in channels.items() if not item["pass"]]
+        blocks.append(
+            Paragraph(
+                "PASS: every channel meets the requirements."
+                if verdict["pass"]
+                else f"FAIL: {', '.join(failed)} "
+                f"{'does' if len(failed) == 1 else 'do'} not meet the requirements."
+            )
+        )
+    first = next(iter(channels.values()), None)
+    if first is not None and first["limit_dynamic_pressure"] is not None:
+        blocks.append(
+            Paragraph(
+                f"Limit dynamic pressure {kpa(first['limit_dynamic_pressure'])} kPa; "
+                f"free-flight flutter and divergence must lie above "
+                f"{num(first['required_ratio_to_limit'], 6)} x limit "
+                f"({kpa(first['required_ratio_to_limit'] * first['limit_dynamic_pressure'])}"
+                " kPa), and every loop-margin row must pass."
+            )
+        )
+    rows = []
+    for name, item in channels.items():
+        if item.get("mirrored_from"):
+            label = f"{name} (= {item['mirrored_from']})"
+        else:
+            label = name
+        rows.append(
+            (
+                label,
+                _onset(item, "flutter"),
+                num(item["flutter_ratio_to_limit"], 3),
+                _onset(item, "divergence"),
+                num(item["divergence_ratio_to_limit"], 3),
+                num(item["required_ratio_to_limit"], 6),
+                str(len(item["failing_margin_rows"])),
+                {True: "pass", False: "FAIL", None: "not judged"}[item["pass"]],
+            )
+        )
+    blocks.append(
+        Table(
+            (
+                "channel",
+                "lowest flutter (kPa)",
+                "flutter / limit",
+                "lowest divergence (kPa)",
+                "divergence / limit",
+                "required / limit",
+                "failing margin rows",
+                "result",
+            ),
+            tuple(rows),
+        )
+    )
+    reasons = [
+        f"{name}: {reason}"
+        for name, item in channels.items()
+        if not item.get("mirrored_from")
+        for reason in item["reasons"]
+    ]
+    if reasons:
+        blocks += [Paragraph("Why:"), Bullets(tuple(reasons))]
+    mirrored = [name for name, item in channels.items() if item.get("mirrored_from")]
+    if mirrored and reasons:
+        blocks.append(
+            Paragraph(
+                f"{', '.join(mirrored)}: as {channels[mirrored[0]]['mirrored_from']} "
+                "(same model by symmetry)."
+            )
+        )
+    if verdict["warnings"]:
+        blocks += [
+            Paragraph(
+                "Aerodynamic-validity warnings (a method used outside its range; the "
+                "numbers above rest on it):"
+            ),
+            Bullets(tuple(verdict["warnings"])),
+        ]
+    else:
+        blocks.append(Paragraph("No aerodynamic-validity warnings."))
+    return blocks
+
+
+def _onset(item: Mapping[str, Any], kind: str) -> str:
+    qbar = item[f"{kind}_dynamic_pressure"]
+    if qbar is None:
+        return f"none up to {kpa(item['sweep_stop'])}"
+    return f"{kpa(qbar)} ({item[f'{kind}_branch']})"
+
+
+__all__ = ["verdict_blocks"]

@@ -1,0 +1,233 @@
+"""Does the vehicle pass? The run's results judged against ``[requirements]``.
+
+A channel passes when
+
+- its lowest free-flight flutter onset and its lowest free-flight divergence onset (the
+  eigenvalue sweep at the nominal gain, :class:`~servoelastic.stability.crossings.Instability`)
+  lie above ``factor * limit`` dynamic pressure (``factor`` is
+  ``requirements.stability_factor_on_limit_dynamic_pressure``, default ``1.3225 = 1.15^2``:
+  15 % on speed), and the sweep reaches that dynamic pressure (an onset beyond the sweep
+  is not known to be absent);
+- no root is already unstable at the first dynamic pressure of the sweep;
+- every clearance row of its loop margins passes (operating and limit rigid/aeroelastic
+  rows, stability at ``factor * limit``; :mod:`servoelastic.margins.clearance`).
+
+The restrained elastic divergence (elastic modes alone at fixed incidence, see
+``docs/theory.md``, "the two divergences") is reported as a ratio too but not judged: the
+free vehicle's divergence is the free-flight one. Aerodynamic-validity warnings are carried
+along (a result outside a method's range needs an engineer's look) but do not decide the
+verdict. Without ``[requirements]`` there is nothing to judge against: ``passed`` is
+``None``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from servoelastic.margins.clearance import ClearanceRow
+from servoelastic.pipeline import ChannelRun, RunResult
+from servoelastic.vehicle import Requirements
+
+
+@dataclass(frozen=True)
+class ChannelVerdict:
+    """One channel judged against the requirements.
+
+    Attributes
+    ----------
+    channel : str
+    mirrored_from : str or None
+        ``"pitch"`` for a yaw channel reused from pitch by symmetry.
+    passed : bool or None
+        ``None`` without requirements.
+    flutter_dynamic_pressure, divergence_dynamic_pressure : float or None
+        Lowest free-flight onsets, Pa (``None``: none in the sweep).
+    flutter_frequency_hz : float or None
+        Frequency of the lowest flutter onset, Hz.
+    flutter_branch, divergence_branch : str or None
+        The branches of those onsets.
+    restrained_divergence_dynamic_pressure : float or None
+        Pa, reported, not judged.
+    limit_dynamic_pressure : float or None
+        Pa, from ``[requirements]``.
+    required_ratio : float or None
+        The stability factor on the limit dynamic pressure (1.3225 by default).
+    sweep_stop : float
+        The last dynamic pressure of the sweep, Pa.
+    failing_rows : tuple of ClearanceRow
+        The clearance rows of the loop margins that fail.
+    reasons : tuple of str
+        Why the channel fails, one plain sentence each (empty when it passes).
+    """
+
+    channel: str
+    mirrored_from: str | None
+    passed: bool | None
+    flutter_dynamic_pressure: float | None
+    flutter_frequency_hz: float | None
+    flutter_branch: str | None
+    divergence_dynamic_pressure: float | None
+    divergence_branch: str | None
+    restrained_divergence_dynamic_pressure: float | None
+    limit_dynamic_pressure: float | None
+    required_ratio: float | None
+    sweep_stop: float
+    failing_rows: tuple[ClearanceRow, ...] = ()
+    reasons: tuple[str, ...] = ()
+
+    def ratio(self, dynamic_pressure: float | None) -> float | None:
+        """``dynamic_pressure / limit`` (``None`` when either is unknown)."""
+        if dynamic_pressure is None or self.limit_dynamic_pressure is None:
+            return None
+        return dynamic_pressure / self.limit_dynamic_pressure
+
+    @property
+    def flutter_ratio(self) -> float | None:
+        """Lowest flutter onset over the limit dynamic pressure."""
+        return self.ratio(self.flutter_dynamic_pressure)
+
+    @property
+    def divergence_ratio(self) -> float | None:
+        """Lowest free-flight divergence onset over the limit dynamic pressure."""
+        return self.ratio(self.divergence_dynamic_pressure)
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready entry of ``results.json["verdict"]["channels"]`` (Pa, Hz)."""
+        return {
+            "channel": self.channel,
+            "mirrored_from": self.mirrored_from,
+            "pass": self.passed,
+            "flutter_dynamic_pressure": self.flutter_dynamic_pressure,
+            "flutter_frequency_hz": self.flutter_frequency_hz,
+            "flutter_branch": self.flutter_branch,
+            "flutter_ratio_to_limit": self.flutter_ratio,
+            "divergence_dynamic_pressure": self.divergence_dynamic_pressure,
+            "divergence_branch": self.divergence_branch,
+            "divergence_ratio_to_limit": self.divergence_ratio,
+            "restrained_divergence_dynamic_pressure": self.restrained_divergence_dynamic_pressure,
+            "restrained_divergence_ratio_to_limit": self.ratio(
+                self.restrained_divergence_dynamic_pressure
+            ),
+            "limit_dynamic_pressure": self.limit_dynamic_pressure,
+            "required_ratio_to_limit": self.required_ratio,
+            "sweep_stop": self.sweep_stop,
+            "failing_margin_rows": [row.to_dict() for row in self.failing_rows],
+            "reasons": list(self.reasons),
+        }
+
+
+@dataclass(frozen=True)
+class Verdict:
+    """The whole vehicle: every channel passes (``None`` without requirements).
+
+    Attributes
+    ----------
+    passed : bool or None
+    channels : tuple of ChannelVerdict
+        In the run's channel order.
+    warnings : tuple of str
+        Aerodynamic-validity warnings of the run (they do not decide ``passed``).
+    """
+
+    passed: bool | None
+    channels: tuple[ChannelVerdict, ...]
+    warnings: tuple[str, ...] = ()
+
+    def __getitem__(self, channel: str) -> ChannelVerdict:
+        for item in self.channels:
+            if item.channel == channel:
+                return item
+        raise KeyError(channel)
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready ``results.json["verdict"]``."""
+        return {
+            "pass": self.passed,
+            "channels": {item.channel: item.to_dict() for item in self.channels},
+            "warnings": list(self.warnings),
+        }
+
+
+def verdict(result: RunResult) -> Verdict:
+    """Judge a run against its vehicle's ``[requirements]`` (see the module docstring)."""
+    requirements = result.vehicle.requirements
+    channels = tuple(channel_verdict(run, requirements) for run in result.channels.values())
+    if requirements is None:
+        passed = None
+    else:
+        passed = all(item.passed for item in channels)
+    return Verdict(passed, channels, result.warnings)
+
+
+def channel_verdict(run: ChannelRun, requirements: Requirements | None) -> ChannelVerdict:
+    """One channel's verdict (``passed`` is ``None`` when ``requirements`` is ``None``)."""
+    stability = run.stability
+    sweep = stability.sweep
+    flutter, divergence = stability.flutter_onset, stability.divergence_onset
+    stop = float(sweep.dynamic_pressure[-1])
+    restrained = stability.restrained_divergence_dynamic_pressure
+    if restrained is not None and not np.isfinite(restrained):
+        restrained = None
+    failing = tuple(row for row in run.margins.clearance if not row.passed) if run.margins else ()
+    limit = factor = None
+    reasons: list[str] = []
+    passed: bool | None = None
+    if requirements is not None:
+        limit = requirements.limit_dynamic_pressure
+        factor = requirements.stability_factor_on_limit_dynamic_pressure
+        required = factor * limit
+        for onset in (flutter, divergence):
+            if onset is not None and onset.dynamic_pressure <= required:
+                reasons.append(
+                    f"{onset.kind} onset of {onset.branch} at "
+                    f"{onset.dynamic_pressure / 1e3:.4g} kPa = "
+                    f"{onset.dynamic_pressure / limit:.3g} x limit, at or below the "
+                    f"required {factor:.4g} x limit ({required / 1e3:.4g} kPa)"
+                )
+        if stop < required:
+            reasons.append(
+                f"the sweep stops at {stop / 1e3:.4g} kPa, below the required "
+                f"{factor:.4g} x limit ({required / 1e3:.4g} kPa): stability there is unknown"
+            )
+        start = _unstable_at_start(run)
+        if start:
+            reasons.append(
+                f"unstable at the first dynamic pressure of the sweep "
+                f"({float(sweep.dynamic_pressure[0]) / 1e3:.4g} kPa): {', '.join(start)}"
+            )
+        for row in failing:
+            reasons.append(
+                f"margin row {row.condition} {row.requirement} at "
+                f"{row.dynamic_pressure / 1e3:.4g} kPa fails"
+            )
+        passed = not reasons
+    return ChannelVerdict(
+        channel=run.channel,
+        mirrored_from=run.mirrored_from,
+        passed=passed,
+        flutter_dynamic_pressure=None if flutter is None else flutter.dynamic_pressure,
+        flutter_frequency_hz=None if flutter is None else flutter.frequency_hz,
+        flutter_branch=None if flutter is None else flutter.branch,
+        divergence_dynamic_pressure=None if divergence is None else divergence.dynamic_pressure,
+        divergence_branch=None if divergence is None else divergence.branch,
+        restrained_divergence_dynamic_pressure=restrained,
+        limit_dynamic_pressure=limit,
+        required_ratio=factor,
+        sweep_stop=stop,
+        failing_rows=failing,
+        reasons=tuple(reasons),
+    )
+
+
+def _unstable_at_start(run: ChannelRun) -> list[str]:
+    # an onset below the sweep's first point is not a crossing inside it: look at the roots
+    sweep = run.stability.sweep
+    growing = (sweep.roots[0].real > sweep.zero_tolerance[0]) & ~sweep.structural
+    names = [label.removesuffix(" (conj)") for label in sweep.branch_labels]
+    return list(dict.fromkeys(n for n, grows in zip(names, growing, strict=True) if grows))
+
+
+__all__ = ["ChannelVerdict", "Verdict", "channel_verdict", "verdict"]
