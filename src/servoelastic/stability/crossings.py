@@ -5,7 +5,9 @@ from one side of the neutral band (:data:`.structural.ZERO_RTOL`) to the other, 
 points inside the band. Each is bracketed and refined:
 
 - both ends real: *divergence*, a real root through zero, so ``det(A0 + qbar A1) = 0``; the
-  generalised eigenvalues of ``(A0, -A1)`` on the deflated pencil give it exactly;
+  real generalised eigenvalues of ``(A0, -A1)`` on the deflated pencil give every such
+  crossing in the interval exactly, each classified by the slope of its root through zero
+  (:mod:`.real_crossings`), so two divergences between two grid points are two entries;
 - otherwise *flutter*, a complex pair through the imaginary axis: ``brentq`` on the real
   part of the root of ``A0 + qbar A1`` nearest to the branch's linear continuation across
   the bracket (that root equals the tracked one at both ends, so the bracket holds).
@@ -16,8 +18,9 @@ after the member with positive imaginary part. A branch that starts inside the n
 load) and leaves it into the left half plane is not an instability; one that leaves it into
 the right half plane is an onset at the start of the range. An interval across which some
 root turns between real and complex is swept again locally before refining
-(:func:`resolved_crossings`). What the grid cannot show, it does not report: a root that
-enters and leaves the right half plane between two grid points is not seen.
+(:func:`resolved_crossings`). What the grid cannot show, it does not report: a complex pair
+that enters and leaves the right half plane between two grid points is not seen, nor is a
+real root that does so in an interval where no branch changes sign.
 """
 
 from __future__ import annotations
@@ -27,12 +30,13 @@ from dataclasses import dataclass
 from typing import Literal
 
 import numpy as np
-import scipy.linalg
 from numpy.typing import NDArray
 from scipy.optimize import brentq, linear_sum_assignment
 from threadpoolctl import threadpool_limits
 
 from servoelastic.model.channel import ChannelModel
+from servoelastic.stability.real_crossings import pencil_roots, roots_in
+from servoelastic.stability.sign_changes import SignChange, sign_changes
 from servoelastic.stability.structural import Deflation, deflate_structural, zero_tolerance
 from servoelastic.stability.sweep import CONJ_SUFFIX, RootSweep
 from servoelastic.vehicle import FloatArray
@@ -81,53 +85,6 @@ class Instability:
 
 
 @dataclass(frozen=True)
-class SignChange:
-    """A branch's real part changing side of the neutral band between two grid points."""
-
-    branch: int
-    start: int  # grid index of the last point on the old side (or in the band)
-    stop: int  # grid index of the first point on the new side
-    onset: bool
-
-
-def sign_changes(
-    roots: NDArray[np.complex128],
-    zero_tolerance: FloatArray,
-    skip: NDArray[np.bool_],
-    from_start: bool = True,
-) -> list[SignChange]:
-    """Every sign change of every non-skipped branch, by branch then grid index.
-
-    ``roots`` (nq, n), ``zero_tolerance`` (nq,), ``skip`` (n,) (structural branches);
-    ``from_start``: count a branch leaving the neutral band it starts in into the right
-    half plane (true at the start of the range, not inside a sub-grid).
-    """
-    side = _sides(roots, zero_tolerance)
-    side[:, skip] = 0
-    # walk the points off the neutral band, branch by branch, all at once
-    branch, index = np.nonzero(side.T)
-    if branch.size == 0:
-        return []
-    sign = side.T[branch, index]
-    same_branch = branch[1:] == branch[:-1]
-    flips = np.flatnonzero(same_branch & (sign[1:] != sign[:-1]))
-    first = np.flatnonzero(np.concatenate([[True], ~same_branch]))
-    leaves = first[(index[first] > 0) & (sign[first] > 0)] if from_start else first[:0]
-    found = [
-        SignChange(int(branch[i]), int(index[i]), int(index[i + 1]), bool(sign[i + 1] > 0))
-        for i in flips
-    ]
-    # a branch that leaves the neutral band it started in, into the right half plane
-    found += [SignChange(int(branch[i]), int(index[i]) - 1, int(index[i]), True) for i in leaves]
-    return sorted(found, key=lambda c: (c.branch, c.start))
-
-
-def _sides(roots: np.ndarray, zero_tolerance: np.ndarray) -> NDArray[np.int8]:
-    tol = zero_tolerance[..., None]
-    return np.asarray(np.where(roots.real > tol, 1, np.where(roots.real < -tol, -1, 0)), np.int8)
-
-
-@dataclass(frozen=True)
 class Crossing:
     """A refined crossing: kind, dynamic pressure (Pa), the critical root (1/s)."""
 
@@ -143,15 +100,14 @@ def refine(
     zero_tolerance: FloatArray,
     change: SignChange,
 ) -> Crossing:
-    """Refine one sign change on the deflated pencil (see the module notes)."""
+    """Refine one sign change by ``brentq`` on the continued root (see the module notes).
+
+    Used for flutter, and as a fallback for a real-ended change with no exact divergence
+    in its bracket (a real root that turned complex and back between the grid points).
+    """
     a, b = change.start, change.stop
     qa, qb = float(q[a]), float(q[b])
     la, lb = complex(roots[a, change.branch]), complex(roots[b, change.branch])
-    real_ends = abs(la.imag) <= zero_tolerance[a] and abs(lb.imag) <= zero_tolerance[b]
-    if real_ends:
-        exact = _divergence_in(deflation, qa, qb, la, lb)
-        if exact is not None:
-            return Crossing("divergence", exact, 0j)
 
     def continued(qq: float) -> complex:
         t = (qq - qa) / (qb - qa)
@@ -176,29 +132,78 @@ def refine(
     return Crossing("flutter", qc, root)
 
 
-def _divergence_in(
-    deflation: Deflation, qa: float, qb: float, la: complex, lb: complex
-) -> float | None:
-    """The ``qbar`` in ``[qa, qb]`` with ``det(A0 + qbar A1) = 0`` nearest the secant estimate."""
-    if deflation.A0.shape[0] == 0:
-        return None
-    with np.errstate(divide="ignore", invalid="ignore"):
-        values = scipy.linalg.eigvals(deflation.A0, -deflation.A1)
-    finite = values[np.isfinite(values)]
-    slack = 1e-9 * (qb - qa)
-    real = finite.real[np.abs(finite.imag) <= 1e-9 * np.abs(finite)]
-    inside = real[(real >= qa - slack) & (real <= qb + slack)]
-    if inside.size == 0:
-        return None
-    span = lb.real - la.real
-    estimate = qa - la.real * (qb - qa) / span if span != 0.0 else 0.5 * (qa + qb)
-    found = float(np.clip(inside[np.argmin(np.abs(inside - estimate))], qa, qb))
-    # round-off around an end point (a root that leaves zero at qbar = 0 comes out at
-    # 1e-28 .. 1e-10 of the bracket, depending on the state order): the end point it is
-    for end in (qa, qb):
-        if abs(found - end) <= 1e-8 * (qb - qa):
-            found = end
-    return found
+def _secant_zero(la: float, lb: float, qa: float, qb: float) -> float:
+    """Where the straight line through ``(qa, la)``, ``(qb, lb)`` is zero (Pa)."""
+    span = lb - la
+    return qa - la * (qb - qa) / span if span != 0.0 else 0.5 * (qa + qb)
+
+
+def refine_interval(
+    deflation: Deflation,
+    q: FloatArray,
+    roots: NDArray[np.complex128],
+    zero_tolerance: FloatArray,
+    skip: NDArray[np.bool_],
+    changes: list[SignChange],
+    exact: tuple[np.ndarray, np.ndarray],
+) -> list[Found]:
+    """Every crossing in one grid interval (all ``changes`` share its ``start, stop``).
+
+    Divergence (branches real at both ends): every exact root of ``det(A0 + qbar A1) = 0``
+    in the interval (:func:`.real_crossings.roots_in`, from ``exact`` =
+    :func:`.real_crossings.pencil_roots` of the deflated pencil), each once, classified
+    onset/recovery by the slope of its root through zero. Each is named after the
+    sign-changing branch of the same direction whose secant zero is nearest (Hungarian
+    assignment, so two divergences in one interval get two branches); a root with no such
+    branch left (a real root out and back inside the interval) after the nearest real
+    branch. A defective root (direction undefined) is kept only where it matches a sign
+    change, with that change's direction. Flutter: :func:`refine` per branch.
+    """
+    a, b = changes[0].start, changes[0].stop
+    qa, qb = float(q[a]), float(q[b])
+    real = _real(roots[[a, b]], zero_tolerance[[a, b]])
+    real_ended = real[0] & real[1] & ~skip
+    divergent = [c for c in changes if real_ended[c.branch]]
+    out = [
+        Found(c.branch, qa, qb, c.onset, refine(deflation, q, roots, zero_tolerance, c))
+        for c in changes
+        if not real_ended[c.branch]
+    ]
+    scale = float(np.max(np.abs(roots[a]), initial=0.0))
+    found = roots_in(*exact, qa, qb, scale) if divergent else []
+    if not found:
+        out += [
+            Found(c.branch, qa, qb, c.onset, refine(deflation, q, roots, zero_tolerance, c))
+            for c in divergent
+        ]
+        return out
+
+    def estimate(j: int) -> float:
+        return _secant_zero(float(roots[a, j].real), float(roots[b, j].real), qa, qb)
+
+    width = qb - qa
+    cost = np.array(
+        [
+            [
+                abs(estimate(c.branch) - r.dynamic_pressure) / width
+                + (0.0 if r.onset is None or r.onset == c.onset else 1e3)
+                for c in divergent
+            ]
+            for r in found
+        ]
+    )
+    rows, cols = linear_sum_assignment(cost)
+    matched = dict(zip(rows.tolist(), cols.tolist(), strict=True))
+    others = [int(k) for k in np.flatnonzero(real_ended)]
+    for i, r in enumerate(found):
+        crossing = Crossing("divergence", r.dynamic_pressure, 0j)
+        if i in matched and cost[i, matched[i]] < 1e3:
+            c = divergent[matched[i]]
+            out.append(Found(c.branch, qa, qb, c.onset if r.onset is None else r.onset, crossing))
+        elif r.onset is not None:
+            j = int(others[np.argmin([abs(estimate(k) - r.dynamic_pressure) for k in others])])
+            out.append(Found(j, qa, qb, r.onset, crossing))
+    return out
 
 
 #: Points of the local sweep that resolves an interval where roots turn between real and
@@ -231,34 +236,49 @@ def resolved_crossings(
 ) -> Iterator[list[Found]]:
     """Refined crossings, one list per bracketing interval, by ascending interval start.
 
-    Where some branch turns between real and complex across an interval (a pair meeting
-    on the real axis), the grid's sign changes are not enough: a pair can recover and one
-    of its real roots diverge within the same interval, leaving a single net sign change.
-    Such an interval is swept again locally (:data:`SUB_POINTS` points, tracked from the
-    coarse roots at its start) and every sign change found there is refined instead.
-    ``onsets_only`` skips refining recoveries outside such intervals (gain studies).
+    Each interval with a sign change is refined as a whole (:func:`refine_interval`), so
+    several crossings between two grid points are each found once. Where some branch
+    turns between real and complex across an interval (a pair meeting on the real axis),
+    the grid's sign changes are not enough: a pair can recover and one of its real roots
+    diverge within the same interval, leaving a single net sign change. Such an interval
+    is swept again locally (:data:`SUB_POINTS` points, tracked from the coarse roots at its
+    start) and every sign change found there is refined instead. A divergence already
+    reported from an earlier, overlapping interval (brackets widen across neutral points)
+    is not reported again. ``onsets_only`` drops recoveries outside such intervals (gain
+    studies).
     """
     changes = sign_changes(roots, zero_tolerance, skip)
     intervals: dict[tuple[int, int], list[SignChange]] = {}
     for change in changes:
         intervals.setdefault((change.start, change.stop), []).append(change)
     real = _real(roots, zero_tolerance)
+    exact = pencil_roots(deflation.A0, deflation.A1)
+    reported: list[tuple[float, bool]] = []
     for (a, b), group in sorted(intervals.items()):
         mixed = bool(np.any((real[a] != real[b]) & ~skip))
         if mixed:
-            yield _resolve(deflation, q, roots, skip, a, b)
-            continue
-        yield [
-            Found(
-                c.branch,
-                float(q[a]),
-                float(q[b]),
-                c.onset,
-                refine(deflation, q, roots, zero_tolerance, c),
-            )
-            for c in group
-            if c.onset or not onsets_only
-        ]
+            found = _resolve(deflation, q, roots, skip, a, b, exact)
+        else:
+            kept = [c for c in group if c.onset or not onsets_only]
+            if not kept:
+                continue
+            found = refine_interval(deflation, q, roots, zero_tolerance, skip, kept, exact)
+            if onsets_only:
+                found = [f for f in found if f.onset]
+        new = [f for f in found if not _seen(f, reported, float(q[b] - q[a]))]
+        reported += [(f.crossing.dynamic_pressure, f.onset) for f in new if _is_divergence(f)]
+        yield new
+
+
+def _is_divergence(found: Found) -> bool:
+    return found.crossing.kind == "divergence"
+
+
+def _seen(found: Found, reported: list[tuple[float, bool]], width: float) -> bool:
+    if not _is_divergence(found):
+        return False
+    qc = found.crossing.dynamic_pressure
+    return any(abs(qc - q) <= 1e-9 * width and onset == found.onset for q, onset in reported)
 
 
 def _resolve(
@@ -268,6 +288,7 @@ def _resolve(
     skip: NDArray[np.bool_],
     a: int,
     b: int,
+    exact: tuple[np.ndarray, np.ndarray],
 ) -> list[Found]:
     from servoelastic.stability.sweep import tracked_roots
 
@@ -280,11 +301,14 @@ def _resolve(
     aligned[:, cols] = moving[:, rows]
     full = np.hstack([aligned, np.zeros((fine.size, roots.shape[1] - m), dtype=complex)])
     tol = zero_tolerance(full)
-    out = []
+    intervals: dict[tuple[int, int], list[SignChange]] = {}
     for c in sign_changes(full, tol, skip, from_start=False):
-        crossing = refine(deflation, fine, full, tol, c)
-        out.append(Found(c.branch, float(fine[c.start]), float(fine[c.stop]), c.onset, crossing))
-    return out
+        intervals.setdefault((c.start, c.stop), []).append(c)
+    return [
+        found
+        for _, group in sorted(intervals.items())
+        for found in refine_interval(deflation, fine, full, tol, skip, group, exact)
+    ]
 
 
 def find_instabilities(model: ChannelModel, sweep: RootSweep) -> tuple[Instability, ...]:
@@ -371,6 +395,7 @@ __all__ = [
     "find_instabilities",
     "mode_name",
     "refine",
+    "refine_interval",
     "resolved_crossings",
     "sign_changes",
 ]

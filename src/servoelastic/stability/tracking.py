@@ -111,6 +111,7 @@ def track(
     cost = _relative_distance(flat[:, :-1, :, None], flat[:, 1:, None, :], rho)
     if corr is not None:
         cost = cost + corr
+    first_step = cost[:, :1].copy()
     order = _compose(_assign(cost), None)
     for _ in range(passes):
         tracked = np.take_along_axis(flat, order, axis=-1)
@@ -122,6 +123,9 @@ def track(
         if vflat is not None:
             tracked_vectors = np.take_along_axis(vflat[:, :-1], order[:, :-1, None, :], axis=-1)
             cost = cost + CORRELATION_WEIGHT * _correlation_cost(tracked_vectors, vflat[:, 1:])
+        # the first step has no previous one to predict from (its "prediction" is the root
+        # itself, a distance-only match): keep the first pass's cost there
+        cost[:, :1] = first_step
         new = _compose(_assign(cost), order)
         if np.array_equal(new, order):
             break
