@@ -274,7 +274,8 @@ def _run_channel(
 
 
 def _mode_counts(vehicle: Vehicle, channel: str) -> tuple[int, ...]:
-    # roll converges in torsion modes, the planes in bending modes (PHYSICS.md, Trap 3)
+    # roll converges in torsion modes, the planes in bending modes
+    # (docs/theory.md, "Mode convergence")
     count = vehicle.analysis.torsion_modes if channel == "roll" else vehicle.analysis.bending_modes
     return tuple(range(1, count + 1))
 

@@ -58,7 +58,7 @@ class Structure:
         Polar mass moment of inertia per unit length, kg m.
     point_masses : tuple of PointMass
     bending_damping_ratio, torsion_damping_ratio : float
-        Structural damping ratios of every bending / torsion mode (the seed's mu_i, nu_i).
+        Structural damping ratios of every bending / torsion mode (the paper's mu_i, nu_i).
     elements : int or None
         Number of beam elements; ``None`` lets the solver choose its converged default.
     """
@@ -187,7 +187,7 @@ class ControlLoop:
     """One channel's loop ``delta = gain * G1(s) * [e + C(s) H(s) y]``.
 
     ``G1`` is the actuator, ``H`` the sensor (a rate gyro at ``sensor_station``), ``C``
-    the series compensators in the feedback path (PHYSICS.md, control loop).
+    the series compensators in the feedback path (docs/theory.md, "The control loop").
     """
 
     channel: str
@@ -213,7 +213,7 @@ class SweepRange:
 
 @dataclass(frozen=True)
 class GainSweep:
-    """Gains of one channel's loop to study (the seed's k_A range)."""
+    """Gains of one channel's loop to study (the paper's k_A range)."""
 
     channel: str
     values: tuple[float, ...]

@@ -101,8 +101,9 @@ def test_state_order_does_not_change_the_results(model: object, rnd: object) -> 
 @settings(max_examples=25, deadline=None)
 @given(models, st.integers(0, 1000), st.floats(0.0, 0.3))
 def test_structural_zeros_are_never_reported(model: object, seed: int, feedback: float) -> None:
-    """With a held integrator and an unread angle (two structural zeros, PHYSICS.md
-    Trap 1) added at any coupling, both branches are flagged, stay exactly at zero, and no
+    """With a held integrator and an unread angle (two structural zeros,
+    docs/theory.md, "Structural zero roots") added at any coupling, both branches are flagged, stay
+    exactly at zero, and no
     report is named after them."""
     held = with_held_integrator(model, seed=seed, feedback=feedback)  # type: ignore[arg-type]
     sweep = sweep_roots(held, GRID)

@@ -35,7 +35,7 @@ def test_zero_dynamic_pressure_poles_are_structural_and_rigid_at_zero() -> None:
 
 
 def test_table1_integrals_match_adaptive_quadrature() -> None:
-    """Independent: scipy.integrate.quad of the seed's Table 1 integrands (l phi, l phi',
+    """Independent: scipy.integrate.quad of the paper's Table 1 integrands (l phi, l phi',
     l x phi, l phi phi', l phi phi) over an l(s) whose segments do not align with the FE
     nodes. The node-split Gauss rule is exact for these polynomials, so 1e-9 relative."""
     modes = uniform_vehicle(2, elements=16)
@@ -85,7 +85,7 @@ def test_table1_integrals_match_adaptive_quadrature() -> None:
 
 def test_rigid_limit_is_the_classical_short_period() -> None:
     """Exact: with no elastic modes the plane is the classical two-degree-of-freedom short
-    period (seed Eq. 18, first two rows, control fixed), written here from L_alpha,
+    period (the paper's Eq. 18, first two rows, control fixed), written here from L_alpha,
     M_alpha, I_alpha, m, I, u:  alpha' = -qbar L/(m u) alpha + (1 + qbar M/(m u^2)) q,
     q' = qbar M/I alpha - qbar I_alpha/(I u) q. Round-off only: 1e-12 relative."""
     modes = uniform_vehicle(0)
@@ -107,7 +107,8 @@ def test_rigid_limit_is_the_classical_short_period() -> None:
 
 
 def test_control_force_signs_for_an_aft_surface() -> None:
-    """PHYSICS.md: positive delta gives lift up at s_c: alpha' < 0 (w down decreases) and a
+    """docs/theory.md, "Stations, frames and signs": positive delta gives lift up at s_c:
+    alpha' < 0 (w down decreases) and a
     nose-down moment (q' < 0) for a surface aft of the CG; the modal force is -phi(s_c) e."""
     modes = uniform_vehicle(2)
     aero = tail_aero(modes.cg_station)
@@ -121,7 +122,7 @@ def test_control_force_signs_for_an_aft_surface() -> None:
 
 
 def test_sensor_pickup_is_rate_plus_elastic_slope_rate() -> None:
-    """PHYSICS.md: y = q + sum phi_i'(s_r) zeta_dot_i."""
+    """docs/theory.md, "The control loop": y = q + sum phi_i'(s_r) zeta_dot_i."""
     modes = uniform_vehicle(2)
     frame = pitch_airframe(modes, None, FLIGHT.speed, sensor_station=1.3)
     expected = np.zeros(6)
@@ -131,7 +132,8 @@ def test_sensor_pickup_is_rate_plus_elastic_slope_rate() -> None:
 
 
 def test_restrained_elastic_stiffness_matches_the_state_matrix() -> None:
-    """The restrained problem det(K - qbar A_e) = 0 (PHYSICS.md, Trap 2) uses the same
+    """The restrained problem det(K - qbar A_e) = 0 (docs/theory.md, "The two divergences") uses
+    the same
     aerodynamic stiffness as the free vehicle's zeta columns: A_e = M_i * A1[zeta_dot_i,
     zeta_k], and K = diag(M_i w_i^2)."""
     modes = uniform_vehicle(3)
@@ -175,7 +177,8 @@ def test_biproper_actuator_is_rejected() -> None:
 
 
 def test_yaw_is_the_pitch_plane_mirrored() -> None:
-    """PHYSICS.md Trap 4: for a non-spinning symmetric vehicle yaw has the pitch matrices."""
+    """docs/theory.md, "Yaw equals pitch": for a non-spinning symmetric vehicle yaw has the pitch
+    matrices."""
     modes = uniform_vehicle(2)
     aero = tail_aero(modes.cg_station)
     pitch = build_pitch_model(modes, aero, FLIGHT, seed_loop())
@@ -192,8 +195,8 @@ def test_non_positive_speed_is_rejected() -> None:
 
 
 def test_positive_gain_is_stabilising_rate_feedback_for_a_tail_surface() -> None:
-    """PHYSICS.md, control loop: with delta = k G1 [e + H y] and an aft surface, k > 0
-    adds short-period damping (the seed's G1 H has positive static gain 0.13)."""
+    """docs/theory.md, "Gain sign": with delta = k G1 [e + H y] and an aft surface, k > 0
+    adds short-period damping (the paper's G1 H has positive static gain 0.13)."""
     modes = uniform_vehicle(0)
     aero = tail_aero(modes.cg_station, fin_slope=0.3)
 

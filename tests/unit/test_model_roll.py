@@ -32,7 +32,8 @@ def test_no_aerodynamics_gives_the_torsion_poles_and_a_free_roll() -> None:
 
 def test_rigid_roll_damping_root() -> None:
     """Exact: a rigid vehicle rolls as I_x p' = -(qbar D/u) p, one root at
-    -(qbar D / u)/I_x (the roll damping qbar D/u over I_x; PHYSICS.md Trap 5)."""
+    -(qbar D / u)/I_x (the roll damping qbar D/u over I_x; docs/theory.md, "Equations of motion:
+    roll")."""
     modes = uniform_vehicle(0)
     aero = tail_aero(modes.cg_station, damping=0.004)
     model = build_roll_model(modes, aero, FLIGHT)
@@ -42,7 +43,8 @@ def test_rigid_roll_damping_root() -> None:
 
 
 def test_local_roll_rate_damps_twist_and_aileron_drives_modes() -> None:
-    """PHYSICS.md Trap 5: the fin sees p + sum theta_i(s_j) gamma_dot_i; the damping moment
+    """docs/theory.md, "Roll aerodynamics": the fin sees p + sum theta_i(s_j) gamma_dot_i; the
+    damping moment
     acts on p and through theta_i(s_j) on each mode; the aileron moment likewise."""
     modes = uniform_vehicle(0, torsion_modes=2)
     aero = tail_aero(modes.cg_station, damping=0.004)
@@ -79,7 +81,7 @@ def test_roll_needs_roll_inertia() -> None:
 def test_roll_rate_feedback_sign() -> None:
     """docs/model.md, sign note: the roll moment is +qbar e delta, so with positive
     effectiveness the loop delta = k G1 [e + H p] damps roll for k < 0 and drives a real
-    root unstable for k > 0 (the seed's G1 H has positive static gain)."""
+    root unstable for k > 0 (the paper's G1 H has positive static gain)."""
     modes = uniform_vehicle(0)
     aero = tail_aero(modes.cg_station)
     for gain, unstable in ((-0.025, False), (0.025, True)):

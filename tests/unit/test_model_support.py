@@ -1,5 +1,5 @@
 """Test helpers for the model tests (no tests here): an independent Hermite beam FE, a
-ModalResult built from it, hand-made AeroResults and the seed's loop.
+ModalResult built from it, hand-made AeroResults and the paper's loop.
 
 Nothing here imports ``servoelastic.structure`` or ``servoelastic.aero.model``: the model
 tests must not depend on the engineers building those (only on their data contracts).
@@ -22,7 +22,7 @@ from servoelastic.aero.result import (
 from servoelastic.structure.modes import ModalResult
 from servoelastic.vehicle import ControlLoop, TransferFunction
 
-#: The seed's loop (Eq. 19): G1 = 1/(s(1 + 0.002 s)), H = 0.13 s/(1 + 1.4 s/60 + s^2/3600).
+#: The paper's loop (Eq. 19): G1 = 1/(s(1 + 0.002 s)), H = 0.13 s/(1 + 1.4 s/60 + s^2/3600).
 SEED_ACTUATOR = TransferFunction((1.0,), (0.002, 1.0, 0.0))
 SEED_SENSOR = TransferFunction((0.13, 0.0), (1.0 / 3600.0, 1.4 / 60.0, 1.0))
 

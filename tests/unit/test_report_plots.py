@@ -41,7 +41,8 @@ SWEEP = RootSweep(
 
 
 def test_one_curve_per_pair_and_no_structural_zero() -> None:
-    """A pair is drawn once, a structural zero root not at all (PHYSICS.md Trap 1); branches
+    """A pair is drawn once, a structural zero root not at all
+    (docs/theory.md, "Structural zero roots"); branches
     come by ascending frequency; a real root has no frequency curve."""
     assert shown_branches(SWEEP) == [3, 0]
     fig = frequency_damping_figure(

@@ -1,7 +1,8 @@
 """The stability core on the real bundled example's channel models.
 
 Regression-style checks of properties, not of numbers: the loop's structural zero is found
-exactly on the real model (PHYSICS.md Trap 1), the branches are named after the modes, and
+exactly on the real model (docs/theory.md, "Structural zero roots"), the branches are named after
+the modes, and
 the gain study's cheap path agrees with the full analysis at every gain of the case.
 """
 

@@ -49,7 +49,8 @@ def test_section_divergence_is_exact() -> None:
 
 
 def test_structural_zeros_never_reported_and_change_nothing() -> None:
-    """A held integrator that does not act back (PHYSICS.md Trap 1) adds two roots at
+    """A held integrator that does not act back (docs/theory.md, "Structural zero roots") adds two
+    roots at
     exactly zero for every qbar: the crossings are those of the model without it.
 
     The hump model's two modes meet at an exceptional point (equal damping: a double root

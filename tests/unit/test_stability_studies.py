@@ -55,7 +55,7 @@ def test_gain_study_agrees_with_a_full_analysis_at_each_gain() -> None:
 
 
 def test_gain_study_flutter_falls_as_gain_rises() -> None:
-    """Regression on the synthetic loop (seed Fig. 4 in kind): no flutter with the loop
+    """Regression on the synthetic loop (the paper's Fig. 4 in kind): no flutter with the loop
     open, then a flutter whose dynamic pressure falls as the gain rises."""
     study = gain_study(vehicle_like_model(6), np.linspace(0.0, 3.0, 7), GRID)
     assert study.points[0].flutter_dynamic_pressure is None

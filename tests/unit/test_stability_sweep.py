@@ -102,7 +102,8 @@ def test_structural_zeros_are_deflated_and_flagged() -> None:
 
 
 def test_the_loop_integrator_is_structural_at_every_gain() -> None:
-    """The actuator integrator behind the sensor's zero (PHYSICS.md Trap 1) is structural
+    """The actuator integrator behind the sensor's zero (docs/theory.md, "Structural zero roots")
+    is structural
     with the loop open (gain 0) and closed."""
     model = vehicle_like_model(bending_modes=2)
     for gain in (0.0, 1.0, 5.0):

@@ -37,7 +37,7 @@ def example():
 
 def _eigen_unstable(model, qbar, factor=1.0):
     """Eigenvalue analysis of the case's own closed loop, A0 + qbar A1 at factor * gain;
-    the fixed root at the origin (PHYSICS.md trap 1) is left out."""
+    the fixed root at the origin (docs/theory.md, "Structural zero roots") is left out."""
     roots = np.linalg.eigvals(model.with_gain(factor * model.loop.gain).state_matrix(qbar))
     roots = roots[np.abs(roots) > 1e-6]
     return bool(np.max(roots.real) > 0.0)

@@ -64,7 +64,8 @@ def test_synthetic_channel_verdicts_agree_over_dynamic_pressure():
 
 
 def test_fixed_integrator_mode_is_not_an_instability():
-    """PHYSICS.md trap 1: the actuator integrator behind the gyro's zero at s = 0 is a
+    """docs/theory.md, "Structural zero roots": the actuator integrator behind the gyro's zero
+    at s = 0 is a
     closed-loop root at exactly 0 for every qbar; neither verdict calls it unstable."""
     model = synthetic_pitch_channel()
     loop = open_loop(model, 5e4)

@@ -1,5 +1,6 @@
 """Validation of the modal (mean-axes) model against an independent whole-vehicle
-finite-element model in inertial small-perturbation form (PHYSICS.md, last section).
+finite-element model in inertial small-perturbation form (docs/theory.md, "Independent check: the
+inertial beam model").
 
 The inertial model: one free-free Hermite beam, displacement ``w(s, t)`` (down) carrying
 rigid heave and pitch too; ``N = qbar l(s) (w' + w_dot/u)``, point lifts the same at the
@@ -138,7 +139,8 @@ def test_inertial_model_has_the_flight_path_pair_as_an_invariant_subspace(qbar: 
 
 @pytest.mark.parametrize(("qbar", "gain"), [(2e5, 0.025), (6e5, 0.1)])
 def test_modal_model_converges_to_the_inertial_fe_model(qbar: float, gain: float) -> None:
-    """Independent model (PHYSICS.md, last section). With every FE mode the mean-axes model
+    """Independent model (docs/theory.md, "Independent check: the inertial beam model"). With every
+    FE mode the mean-axes model
     is the same linear system in other coordinates: roots agree to 1e-7 relative. Truncated
     to six modes, every root below the fourth bending frequency (rigid, bending 1-3,
     actuator, sensor, the loop's zero root) agrees within 0.5 % (the brief's tolerance),
@@ -157,7 +159,7 @@ def test_modal_model_converges_to_the_inertial_fe_model(qbar: float, gain: float
     w = beam_modes(b, 4).bending_frequency
     roots = modal_roots(b, 6, qbar, gain)
     low = roots[np.abs(roots) < 0.9 * w[3]]
-    assert low.size == 12  # 2 rigid + 3 bending pairs + 2 actuator + 2 sensor + ... (seed loop)
+    assert low.size == 12  # 2 rigid + 3 bending pairs + 2 actuator + 2 sensor + ... (paper's loop)
     assert relative_errors(low, reference).max() < 5e-3
     previous = np.inf
     for n in (1, 2, 4, 6):

@@ -1,5 +1,5 @@
 """Validation of the loop closure against python-control, and of the structural zero root
-of the seed's separated actuator and sensor (PHYSICS.md, Trap 1)."""
+of the paper's separated actuator and sensor (docs/theory.md, "Structural zero roots")."""
 
 from __future__ import annotations
 
@@ -90,7 +90,8 @@ def test_closed_loop_poles_equal_python_control_interconnect(
 
 
 def test_separated_seed_loop_keeps_a_root_at_zero_for_every_dynamic_pressure() -> None:
-    """PHYSICS.md Trap 1: G1 = 1/(s(1 + 0.002 s)) and H = 0.13 s/(...) realised as two
+    """docs/theory.md, "Structural zero roots": G1 = 1/(s(1 + 0.002 s)) and H = 0.13 s/(...)
+    realised as two
     blocks in series keep the actuator's pole at s = 0 as an exact closed-loop root (a
     steady turn held by a constant deflection) at every qbar; the same loop written as the
     cancelled product G1 H (one block, sensor 1) has no root there. 'Zero' is below

@@ -1,8 +1,8 @@
 """Mean axes and orthogonality of the free-free modes of a non-uniform vehicle with
 point masses, checked by quadrature independent of the finite-element mass matrix.
 
-Source: the mean-axes conditions of Bilimoria & Schmidt (the seed's ref. [6]; PHYSICS.md
-"Mean axes"): zero linear and angular momentum of the elastic motion,
+Source: the mean-axes conditions of Bilimoria & Schmidt (the paper's ref. [6];
+docs/theory.md, "Mean axes"): zero linear and angular momentum of the elastic motion,
 ``int m phi ds + sum m_p phi(s_p) = 0`` and
 ``int m (s - s_cg) phi ds + sum [m_p (s_p - s_cg) phi(s_p) + I_p phi'(s_p)] = 0``
 (the last term is the point masses' own rotary inertia, part of the model), and for

@@ -1,4 +1,4 @@
-"""The bundled example shows the seed's three phenomena (Haddadpour 2006, Figs. 3-4 and
+"""The bundled example shows the paper's three phenomena (Haddadpour 2006, Figs. 3-4 and
 the text of its Numerical Results and Conclusions), asserted on the real pipeline:
 
 1. without the loop, divergence is the only instability ("divergence is the only
@@ -8,7 +8,7 @@ the text of its Numerical Results and Conclusions), asserted on the real pipelin
 3. the divergence dynamic pressure barely moves with the gain (Fig. 4: "control system gain
    variation does not affect the static divergence dynamic pressure").
 
-Source: the seed paper's statements (a qualitative published result); the tolerances say
+Source: the paper's statements (a qualitative published result); the tolerances say
 what "barely moves" means here. The example vehicle is our own, so no number of the paper
 is compared.
 """
@@ -23,8 +23,9 @@ from servoelastic.case import load_case
 from servoelastic.pipeline import RunResult, run_pipeline
 from servoelastic.report.results import CaseSource, results_dict, results_schema
 
-#: "Barely moves": the seed's Fig. 4 shows a flat divergence line; 5 % allows the small
-#: coupling of the steady-turn rate feedback (PHYSICS.md Trap 2) and nothing more.
+#: "Barely moves": the paper's Fig. 4 shows a flat divergence line; 5 % allows the small
+#: coupling of the steady-turn rate feedback (docs/theory.md, "The two divergences") and nothing
+#: more.
 DIVERGENCE_SPREAD = 0.05
 
 
@@ -62,7 +63,7 @@ def test_without_loop_divergence_is_the_only_instability(without_loop: RunResult
 
 def test_loop_brings_flutter_falling_with_gain(with_loop: RunResult) -> None:
     """Phenomenon 2: over the gain study a flutter appears below the divergence and its
-    dynamic pressure falls strictly as the gain rises (seed Fig. 4); its frequency stays
+    dynamic pressure falls strictly as the gain rises (the paper's Fig. 4); its frequency stays
     within 10 % ("flutter frequency [is] independent of the control system gain")."""
     pitch = with_loop.channels["pitch"].stability
     assert pitch.gain_study is not None
@@ -80,7 +81,7 @@ def test_loop_brings_flutter_falling_with_gain(with_loop: RunResult) -> None:
 
 def test_divergence_barely_moves_with_gain(with_loop: RunResult, without_loop: RunResult) -> None:
     """Phenomenon 3: the divergence onset over the gain study stays within 5 % of the
-    open-airframe divergence (seed Fig. 4's flat divergence line)."""
+    open-airframe divergence (the paper's Fig. 4's flat divergence line)."""
     reference = without_loop.channels["pitch"].stability.divergence_onset
     assert reference is not None
     study = with_loop.channels["pitch"].stability.gain_study
@@ -94,9 +95,9 @@ def test_divergence_barely_moves_with_gain(with_loop: RunResult, without_loop: R
 
 
 def test_divergence_converges_from_one_mode(without_loop: RunResult) -> None:
-    """Seed Table 2 remark ("using the first mode of vibration is sufficient for
+    """The paper's Table 2 remark ("using the first mode of vibration is sufficient for
     determination of this type of instability"): the free-flight divergence with one
-    bending mode is within 10 % of the value with all of the case's modes. 10 %: the seed's
+    bending mode is within 10 % of the value with all of the case's modes. 10 %: the paper's
     own Table 2 puts one-mode methods 5.7 % apart (1149 vs 1087 kPa), and this vehicle is
     more flexible (one mode: 430 kPa, five: 395 kPa, regression values of this case)."""
     convergence = without_loop.channels["pitch"].stability.mode_convergence
@@ -110,7 +111,7 @@ def test_divergence_converges_from_one_mode(without_loop: RunResult) -> None:
 
 
 def test_flutter_needs_more_than_one_mode(with_loop: RunResult) -> None:
-    """Seed remark ("at least three mode shapes must be used for flutter determination"),
+    """The paper's remark ("at least three mode shapes must be used for flutter determination"),
     in kind: with one bending mode the loop shows no flutter in the range, while every
     count from two up finds the control-induced flutter within 5 % of the all-mode value
     (the mode shape at the gyro and the fins needs the higher modes' correction)."""
@@ -126,7 +127,7 @@ def test_flutter_needs_more_than_one_mode(with_loop: RunResult) -> None:
 
 
 def test_nominal_gain_sweep_shows_the_flutter(with_loop: RunResult) -> None:
-    """Seed Fig. 3 (k_A = 0.025) in kind: the nominal-gain sweep itself finds a flutter onset
+    """The paper's Fig. 3 (k_A = 0.025) in kind: the nominal-gain sweep itself finds a flutter onset
     of the first bending mode below the free-flight divergence."""
     pitch = with_loop.channels["pitch"]
     assert pitch.gain == pytest.approx(0.025)

@@ -1,6 +1,6 @@
-"""Yaw equals pitch for the non-spinning, axisymmetric example (PHYSICS.md Trap 4; seed
-Eq. 17 is two identical planes): the pipeline's reuse of the pitch results for yaw must
-agree with a sweep of the yaw model built on its own.
+"""Yaw equals pitch for the non-spinning, axisymmetric example (docs/theory.md,
+"Yaw equals pitch"; the paper's Eq. 17 is two identical planes): the pipeline's reuse of
+the pitch results for yaw must agree with a sweep of the yaw model built on its own.
 
 Source: exact symmetry of the equations. Tolerance: the two models have identical matrices,
 so roots agree to rounding; critical dynamic pressures are compared at the crossing

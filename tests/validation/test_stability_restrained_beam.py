@@ -1,9 +1,10 @@
 """Restrained elastic divergence of a uniform free-free beam: uniform and nose-heavy l(s).
 
-Source: an independent solution of the beam equation. The restrained problem (PHYSICS.md
-Trap 2: elastic modes alone, at fixed incidence and no rates) loads the beam only through its
-elastic slope, ``N = qbar * l * w'`` (lift, up; ``w`` down), and the elastic deformation is
-measured in mean axes, so the rigid part of the load is carried by inertia relief:
+Source: an independent solution of the beam equation. The restrained problem
+(docs/theory.md, "The two divergences": elastic modes alone, at fixed incidence and no
+rates) loads the beam only through its elastic slope, ``N = qbar * l * w'`` (lift, up;
+``w`` down), and the elastic deformation is measured in mean axes, so the rigid part of the load is
+carried by inertia relief:
 
     EI w'''' = -qbar l w' + m (a + b (s - L/2)),    w'' = w''' = 0 at s = 0, L,
     int m w ds = 0,    int m (s - L/2) w ds = 0,

@@ -14,7 +14,7 @@ the body at the root chord's mid-point, exposed span ``b``, ``tau = r/(r + b)``)
 - *Control* (all-moving panels, deflection ``delta``): pitch/yaw force
   ``P CN_p S_p (k_W(B) + k_B(W))`` per rad of ``delta`` (m^2/rad), at the same station:
   for ``N >= 3`` the channel's command is mixed onto every panel as ``delta cos phi``.
-- *Roll* (Trap 5 of PHYSICS.md): each panel's force acts at the roll arm
+- *Roll* (docs/theory.md, "Roll aerodynamics"): each panel's force acts at the roll arm
   ``r_j = r + y_cp`` (body radius plus the panel's spanwise centre of pressure). The
   per-panel slope used for roll is ``CN_p S_p k_W(B)``: a roll rate or a roll deflection
   changes the panels' own incidence without body upwash (like a deflection), and the

@@ -1,7 +1,8 @@
 """The aerodynamic model's result: per unit dynamic pressure, SI, data only.
 
 Built by ``servoelastic.aero.model.aerodynamics(aero, flight, cg_station) -> AeroResult``.
-Normal force is positive in the lift sense (PHYSICS.md); ``N(s) = qbar * l(s) * alpha_loc``.
+Normal force is positive in the lift sense (docs/theory.md, "Quasi-steady aerodynamics"); ``N(s) =
+qbar * l(s) * alpha_loc``.
 """
 
 from __future__ import annotations
@@ -94,7 +95,7 @@ class RollDamper:
     """Roll damping of one fin set: roll moment ``-qbar * damping * p_local / u``.
 
     ``damping = sum_panels c_panel r_panel^2``, m^4/rad, with ``p_local`` the roll rate
-    (rigid plus twist rate) at ``station`` (PHYSICS.md, Trap 5).
+    (rigid plus twist rate) at ``station`` (docs/theory.md, "Roll aerodynamics").
     """
 
     name: str
@@ -126,7 +127,7 @@ class FinSetAero:
 class AeroResult:
     """Everything aerodynamic, per unit dynamic pressure, about the CG ``cg_station``.
 
-    The Table 1 integrals use the seed's ``x = s_cg - s`` (positive forward):
+    The Table 1 integrals use the paper's ``x = s_cg - s`` (positive forward):
     ``normal_force_slope = L_alpha = int l ds + sum c_j`` (m^2/rad),
     ``M_alpha = int x l ds + sum x_j c_j`` (m^3/rad),
     ``I_alpha = int x^2 l ds + sum x_j^2 c_j`` (m^4/rad).

@@ -4,7 +4,8 @@ A block ``x' = A x + B u``, ``y = C x + D u`` is realised in controllable canoni
 from ``num(s)/den(s)`` (coefficients highest power first). Each block of the loop
 (actuator, sensor, each compensator) is realised on its own and joined in series, so a
 pole of one block cancelled by a zero of the next stays in the model as an uncontrollable
-or unobservable root (PHYSICS.md, Trap 1). :func:`cancel_common_roots` removes such
+or unobservable root (docs/theory.md, "Structural zero roots").
+:func:`cancel_common_roots` removes such
 pairs from one transfer function when the cancelled form is wanted.
 """
 

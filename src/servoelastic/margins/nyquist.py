@@ -2,7 +2,7 @@
 
 The contour runs up the imaginary axis and closes through the right half plane. ``L`` is
 strictly proper (the loop break has no feedthrough), so the large arc maps to ``L = 0``
-and adds nothing. Open-loop poles *on* the imaginary axis (the seed actuator's integrator
+and adds nothing. Open-loop poles *on* the imaginary axis (the paper's actuator integrator
 ``1/s``, a rigid pole at the origin, an undamped mode at ``qbar = 0``) are passed on the
 right by a small semicircle of radius ``eps``; they are then outside the contour, so the
 open-loop count ``P`` counts only poles with ``Re p > 0`` and the closed-loop count is
@@ -14,10 +14,10 @@ indentation at the origin splits at ``s = eps``), so only the upper half is trac
 path refined until no step turns ``1 + L`` by more than 0.3 rad.
 
 Fixed modes: ``1 + L = det(sI - A_cl)/det(sI - A)`` exactly, so a pole the loop cannot move
-(uncontrollable or unobservable, PHYSICS.md trap 1: the actuator integrator behind the rate
-gyro's zero at ``s = 0``) cancels out of ``1 + L`` and is a root of both. Nyquist says
-nothing about it; the eigenvalue verdict treats a closed-loop root on the axis that equals
-an open-loop axis pole as such a fixed mode, not as an instability.
+(uncontrollable or unobservable, docs/theory.md, "Structural zero roots": the actuator
+integrator behind the rate gyro's zero at ``s = 0``) cancels out of ``1 + L`` and is a root
+of both. Nyquist says nothing about it; the eigenvalue verdict treats a closed-loop root on
+the axis that equals an open-loop axis pole as such a fixed mode, not as an instability.
 """
 
 from __future__ import annotations

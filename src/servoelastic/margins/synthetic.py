@@ -1,4 +1,4 @@
-"""A small synthetic pitch channel: rigid short period, one bending mode, the seed's loop.
+"""A small synthetic pitch channel: rigid short period, one bending mode, the paper's loop.
 
 Not a vehicle model: a fixed, hand-sized stand-in with the structure of the real
 ``ChannelModel`` (``A0 + qbar*A1``, a ``LoopBreak``, labelled states), used by the margin
@@ -6,8 +6,8 @@ tests and docs so the margin code can be checked without the model builder. Coef
 are per unit dynamic pressure (1/Pa) so that at ``qbar = 50 kPa`` the short period is about
 10 rad/s and the bending mode (12 Hz, 1 % damping) is seen by the rate gyro through the
 local slope ``phi'(s_r)``. The actuator ``1/(s(1 + tau s))`` and the gyro
-``k_R s/(1 + 2 zeta s/w_n + s^2/w_n^2)`` are the seed's (``tau = 0.002 s``, ``k_R = 0.13``,
-``zeta = 0.7``, ``w_n = 60 rad/s``); the seed's gain ``k_A`` is the loop gain.
+``k_R s/(1 + 2 zeta s/w_n + s^2/w_n^2)`` are the paper's (``tau = 0.002 s``, ``k_R = 0.13``,
+``zeta = 0.7``, ``w_n = 60 rad/s``); the paper's gain ``k_A`` is the loop gain.
 """
 
 from __future__ import annotations

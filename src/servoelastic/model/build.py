@@ -30,7 +30,8 @@ def build_yaw_model(
     loop: ControlLoop | None = None,
 ) -> ChannelModel:
     """The yaw plane: for a non-spinning symmetric vehicle the pitch equations with
-    ``beta, r, eta_i`` (PHYSICS.md, Trap 4), driven by the yaw control inputs and loop.
+    ``beta, r, eta_i`` (docs/theory.md, "Yaw equals pitch"), driven by the yaw control inputs and
+    loop.
 
     Returns
     -------

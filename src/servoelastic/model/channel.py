@@ -49,7 +49,8 @@ class ChannelModel:
     state_names: tuple[str, ...]
     state_labels: tuple[str, ...]
     loop: LoopBreak | None = None
-    #: restrained elastic problem (PHYSICS.md, Trap 2): generalised stiffness K (N x N)
+    #: restrained elastic problem (docs/theory.md, "The two divergences"):
+    #: generalised stiffness K (N x N)
     #: and aerodynamic stiffness per unit qbar A_e, divergence where det(K - qbar A_e) = 0
     elastic_stiffness: FloatArray | None = None
     elastic_aero_stiffness: FloatArray | None = None

@@ -1,11 +1,11 @@
 """Closing one channel's flight-control loop around its airframe.
 
-The loop is ``delta = gain * G1(s) * [e + C(s) H(s) y]`` (PHYSICS.md, control loop): the
+The loop is ``delta = gain * G1(s) * [e + C(s) H(s) y]`` (docs/theory.md, "The control loop"): the
 actuator ``G1`` turns the command ``u = gain * (e + z)`` into the deflection ``delta``; the
 airframe's sensed rate ``y`` passes the sensor ``H`` and the compensators ``C`` (feedback
 path) to give ``z``. Every block is realised on its own and joined in series
 (:func:`servoelastic.control.transfer.series`), so a pole of ``G1`` cancelled by a zero of
-``H`` stays in the model (PHYSICS.md, Trap 1).
+``H`` stays in the model (docs/theory.md, "Structural zero roots").
 
 The control force ``qbar * e_c * delta`` is linear in ``qbar``; with a strictly proper
 actuator ``delta = C_a x_a`` is a state combination and the loop-break input matrix ``B``
@@ -42,7 +42,7 @@ class Airframe:
     sensor_row : ndarray, shape (n,) or None
         Sensed rate ``y = sensor_row @ x`` at the loop's sensor station (rad/s).
     elastic_stiffness, elastic_aero_stiffness : ndarray or None
-        Restrained elastic problem (PHYSICS.md, Trap 2).
+        Restrained elastic problem (docs/theory.md, "The two divergences").
     """
 
     channel: str

@@ -1,6 +1,7 @@
 """The pitch plane (and, by symmetry, yaw): rigid ``alpha, q``, bending modes, aerodynamics.
 
-Equations (PHYSICS.md; ``N`` positive in the lift sense, ``delta_z`` positive down)::
+Equations (docs/theory.md, "Equations of motion: pitch and yaw"; ``N`` positive in the
+lift sense, ``delta_z`` positive down)::
 
     m u (alpha' - q)  = -int N ds - F_c
     I q'              =  int (s_cg - s) N ds + (s_cg - s_c) F_c

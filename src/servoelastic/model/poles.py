@@ -68,7 +68,8 @@ def channel_poles(model: ChannelModel, dynamic_pressure: float) -> list[Pole]:
     Complex pairs are both listed (``imag`` positive first).
     """
     values, share = participation_factors(model.state_matrix(dynamic_pressure))
-    # roots at the origin (rigid roots at qbar = 0, the loop's fixed root, PHYSICS.md Trap 1)
+    # roots at the origin (rigid roots at qbar = 0, the loop's fixed root,
+    # docs/theory.md, "Structural zero roots")
     # come out as +-1e-15: report them as exactly 0, whose damping ratio is undefined, rather
     # than as a spurious "damping -1"; 1e-10 of the spectral radius is far below any
     # physical root and far above rounding of the eigenvalue solver (~1e-16 relative)

@@ -1,4 +1,4 @@
-"""Quadrature of ``l(s)`` against products of mode shapes (the seed's Table 1 integrals).
+"""Quadrature of ``l(s)`` against products of mode shapes (the paper's Table 1 integrals).
 
 The generalised aerodynamic forces are ``int l(s) T_e(s) G_k(s) ds + sum_j c_j T_e(s_j)
 G_k(s_j)`` with test functions ``T`` (1, arm, mode shapes) and incidence functions ``G``

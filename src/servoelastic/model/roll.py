@@ -1,7 +1,7 @@
 """The roll channel: rigid ``p``, torsion modes, fin roll damping, aileron moment.
 
-Equations (PHYSICS.md, Trap 5; twist positive about the body axis, moments in the ``p``
-sense)::
+Equations (docs/theory.md, "Roll aerodynamics"; twist positive about the body axis,
+moments in the ``p`` sense)::
 
     I_x p'  = -qbar/u sum_j D_j p_j + qbar sum_A e_A delta
     J_i (gamma_i'' + 2 nu_i W_i gamma_i' + W_i^2 gamma_i)

@@ -1,5 +1,5 @@
-"""Stability figures: frequency and damping versus dynamic pressure (seed Fig. 3), root
-locus, critical dynamic pressure and flutter frequency versus gain (seed Fig. 4), and mode
+"""Stability figures: frequency and damping versus dynamic pressure (the paper's Fig. 3), root
+locus, critical dynamic pressure and flutter frequency versus gain (the paper's Fig. 4), and mode
 convergence.
 
 Each function takes result objects and returns a :class:`matplotlib.figure.Figure`
@@ -285,7 +285,7 @@ def gain_study_figure(study: GainStudy, title: str = "") -> Figure:
     top.legend(fontsize="small", loc="best")
     bottom.plot(gains, frequency, "o-", color="tab:red")
     if np.any(np.isfinite(frequency)):
-        # from zero: a flat line should look flat (seed Fig. 4)
+        # from zero: a flat line should look flat (the paper's Fig. 4)
         bottom.set_ylim(0.0, 1.15 * float(np.nanmax(frequency)))
     bottom.set_ylabel("flutter frequency (Hz)")
     bottom.set_xlabel("loop gain (-)")

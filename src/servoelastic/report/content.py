@@ -191,8 +191,8 @@ def _summary(results: Mapping[str, Any]) -> list[Block]:
     blocks += [
         Paragraph(
             "Restrained elastic divergence (elastic modes alone at fixed angle of attack, "
-            "no rates; PHYSICS.md Trap 2) is a different, usually higher, limit than the "
-            "free-flight divergence above:"
+            'no rates; docs/theory.md, "The two divergences") is a different, usually higher, '
+            "limit than the free-flight divergence above:"
         ),
         Table(("channel", "restrained divergence (kPa)"), tuple(restrained)),
     ]
@@ -235,7 +235,9 @@ def _channel(
         blocks.append(
             Paragraph(
                 "Roots fixed at zero for every dynamic pressure (not instabilities; "
-                "PHYSICS.md Trap 1): " + ", ".join(channel["structural_zero_branches"]) + "."
+                'docs/theory.md, "Structural zero roots"): '
+                + ", ".join(channel["structural_zero_branches"])
+                + "."
             )
         )
     blocks += _figure(

@@ -28,7 +28,7 @@ class ChannelStability:
     instabilities : tuple of Instability
         Every crossing in the range, by dynamic pressure.
     restrained_divergence_dynamic_pressure : float or None
-        Pa (PHYSICS.md Trap 2).
+        Pa (docs/theory.md, "The two divergences").
     gain_study : GainStudy or None
     mode_convergence : ModeConvergence or None
     """

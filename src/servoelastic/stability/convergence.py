@@ -1,4 +1,4 @@
-"""Critical dynamic pressures versus the number of elastic modes kept (seed Table 2).
+"""Critical dynamic pressures versus the number of elastic modes kept (the paper's Table 2).
 
 The elastic modes of pitch and yaw are bending modes, those of roll torsion modes: a roll
 row carries its count in ``torsion_modes`` (``bending_modes`` is ``None``), a pitch or yaw

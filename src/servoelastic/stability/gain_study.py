@@ -1,4 +1,4 @@
-"""Critical dynamic pressures versus loop gain (seed Fig. 4), batched over gains and grid."""
+"""Critical dynamic pressures versus loop gain (the paper's Fig. 4), batched over gains and grid."""
 
 from __future__ import annotations
 

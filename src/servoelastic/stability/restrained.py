@@ -1,4 +1,7 @@
-"""Restrained elastic divergence (PHYSICS.md Trap 2): ``det(K - qbar A_e) = 0``."""
+"""Restrained elastic divergence: ``det(K - qbar A_e) = 0``.
+
+The physics: docs/theory.md, "The two divergences".
+"""
 
 from __future__ import annotations
 

@@ -1,4 +1,5 @@
-"""Structural zero roots (PHYSICS.md Trap 1): found exactly, deflated before any eigenvalue work.
+"""Structural zero roots (docs/theory.md, "Structural zero roots"): found exactly, deflated before
+any eigenvalue work.
 
 A root that sits at zero for *every* dynamic pressure is not a stability event. In this
 project it comes from a pole-zero cancellation in the loop (the actuator integrator behind

@@ -43,7 +43,8 @@ class RootSweep:
         first grid point) and ``"bending-1 (conj)"``; a second root or pair with the same
         label is ``"actuator #2"`` (see :func:`branch_names` for the order).
     structural : ndarray of bool, shape (n,)
-        Structural zero roots (PHYSICS.md Trap 1): found exactly by deflation (their roots
+        Structural zero roots (docs/theory.md, "Structural zero roots"): found exactly by deflation
+        (their roots
         are stored as exact zeros) or, as a backstop, branches with ``|lambda|`` inside
         :attr:`zero_tolerance` at every grid point. Never reported as instabilities.
     zero_tolerance : ndarray, shape (nq,)

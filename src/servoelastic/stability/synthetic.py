@@ -103,7 +103,8 @@ def hump_crossings(model_args: dict[str, float] | None = None) -> tuple[float, f
 def with_held_integrator(model: ChannelModel, seed: int = 0, feedback: float = 0.1) -> ChannelModel:
     """Append a state that integrates the rate of a fixed combination of the others and
     feeds back into them: ``x_I' = u^T x'``. Then ``x_I - u^T x`` is constant for every
-    ``qbar`` (a common left null vector), exactly the structural zero of PHYSICS.md Trap 1.
+    ``qbar`` (a common left null vector), exactly the structural zero of docs/theory.md,
+    "Structural zero roots".
     Also append an angle nothing depends on (a common right null vector). With
     ``feedback = 0`` the integrator does not act back, so the other roots are exactly the
     original model's."""
@@ -191,7 +192,7 @@ def permuted(model: ChannelModel, order: np.ndarray) -> ChannelModel:
 
 
 def vehicle_like_model(bending_modes: int = 6, gain: float = 1.0) -> ChannelModel:
-    """A pitch channel the size of a six-mode vehicle, with the seed's loop structure.
+    """A pitch channel the size of a six-mode vehicle, with the paper's loop structure.
 
     Rigid ``alpha, q`` (statically unstable for ``qbar > 0``: a divergence), ``bending_modes``
     modes (20, 55, 105, ... Hz, damping 0.02) with slope/shape coupling to the aerodynamics,

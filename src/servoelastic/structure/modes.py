@@ -1,7 +1,8 @@
 """Free-free bending and torsion modes of the vehicle (mean axes).
 
 Public API: ``free_free_modes(structure, bending_modes, torsion_modes) -> ModalResult``.
-Shapes are positive down (PHYSICS.md ``delta_z``), twist positive about the body axis.
+Shapes are positive down (``delta_z``, docs/theory.md, "Stations, frames and signs"), twist
+positive about the body axis.
 
 The rigid modes are not found as small eigenvalues: they are built exactly (heave
 ``w = 1``; pitch ``w = s - s_cg, w' = 1``; roll ``theta = 1``) and the eigenproblem is
@@ -154,7 +155,8 @@ class ModalResult:
         """Slopes ``phi_i'(s) = d phi_i / ds``, rad per unit modal coordinate, shape (N, S).
 
         ``phi'`` > 0 is the tail moving down relative to the nose; the elastic nose-up
-        rotation seen by a gyro is ``+phi'`` (PHYSICS.md). Raises ValueError off the body.
+        rotation seen by a gyro is ``+phi'`` (docs/theory.md, "Stations, frames and signs"). Raises
+        ValueError off the body.
         """
         return self._hermite(station, slope=True)
 
