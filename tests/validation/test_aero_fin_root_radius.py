@@ -2,10 +2,10 @@
 
 Source: slender-body interference theory (Pitts, Nielsen & Kaattari, NACA Report 1307,
 1957) is derived for a cylindrical body under the panel; for a body whose radius changes
-under the root chord servoelastic documents (docs/aerodynamics.md, "Body interference";
-``servoelastic.aero.fin_set``) that ``r`` is the body radius at the **root chord's
-mid-point**, linear in the body table, and that it sets ``tau = r/(r + b)``, hence
-``K_W(B)``, ``K_B(W)``, ``k_W(B)``, and the roll arm ``r + y_cp``.
+under the root chord servoelastic documents (docs/aerodynamics.md, section "Body
+interference: slender-body theory"; ``servoelastic.aero.fin_set``) that ``r`` is the body
+radius at the **root chord's mid-point**, linear in the body table, and that it sets
+``tau = r/(r + b)``, hence ``K_W(B)``, ``K_B(W)``, ``k_W(B)``, and the roll arm ``r + y_cp``.
 
 The radius is computed here by hand from the table (the root chord contains a kink of the
 body outline, so the mid-chord radius differs from the radius at either end of the root
