@@ -267,7 +267,9 @@ def _run_channel(
         task = f"{channel}: loop margins"
         if progress is not None:
             progress(task, 0, 1)
-        margins = margin_study(model, margin_dynamic_pressures(grid), vehicle.requirements)
+        margins = margin_study(
+            model, margin_dynamic_pressures(grid), vehicle.requirements, naming_grid=grid
+        )
         if progress is not None:
             progress(task, 1, 1)
     return ChannelRun(channel=channel, model=model, stability=stability, margins=margins)

@@ -6,6 +6,7 @@ import pytest
 from servoelastic.margins.frequency_response import open_loop
 from servoelastic.margins.margins import loop_branches, loop_margins, nearest_branch
 from servoelastic.margins.synthetic import SyntheticPitch, synthetic_pitch_channel
+from servoelastic.model.poles import participation_factors
 
 
 def test_open_loop_poles_are_labelled_by_participation():
@@ -32,10 +33,21 @@ def test_nearest_branch_uses_log_frequency_and_airframe_poles():
     assert nearest_branch(1.0, branches) == "rigid"
 
 
-def test_dominant_branch_names_the_rigid_loop_crossover():
+def test_rigid_loop_crossover_is_named_by_the_root_it_destabilises():
     """The rigid loop's phase crossover near 57 rad/s (actuator and gyro lag) lies nearer
-    the 75 rad/s bending pole than the 14 rad/s short period, so its nearest-branch label is
-    bending-1, but the rigid modal term dominates L there: dominant_branch says so."""
-    margins = loop_margins(open_loop(synthetic_pitch_channel(), 1e5))
+    the 75 rad/s bending pole than the 14 rad/s short period, and the rigid modal term
+    dominates L there; but the closed-loop root that reaches the axis when the gain is raised
+    by the margin is the gyro's (sensor) root: the row is named after it, and
+    dominant_branch still says rigid."""
+    loop = open_loop(synthetic_pitch_channel(), 1e5)
+    margins = loop_margins(loop)
     (gm,) = margins.gain_margins
-    assert gm.branch == "bending-1" and gm.dominant_branch == "rigid"
+    assert nearest_branch(gm.frequency, margins.branches) == "bending-1"
+    assert gm.branch == "sensor" and gm.dominant_branch == "rigid"
+    values, share = participation_factors(loop.closed_loop_matrix(10 ** (gm.db / 20)))
+    k = int(np.argmin(np.abs(values - 1j * gm.frequency)))
+    assert abs(values[k] - 1j * gm.frequency) < 1e-8 * gm.frequency
+    labels = np.array(loop.state_labels)
+    totals = {lab: share[labels == lab, k].sum() for lab in set(loop.state_labels)}
+    assert max(totals, key=totals.__getitem__) == "sensor"
+    assert totals["sensor"] > totals["bending-1"] and totals["sensor"] > totals["rigid"]

@@ -50,13 +50,17 @@ def test_requirement_class(branch, hz, row):
     assert requirement_class(branch, hz, 0.06) == row
 
 
-def test_crossing_with_disagreeing_labels_is_held_to_both_rows():
-    """A rigid-dominated crossing nearest a bending pole counts in both rows."""
+def test_crossing_is_held_to_the_row_of_its_branch_only():
+    """The row follows the branch (the root that goes unstable), never dominant_branch:
+    a bending-1 root under a rigid-dominated L is aeroelastic only; a rigid-dominated
+    crossing whose root is the loop's sensor root is held to the rigid row."""
     from servoelastic.margins.clearance import requirement_classes
     from servoelastic.margins.margins import GainMargin
 
     crossing = GainMargin(10.0, 2 * np.pi * 9.0, "bending-1", "rigid")
-    assert requirement_classes(crossing, 0.06) == {"rigid", "aeroelastic"}
+    assert requirement_classes(crossing, 0.06) == {"aeroelastic"}
+    sensor = GainMargin(10.0, 2 * np.pi * 9.0, "sensor", "torsion-1")
+    assert requirement_classes(sensor, 0.06) == {"rigid"}
     assert requirement_classes(GainMargin(10.0, 60.0, "rigid", ""), 0.06) == {"rigid"}
 
 

@@ -161,9 +161,14 @@ def command(
         "frequency_range_rad_s": None if omega_min is None else [omega_min, omega_max],
         "channels": {},
     }
+    # rows are named as `run`'s eigenvalue sweep names the roots, on the case's own grid
+    sweep_grid = vehicle.analysis.dynamic_pressure
+    naming_grid = None if sweep_grid is None else sweep_grid.values()
     with threadpool_limits(1):
         for name in (c for c in CHANNELS if c in models):
-            analysis = analyse_loop(models[name], dynamic_pressure, omega_min, omega_max)
+            analysis = analyse_loop(
+                models[name], dynamic_pressure, omega_min, omega_max, naming_grid
+            )
             analyses[name] = analysis
             entry = analysis.to_dict()
             entry["loop_gain"] = models[name].loop.gain  # type: ignore[union-attr]
@@ -178,7 +183,9 @@ def command(
                 for b in analysis.margins.branches
             ]
             if vehicle.requirements is not None:
-                rows = clearance_rows(models[name], vehicle.requirements, omega_min, omega_max)
+                rows = clearance_rows(
+                    models[name], vehicle.requirements, omega_min, omega_max, naming_grid
+                )
                 entry["clearance"] = [r.to_dict() for r in rows]
             document["channels"][name] = entry
     written: list[Path] = []

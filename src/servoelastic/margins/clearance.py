@@ -1,14 +1,16 @@
 """Clearance of a loop's margins against a requirement table (default MIL-F-9490D).
 
 The table is data (``mil_f_9490d.toml`` beside this module, with its citation). A crossing
-is held to the ``rigid`` row when its branch is a rigid-body branch and its frequency is at
-or above ``low_frequency_hz``, to the ``aeroelastic`` row otherwise (structural branches,
-and any crossing below 0.06 Hz); when its nearest and its dominant branch fall in different
-rows it is held to both. A row passes when the loop is closed-loop stable
-and the smallest ``|gain margin|`` (upward and downward alike, the standard's ``+-dB``) and
-the smallest ``|phase margin|`` of the crossings in that row reach the requirement. The peak
-of a gain-stabilised structural mode counts as a gain margin of the aeroelastic row (its
-distance below 0 dB). At ``factor * limit qbar`` only stability is required.
+is held to the ``aeroelastic`` row when its branch (the closed-loop root its margin puts on
+the imaginary axis, :mod:`~servoelastic.margins.crossing_roots`) is a structural mode
+(``bending-i``, ``torsion-i``) or its frequency is below ``low_frequency_hz``, and to the
+``rigid`` row otherwise (rigid-body roots and the loop's own actuator, sensor and
+compensator roots, which the rigid-body loop design owns). A row passes when the loop is
+closed-loop stable and the smallest ``|gain margin|`` (upward and downward alike, the
+standard's ``+-dB``) and the smallest ``|phase margin|`` of the crossings in that row reach
+the requirement. The peak of a gain-stabilised structural mode counts as a gain margin of
+the aeroelastic row (its distance below 0 dB). At ``factor * limit qbar`` only stability is
+required.
 """
 
 from __future__ import annotations
@@ -55,14 +57,9 @@ def default_requirements(
 
 
 def requirement_classes(crossing: GainMargin | PhaseMargin, low_frequency_hz: float) -> set[str]:
-    """The rows a crossing is held to: that of its nearest branch and, when it differs, that
-    of its dominant branch too (a sign-off should not depend on which reading is right)."""
-    rows = {requirement_class(crossing.branch, crossing.frequency_hz, low_frequency_hz)}
-    if crossing.dominant_branch:
-        rows.add(
-            requirement_class(crossing.dominant_branch, crossing.frequency_hz, low_frequency_hz)
-        )
-    return rows
+    """The row a crossing is held to, from its branch: the root that goes unstable there
+    (``dominant_branch``, the largest modal term of ``L``, is information only)."""
+    return {requirement_class(crossing.branch, crossing.frequency_hz, low_frequency_hz)}
 
 
 def requirement_class(branch: str, frequency_hz: float, low_frequency_hz: float) -> str:

@@ -1,4 +1,4 @@
-"""Gain and phase margins at every crossing, each named by the branch nearest in frequency.
+"""Gain and phase margins at every crossing, each named by the root that goes unstable.
 
 Conventions (negative feedback, ``L = -gain C (sI - A)^-1 B``, closed loop ``1 + L = 0``):
 
@@ -8,10 +8,14 @@ Conventions (negative feedback, ``L = -gain C (sI - A)^-1 B``, closed loop ``1 +
 - a *phase crossover* is a frequency where ``L`` crosses the negative real axis; its gain
   margin is ``-20 log10 |L|`` dB: positive (``upward``) when the gain may rise by that
   much before ``L`` reaches ``-1``, negative (``downward``) when it may fall by that much;
-- a branch is the open-loop pole whose frequency (``|Im p|``, or ``|p|`` for a real pole)
-  is nearest the crossing on a log scale, among the poles whose eigenvector lives mostly in
-  airframe states (``rigid``, ``bending-i``, ``torsion-i``), by modal participation
-  ``|v_i w_i|`` (right and left eigenvectors, scale-free);
+- a crossing's ``branch`` is the closed-loop root its margin puts on the imaginary axis at
+  the crossing frequency (the loop gain times ``10^(GM/20)``, or the loop transfer times
+  ``e^(-j PM)``), labelled here by its modal participation there
+  (:mod:`~servoelastic.margins.crossing_roots`); :func:`~servoelastic.margins.study.analyse_loop`
+  renames it as the eigenvalue sweep names that root. A loop without state labels names a
+  crossing after the open-loop pole nearest in frequency on a log scale;
+  ``dominant_branch`` is the airframe branch whose modal term dominates ``L`` there, for
+  information;
 - a structural branch whose resonance peak stays below ``|L| = 1`` is *gain-stabilised*
   (its margin is the peak's distance below 0 dB); one whose peak rises through ``|L| = 1``
   crosses over and is *phase-stabilised* (its margins are the phase margins there).
@@ -26,6 +30,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.optimize
 
+from servoelastic.margins.crossing_roots import gain_factor, phase_factor, root_label
 from servoelastic.margins.frequency_response import (
     FrequencyResponse,
     HessenbergLoop,
@@ -291,12 +296,12 @@ def loop_margins(
     gain_side = _side(log_mag)
     for i in np.flatnonzero(gain_side[:-1] * gain_side[1:] < 0):
         w = _brent(log_gain, omega[i], omega[i + 1])
-        value = complex(evaluate(1j * w))
+        deg = float(np.degrees(np.angle(-complex(evaluate(1j * w)))))
         phase_margins.append(
             PhaseMargin(
-                float(np.degrees(np.angle(-value))),
+                deg,
                 w,
-                nearest_branch(w, branches),
+                _crossing_label(loop, branches, phase_factor(deg), w),
                 dominant(w),
             )
         )
@@ -307,11 +312,12 @@ def loop_margins(
             continue
         w = _brent(sin_phase, omega[i], omega[i + 1])
         value = complex(evaluate(1j * w))
+        db = float(-20.0 * np.log10(abs(value)))
         gain_margins.append(
             GainMargin(
-                float(-20.0 * np.log10(abs(value))),
+                db,
                 w,
-                nearest_branch(w, branches),
+                _crossing_label(loop, branches, gain_factor(db), w),
                 dominant(w),
             )
         )
@@ -330,6 +336,17 @@ def loop_margins(
         branches=branches,
         response=response,
     )
+
+
+def _crossing_label(
+    loop: OpenLoop, branches: tuple[LoopBranch, ...], factor: complex, omega: float
+) -> str:
+    # the root the margin puts on the axis, labelled where it is (the local reading; with
+    # the channel model at hand, study.analyse_loop renames it as the sweep names it); a
+    # loop without state labels (a textbook loop) falls back to the nearest pole's name
+    if len(loop.state_labels) == loop.n_states:
+        return root_label(loop, factor, omega)
+    return nearest_branch(omega, branches)
 
 
 def _side(values: np.ndarray) -> np.ndarray:

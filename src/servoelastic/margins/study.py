@@ -15,6 +15,7 @@ import numpy as np
 from threadpoolctl import threadpool_limits
 
 from servoelastic.margins.clearance import ClearanceRow, clear_condition, stability_row
+from servoelastic.margins.crossing_roots import name_crossings
 from servoelastic.margins.frequency_response import open_loop
 from servoelastic.margins.margins import LoopMargins, loop_margins
 from servoelastic.margins.nyquist import NyquistResult, nyquist
@@ -50,6 +51,7 @@ def analyse_loop(
     dynamic_pressure: float,
     omega_min: float | None = None,
     omega_max: float | None = None,
+    naming_grid: FloatArray | None = None,
 ) -> LoopAnalysis:
     """Break ``model``'s loop at ``dynamic_pressure`` (Pa) and analyse it.
 
@@ -58,6 +60,11 @@ def analyse_loop(
     omega_min, omega_max : float, optional
         Frequency range of the margin search, rad/s (default: two decades beyond the
         loop's slowest and fastest pole). The Nyquist count always uses the whole axis.
+    naming_grid : ndarray, optional
+        The eigenvalue sweep's dynamic-pressure grid (Pa): each crossing is named after the
+        root it puts on the imaginary axis, as a sweep on this grid names that root
+        (:func:`~servoelastic.margins.crossing_roots.name_crossings`); default 0 Pa to
+        ``dynamic_pressure``.
 
     Raises
     ------
@@ -67,10 +74,11 @@ def analyse_loop(
     """
     check_dynamic_pressure(dynamic_pressure)
     loop = open_loop(model, dynamic_pressure)
+    margins = name_crossings(model, loop, loop_margins(loop, omega_min, omega_max), naming_grid)
     return LoopAnalysis(
         channel=model.channel,
         dynamic_pressure=float(dynamic_pressure),
-        margins=loop_margins(loop, omega_min, omega_max),
+        margins=margins,
         nyquist=nyquist(loop),
     )
 
@@ -146,9 +154,11 @@ def clearance_rows(
     requirements: Requirements,
     omega_min: float | None = None,
     omega_max: float | None = None,
+    naming_grid: FloatArray | None = None,
 ) -> tuple[ClearanceRow, ...]:
-    """Operating and limit rows, and the stability row at ``factor * limit qbar``."""
-    return _clearance(model, requirements, omega_min, omega_max)[0]
+    """Operating and limit rows, and the stability row at ``factor * limit qbar``
+    (``naming_grid`` as in :func:`analyse_loop`)."""
+    return _clearance(model, requirements, omega_min, omega_max, naming_grid)[0]
 
 
 def _clearance(
@@ -156,6 +166,7 @@ def _clearance(
     requirements: Requirements,
     omega_min: float | None,
     omega_max: float | None,
+    naming_grid: FloatArray | None = None,
 ) -> tuple[tuple[ClearanceRow, ...], tuple[tuple[str, LoopAnalysis], ...]]:
     rows: list[ClearanceRow] = []
     conditions: list[tuple[str, LoopAnalysis]] = []
@@ -163,7 +174,7 @@ def _clearance(
         ("operating", requirements.operating_dynamic_pressure),
         ("limit", requirements.limit_dynamic_pressure),
     ):
-        a = analyse_loop(model, qbar, omega_min, omega_max)
+        a = analyse_loop(model, qbar, omega_min, omega_max, naming_grid)
         conditions.append((condition, a))
         rows += clear_condition(
             model.channel, condition, qbar, a.margins, a.closed_loop_stable, requirements
@@ -183,6 +194,7 @@ def margin_study(
     requirements: Requirements | None = None,
     omega_min: float | None = None,
     omega_max: float | None = None,
+    naming_grid: FloatArray | None = None,
 ) -> MarginStudy:
     """Margins of ``model``'s loop at each of ``dynamic_pressures`` (Pa).
 
@@ -196,6 +208,9 @@ def margin_study(
         Adds the clearance rows (operating, limit, stability at ``1.3225 * limit``).
     omega_min, omega_max : float, optional
         Margin search range, rad/s.
+    naming_grid : ndarray, optional
+        The eigenvalue sweep's grid (Pa), so that the margin rows carry the sweep's branch
+        names (see :func:`analyse_loop`).
 
     Returns
     -------
@@ -204,9 +219,9 @@ def margin_study(
     qbars = np.atleast_1d(np.asarray(dynamic_pressures, dtype=float))
     # one BLAS thread: many small dense problems, cores shared with other sweeps
     with threadpool_limits(1):
-        analyses = tuple(analyse_loop(model, q, omega_min, omega_max) for q in qbars)
+        analyses = tuple(analyse_loop(model, q, omega_min, omega_max, naming_grid) for q in qbars)
         rows, conditions = (
-            _clearance(model, requirements, omega_min, omega_max)
+            _clearance(model, requirements, omega_min, omega_max, naming_grid)
             if requirements is not None
             else ((), ())
         )
