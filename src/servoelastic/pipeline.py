@@ -20,6 +20,7 @@ from servoelastic.vehicle import FloatArray, Vehicle
 
 if TYPE_CHECKING:
     from servoelastic.aero.result import AeroResult
+    from servoelastic.envelope import Envelope
     from servoelastic.margins.study import MarginStudy
     from servoelastic.model.channel import ChannelModel
     from servoelastic.stability.analysis import ChannelStability
@@ -90,6 +91,8 @@ class RunResult:
         The channel whose gain was swept; ``None`` when no gain study ran.
     notes : tuple of str
         Plain-language remarks for the report (skipped studies and why).
+    envelope : Envelope or None
+        The matched-point envelope when the case has ``[analysis.envelope]``.
     """
 
     vehicle: Vehicle
@@ -99,6 +102,7 @@ class RunResult:
     channels: Mapping[str, ChannelRun]
     gain_study_channel: str | None
     notes: tuple[str, ...] = ()
+    envelope: Envelope | None = None
 
 
 def check_runnable(vehicle: Vehicle) -> None:
@@ -202,6 +206,7 @@ def run_pipeline(vehicle: Vehicle, progress: Progress | None = None) -> RunResul
                 gains=sweep.values if sweep is not None and name == study_channel else None,
                 progress=progress,
             )
+    envelope = run_envelope(vehicle, modes, progress)
     return RunResult(
         vehicle=vehicle,
         modes=modes,
@@ -210,7 +215,30 @@ def run_pipeline(vehicle: Vehicle, progress: Progress | None = None) -> RunResul
         channels=MappingProxyType(channels),  # read-only: the result is frozen data
         gain_study_channel=study_channel,
         notes=tuple(notes),
+        envelope=envelope,
     )
+
+
+def run_envelope(
+    vehicle: Vehicle, modes: ModalResult, progress: Progress | None = None
+) -> Envelope | None:
+    """The matched-point envelope of ``[analysis.envelope]`` (``None`` without one)."""
+    from threadpoolctl import threadpool_limits
+
+    from servoelastic.envelope import envelope_analysis
+
+    if vehicle.analysis.envelope is None:
+        return None
+
+    def report(done: int, total: int) -> None:
+        if progress is not None:
+            progress("envelope: matched-point Mach sweep", done, total)
+
+    with threadpool_limits(1):
+        try:
+            return envelope_analysis(vehicle, modes, progress=report)
+        except ValueError as exc:
+            raise CaseError(str(exc)) from None
 
 
 def _same_model(a: ChannelModel, b: ChannelModel) -> bool:
@@ -320,5 +348,6 @@ __all__ = [
     "check_runnable",
     "margin_dynamic_pressures",
     "mode_builder",
+    "run_envelope",
     "run_pipeline",
 ]

@@ -168,10 +168,17 @@ class Aerodynamics:
 
 @dataclass(frozen=True)
 class Flight:
-    """Flight condition: Mach number and speed (m/s)."""
+    """Flight condition: Mach number and speed (m/s).
+
+    ``altitude`` (geometric, m) and ``dynamic_pressure`` (``rho u^2 / 2`` there, Pa) are
+    data for reports and the default operating point when the case gives the flight by
+    altitude; the core uses ``mach`` and ``speed`` only.
+    """
 
     mach: float
     speed: float
+    altitude: float | None = None
+    dynamic_pressure: float | None = None
 
 
 @dataclass(frozen=True)
@@ -220,14 +227,34 @@ class GainSweep:
 
 
 @dataclass(frozen=True)
+class EnvelopeSpec:
+    """A matched-point flight envelope: Mach numbers and an optional altitude band.
+
+    Attributes
+    ----------
+    mach : tuple of float
+        Mach numbers, ascending.
+    altitude : tuple of float or None
+        ``(lowest, highest)`` geometric altitude, m: at each Mach the dynamic-pressure sweep
+        covers ``0.7 p(h) M^2`` between them. ``None``: the sweep is
+        ``analysis.dynamic_pressure``, crossings beyond sea level reported as such.
+    """
+
+    mach: tuple[float, ...]
+    altitude: tuple[float, float] | None = None
+
+
+@dataclass(frozen=True)
 class Analysis:
-    """What to compute: mode counts, the dynamic-pressure range (Pa), the gain study."""
+    """What to compute: mode counts, the dynamic-pressure range (Pa), the gain study,
+    the matched-point envelope."""
 
     bending_modes: int = 4
     torsion_modes: int = 0
     dynamic_pressure: SweepRange | None = None
     gain_sweep: GainSweep | None = None
     save_roots: str = "nominal"
+    envelope: EnvelopeSpec | None = None
 
 
 @dataclass(frozen=True)
@@ -264,3 +291,4 @@ class Vehicle:
     control: dict[str, ControlLoop] = field(default_factory=dict)
     analysis: Analysis = Analysis()
     requirements: Requirements | None = None
+    temperature_offset: float = 0.0  # K, [atmosphere] hot (+) or cold (-) day

@@ -30,14 +30,70 @@ Channel = Literal["pitch", "yaw", "roll"]
 
 
 class FlightSection(CaseModel):
-    """``[flight]``: Mach number and airspeed (m/s)."""
+    """``[flight]``: two of Mach number, airspeed (m/s) and geometric altitude (m).
 
-    mach: Positive
-    speed: Positive
+    ``mach`` + ``speed`` is the flight condition as the core uses it; ``altitude`` with
+    ``mach`` derives the speed ``u = M a(h)``, with ``speed`` the Mach number ``u / a(h)``
+    (U.S. Standard Atmosphere 1976, with ``[atmosphere] temperature_offset``).
+    """
 
-    def to_flight(self) -> Flight:
-        """The core's :class:`~servoelastic.vehicle.Flight`."""
-        return Flight(mach=self.mach, speed=self.speed)
+    mach: Positive | None = None
+    speed: Positive | None = None
+    altitude: NonNegative | None = None
+
+    @model_validator(mode="after")
+    def _two_of_three(self) -> FlightSection:
+        from servoelastic.atmosphere import MAX_ALTITUDE
+
+        given = {
+            name: value
+            for name, value in (
+                ("mach", self.mach),
+                ("speed", self.speed),
+                ("altitude", self.altitude),
+            )
+            if value is not None
+        }
+        if len(given) == 3:
+            raise ValueError(
+                f"flight.altitude = {self.altitude!r}: give altitude (m) with mach or with "
+                f"speed (m/s), not both (mach = {self.mach!r}, speed = {self.speed!r} m/s): "
+                "the atmosphere fixes the third"
+            )
+        if len(given) < 2:
+            missing = "mach" if self.mach is None else "speed"
+            raise ValueError(
+                f"flight.{missing}: required key is missing: [flight] needs mach with speed "
+                "(m/s), or altitude (m) with mach or with speed"
+            )
+        if self.altitude is not None and self.altitude > MAX_ALTITUDE:
+            raise ValueError(
+                f"flight.altitude = {self.altitude!r}: above {MAX_ALTITUDE:g} m, the top of "
+                "the U.S. Standard Atmosphere 1976 model (altitudes are geometric, m)"
+            )
+        return self
+
+    def to_flight(self, temperature_offset: float = 0.0) -> Flight:
+        """The core's :class:`~servoelastic.vehicle.Flight` (altitude data when given).
+
+        ``temperature_offset`` (K) is the ``[atmosphere]`` day used to derive the missing
+        value and the flight's dynamic pressure ``rho u^2 / 2`` (Pa).
+        """
+        if self.altitude is None:
+            assert self.mach is not None and self.speed is not None  # _two_of_three
+            return Flight(mach=self.mach, speed=self.speed)
+        from servoelastic.atmosphere import standard_atmosphere
+
+        state = standard_atmosphere(self.altitude, temperature_offset)
+        sound = float(state.speed_of_sound)
+        speed = self.speed if self.speed is not None else float(self.mach or 0.0) * sound
+        mach = self.mach if self.mach is not None else speed / sound
+        return Flight(
+            mach=mach,
+            speed=speed,
+            altitude=self.altitude,
+            dynamic_pressure=0.5 * float(state.density) * speed**2,
+        )
 
 
 class BodySection(CaseModel):
@@ -256,9 +312,6 @@ def check_aero_stations(case: CaseFile) -> None:
 
 def check_fin_methods(case: CaseFile) -> None:
     """Fin sets need the Mach number, and a panel method that applies at it."""
-    from servoelastic.aero.fin_set import panel_geometry
-    from servoelastic.aero.panel_supersonic import leading_edge_is_supersonic
-    from servoelastic.aero.ranges import SUBSONIC_MAX_MACH, SUPERSONIC_MIN_MACH
     from servoelastic.case.errors import field_error
 
     aero = case.aerodynamics
@@ -268,8 +321,19 @@ def check_fin_methods(case: CaseFile) -> None:
         raise field_error(
             "flight", None, "fin sets need [flight] mach (and speed, m/s) for their panel lift"
         )
-    mach = case.flight.mach
-    if mach <= SUBSONIC_MAX_MACH:
+    offset = 0.0 if case.atmosphere is None else case.atmosphere.temperature_offset
+    check_fins_at_mach(case, case.flight.to_flight(offset).mach, "flight")
+
+
+def check_fins_at_mach(case: CaseFile, mach: float, where: str) -> None:
+    """A panel method applies to every fin set at ``mach`` (``where`` names its source)."""
+    from servoelastic.aero.fin_set import panel_geometry
+    from servoelastic.aero.panel_supersonic import leading_edge_is_supersonic
+    from servoelastic.aero.ranges import SUBSONIC_MAX_MACH, SUPERSONIC_MIN_MACH
+    from servoelastic.case.errors import field_error
+
+    aero = case.aerodynamics
+    if aero is None or mach <= SUBSONIC_MAX_MACH:
         return
     supersonic = max(mach, SUPERSONIC_MIN_MACH)  # the transonic blend uses M = 1.2
     for i, fin in enumerate(aero.fin_set):
@@ -282,8 +346,9 @@ def check_fin_methods(case: CaseFile) -> None:
             raise field_error(
                 f"aerodynamics.fin_set[{i}].tip_leading_edge_offset",
                 fin.tip_leading_edge_offset,
-                f"forward-swept leading edge is subsonic at Mach {supersonic:g}: no panel "
-                "method applies (give lift_slope, per rad on the panel area, to override)",
+                f"forward-swept leading edge is subsonic at Mach {supersonic:g} ({where}): "
+                "no panel method applies (give lift_slope, per rad on the panel area, to "
+                "override)",
             )
 
 

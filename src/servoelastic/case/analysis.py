@@ -9,6 +9,7 @@ import numpy as np
 from pydantic import Field, model_validator
 
 from servoelastic.case.base import CaseModel, Count, Finite, NonNegative
+from servoelastic.case.envelope import EnvelopeSection
 from servoelastic.vehicle import Analysis, GainSweep, SweepRange
 
 
@@ -68,6 +69,7 @@ class AnalysisSection(CaseModel):
     dynamic_pressure: DynamicPressureRange | None = None
     gain_sweep: GainSweepSection | None = None
     save_roots: Literal["nominal", "all"] = "nominal"
+    envelope: EnvelopeSection | None = None
 
     def to_analysis(self) -> Analysis:
         """The core's :class:`~servoelastic.vehicle.Analysis`."""
@@ -79,6 +81,7 @@ class AnalysisSection(CaseModel):
             dynamic_pressure=None if dp is None else SweepRange(dp.start, dp.stop, dp.points),
             gain_sweep=None if gs is None else GainSweep(gs.channel, gs.gains()),
             save_roots=self.save_roots,
+            envelope=None if self.envelope is None else self.envelope.to_spec(),
         )
 
 

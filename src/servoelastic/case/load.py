@@ -172,13 +172,19 @@ def load_case(path: str | Path | None = None, overrides: Iterable[str] = ()) -> 
 
 def to_vehicle(case: CaseFile, default_name: str) -> Vehicle:
     """Convert a validated schema object to the core's :class:`Vehicle`."""
+    offset = 0.0 if case.atmosphere is None else case.atmosphere.temperature_offset
+    flight = None if case.flight is None else case.flight.to_flight(offset)
+    default_operating = None if flight is None else flight.dynamic_pressure
     return Vehicle(
         name=case.name or default_name,
         structure=case.structure.to_structure(),
         aerodynamics=None if case.aerodynamics is None else case.aerodynamics.to_aerodynamics(),
-        flight=None if case.flight is None else case.flight.to_flight(),
+        flight=flight,
         control={} if case.control is None else case.control.to_loops(),
         analysis=case.analysis.to_analysis(),
-        requirements=None if case.requirements is None else case.requirements.to_requirements(),
+        requirements=None
+        if case.requirements is None
+        else case.requirements.to_requirements(default_operating),
         description=case.description or "",
+        temperature_offset=offset,
     )

@@ -22,9 +22,13 @@ class MarginSection(CaseModel):
 
 
 class RequirementsSection(CaseModel):
-    """``[requirements]``; margins default to the MIL-F-9490D table (see margins docs)."""
+    """``[requirements]``; margins default to the MIL-F-9490D table (see margins docs).
 
-    operating_dynamic_pressure: Positive
+    ``operating_dynamic_pressure`` defaults to the flight's own ``rho u^2 / 2`` (Pa) when
+    ``[flight]`` gives an altitude.
+    """
+
+    operating_dynamic_pressure: Positive | None = None
     limit_dynamic_pressure: Positive
     operating_rigid: MarginSection | None = None
     operating_aeroelastic: MarginSection | None = None
@@ -37,16 +41,26 @@ class RequirementsSection(CaseModel):
 
     @model_validator(mode="after")
     def _ordered(self) -> RequirementsSection:
-        if self.limit_dynamic_pressure < self.operating_dynamic_pressure:
+        operating = self.operating_dynamic_pressure
+        if operating is not None and self.limit_dynamic_pressure < operating:
             raise ValueError(
                 f"requirements.limit_dynamic_pressure = {self.limit_dynamic_pressure!r} Pa is "
                 f"below operating_dynamic_pressure = {self.operating_dynamic_pressure!r} Pa"
             )
         return self
 
-    def to_requirements(self) -> Requirements:
-        """The core's :class:`~servoelastic.vehicle.Requirements` (defaults filled in)."""
-        base = Requirements(self.operating_dynamic_pressure, self.limit_dynamic_pressure)
+    def to_requirements(self, default_operating: float | None = None) -> Requirements:
+        """The core's :class:`~servoelastic.vehicle.Requirements` (defaults filled in).
+
+        ``default_operating`` (Pa) is the flight's dynamic pressure, used when the section
+        gives no ``operating_dynamic_pressure`` (:func:`check_operating_point` makes sure
+        one of the two exists).
+        """
+        operating = self.operating_dynamic_pressure
+        if operating is None:
+            assert default_operating is not None  # check_operating_point
+            operating = default_operating
+        base = Requirements(operating, self.limit_dynamic_pressure)
         overrides = {
             name: getattr(self, name).to_requirement()
             for name in (
@@ -70,6 +84,34 @@ class RequirementsSection(CaseModel):
 if TYPE_CHECKING:
     from servoelastic.case.schema import CaseFile
 
+
+def check_operating_point(case: CaseFile) -> None:
+    """Without ``operating_dynamic_pressure``, the flight's altitude gives it, and the
+    limit dynamic pressure must not lie below it."""
+    from servoelastic.case.errors import field_error
+
+    section = case.requirements
+    if section is None or section.operating_dynamic_pressure is not None:
+        return
+    if case.flight is None or case.flight.altitude is None:
+        raise field_error(
+            "requirements.operating_dynamic_pressure",
+            None,
+            "required key is missing (Pa): it defaults to the flight's dynamic pressure only "
+            "when [flight] gives an altitude (m)",
+        )
+    offset = 0.0 if case.atmosphere is None else case.atmosphere.temperature_offset
+    operating = case.flight.to_flight(offset).dynamic_pressure
+    assert operating is not None  # the flight has an altitude
+    if section.limit_dynamic_pressure < operating:
+        raise field_error(
+            "requirements.limit_dynamic_pressure",
+            section.limit_dynamic_pressure,
+            f"below the operating dynamic pressure {operating:.6g} Pa (the flight's own "
+            f"rho u^2 / 2 at flight.altitude = {case.flight.altitude!r} m)",
+        )
+
+
 #: Checks needing other sections, run after validation (see ``case/checks.py``);
 #: each takes the validated case and raises ``CaseError`` naming the field.
-CROSS_CHECKS: list[Callable[[CaseFile], None]] = []
+CROSS_CHECKS: list[Callable[[CaseFile], None]] = [check_operating_point]

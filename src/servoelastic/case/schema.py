@@ -6,6 +6,7 @@ from pydantic import Field
 
 from servoelastic.case.aerodynamics import AerodynamicsSection, FlightSection
 from servoelastic.case.analysis import AnalysisSection
+from servoelastic.case.atmosphere import AtmosphereSection
 from servoelastic.case.base import CaseModel
 from servoelastic.case.control import ControlSection
 from servoelastic.case.requirements import RequirementsSection
@@ -20,6 +21,7 @@ class CaseFile(CaseModel):
     structure: StructureSection
     analysis: AnalysisSection = Field(default_factory=AnalysisSection)
     flight: FlightSection | None = None
+    atmosphere: AtmosphereSection | None = None
     aerodynamics: AerodynamicsSection | None = None
     control: ControlSection | None = None
     requirements: RequirementsSection | None = None

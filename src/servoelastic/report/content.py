@@ -80,6 +80,9 @@ def report_blocks(results: Mapping[str, Any], plots: Iterable[str] = ()) -> list
     swept = results.get("gain_study_channel")
     for name, channel in results["channels"].items():
         blocks += _channel(name, channel, available, swept)
+    from servoelastic.report.envelope_content import envelope_blocks
+
+    blocks += envelope_blocks(results, available)
     if "mode_shapes.png" in available:
         blocks += [
             Heading(2, "Mode shapes"),
@@ -124,6 +127,7 @@ def _case_summary(results: Mapping[str, Any]) -> list[Block]:
     rows: list[tuple[str, str]] = [
         ("Mach number", num(flight["mach"])),
         ("speed (m/s)", num(flight["speed"])),
+        *_flight_altitude_rows(flight),
         (
             "dynamic pressure sweep (kPa)",
             f"{kpa(dp['start'])} to {kpa(dp['stop'])}, {dp['points']} points",
@@ -152,6 +156,18 @@ def _case_summary(results: Mapping[str, Any]) -> list[Block]:
         Heading(3, "Aerodynamics (per unit dynamic pressure, about the CG)"),
         Table(("quantity", "value"), tuple(aero)),
     ]
+
+
+def _flight_altitude_rows(flight: Mapping[str, Any]) -> list[tuple[str, str]]:
+    if flight.get("altitude") is None:
+        return []
+    rows = [
+        ("altitude (m)", num(flight["altitude"])),
+        ("flight dynamic pressure (kPa)", kpa(flight.get("dynamic_pressure"))),
+    ]
+    if flight.get("temperature_offset"):
+        rows.append(("temperature offset (K)", num(flight["temperature_offset"])))
+    return rows
 
 
 def _scalar_rows(section: Mapping[str, Any], skip: set[str] | None = None) -> list[tuple[str, str]]:

@@ -62,6 +62,11 @@ def write_files(result: RunResult, directory: Path, source: CaseSource) -> dict[
         directory / "roots_all.npz", result
     ):
         files.append("roots_all.npz")
+    if result.envelope is not None:
+        from servoelastic.report.envelope_csv import write_envelope_csv
+
+        write_envelope_csv(directory / "envelope.csv", result.envelope)
+        files.append("envelope.csv")
     plots = write_plots(result, directory)
     files += plots
     files += ["results.json", "report.md", "report.html"]
@@ -104,6 +109,10 @@ def write_plots(result: RunResult, directory: Path) -> list[str]:
             figure = margin_study_figure(run.margins, result.vehicle.requirements)
             save(figure, f"margins_{name}.png")
     save(mode_shapes_figure(result.modes, title=result.vehicle.name), "mode_shapes.png")
+    if result.envelope is not None:
+        from servoelastic.plot.envelope import envelope_figure
+
+        save(envelope_figure(result.envelope, result.vehicle.requirements), "envelope.png")
     return names
 
 

@@ -81,6 +81,7 @@ def results_dict(
         "gain_study_channel": result.gain_study_channel,
         "notes": list(result.notes),
         "files": sorted(files),
+        "envelope": None if result.envelope is None else result.envelope.to_list(),
     }
 
 
@@ -95,8 +96,15 @@ def _case(vehicle: Vehicle, source: CaseSource) -> dict[str, Any]:
 
 
 def _flight(vehicle: Vehicle) -> dict[str, Any]:
-    assert vehicle.flight is not None  # run_pipeline checked it
-    return {"mach": vehicle.flight.mach, "speed": vehicle.flight.speed}
+    flight = vehicle.flight
+    assert flight is not None  # run_pipeline checked it
+    return {
+        "mach": flight.mach,
+        "speed": flight.speed,
+        "altitude": flight.altitude,
+        "dynamic_pressure": flight.dynamic_pressure,
+        "temperature_offset": vehicle.temperature_offset,
+    }
 
 
 def _analysis(vehicle: Vehicle) -> dict[str, Any]:

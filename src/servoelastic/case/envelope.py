@@ -1,0 +1,103 @@
+"""Case-file section ``[analysis.envelope]``: Mach numbers of a matched-point envelope."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import TYPE_CHECKING, Annotated
+
+import numpy as np
+from pydantic import Field, model_validator
+
+from servoelastic.case.base import CaseModel, NonNegative, Positive
+from servoelastic.vehicle import EnvelopeSpec
+
+
+class MachRange(CaseModel):
+    """``mach = { start, stop, points }``: evenly spaced Mach numbers."""
+
+    start: Positive
+    stop: Positive
+    points: Annotated[int, Field(ge=1, le=1000, strict=True)]
+
+    @model_validator(mode="after")
+    def _ordered(self) -> MachRange:
+        if self.points > 1 and not self.stop > self.start:
+            raise ValueError(
+                f"analysis.envelope.mach.stop = {self.stop!r} must exceed start = "
+                f"{self.start!r} (Mach)"
+            )
+        return self
+
+
+class AltitudeBand(CaseModel):
+    """``altitude = { min, max }``: geometric altitudes, m, within 0 .. 86000."""
+
+    min: NonNegative = 0.0
+    max: Positive
+
+    @model_validator(mode="after")
+    def _ordered(self) -> AltitudeBand:
+        from servoelastic.atmosphere import MAX_ALTITUDE
+
+        if self.max > MAX_ALTITUDE:
+            raise ValueError(
+                f"analysis.envelope.altitude.max = {self.max!r}: above {MAX_ALTITUDE:g} m, the "
+                "top of the U.S. Standard Atmosphere 1976 model (m, geometric)"
+            )
+        if not self.max > self.min:
+            raise ValueError(
+                f"analysis.envelope.altitude.max = {self.max!r} m must exceed min = {self.min!r} m"
+            )
+        return self
+
+
+class EnvelopeSection(CaseModel):
+    """``[analysis.envelope]``: ``mach`` (a list or ``{start, stop, points}``), optional
+    ``altitude = {min, max}`` in m."""
+
+    mach: list[Positive] | MachRange
+    altitude: AltitudeBand | None = None
+
+    @model_validator(mode="after")
+    def _some_mach(self) -> EnvelopeSection:
+        values = self.mach_values()
+        if not values:
+            raise ValueError("analysis.envelope.mach = []: give at least one Mach number")
+        for i in range(1, len(values)):
+            if not values[i] > values[i - 1]:
+                raise ValueError(
+                    f"analysis.envelope.mach[{i}] = {values[i]!r}: Mach numbers must increase "
+                    f"(mach[{i - 1}] = {values[i - 1]!r})"
+                )
+        return self
+
+    def mach_values(self) -> tuple[float, ...]:
+        """The Mach numbers of the envelope."""
+        if isinstance(self.mach, MachRange):
+            grid = np.linspace(self.mach.start, self.mach.stop, self.mach.points)
+            return tuple(float(m) for m in grid)
+        return tuple(float(m) for m in self.mach)
+
+    def to_spec(self) -> EnvelopeSpec:
+        """The core's :class:`~servoelastic.vehicle.EnvelopeSpec`."""
+        band = None if self.altitude is None else (self.altitude.min, self.altitude.max)
+        return EnvelopeSpec(mach=self.mach_values(), altitude=band)
+
+
+if TYPE_CHECKING:
+    from servoelastic.case.schema import CaseFile
+
+
+def check_envelope_fins(case: CaseFile) -> None:
+    """A panel method applies to the fins at every Mach number of the envelope."""
+    from servoelastic.case.aerodynamics import check_fins_at_mach
+
+    section = case.analysis.envelope
+    if section is None:
+        return
+    for i, mach in enumerate(section.mach_values()):
+        check_fins_at_mach(case, mach, f"analysis.envelope.mach[{i}]")
+
+
+#: Checks needing other sections, run after validation (see ``case/checks.py``).
+CROSS_CHECKS: list[Callable[[CaseFile], None]] = [check_envelope_fins]

@@ -1,0 +1,401 @@
+"""Matched-point flight envelope: flutter and divergence onsets versus Mach number.
+
+At each Mach number ``M`` the dynamic-pressure sweep is matched to the standard
+atmosphere: ``qbar`` fixes the altitude ``h`` where ``qbar = (gamma/2) p(h) M^2`` and the
+speed ``u = M a(h)``. The aerodynamics are those of that Mach (the fin panel slopes change
+with it); the modes do not depend on the flight and are shared by every Mach.
+
+The linear model at fixed Mach and speed is exact in ``qbar``: ``A0 + qbar A1(u)``, where
+``A1`` depends on the speed through its aerodynamic damping terms (``1/u``). Along a
+matched sweep the speed varies with ``qbar``, so each crossing is found by a fixed-point
+iteration on the speed: the fixed-speed analysis (:mod:`servoelastic.stability`) at speed
+``u_k`` gives the crossing ``q_k``; the next speed is the matched one, ``u_{k+1} =
+u(q_k)``; it stops when ``q`` changes by less than :data:`QBAR_RTOL` relative. At the fixed
+point the matched model and the fixed-speed model at the crossing's own speed are the same
+matrix, so the crossing is exact to the stability core's refinement (docs/envelope.md).
+
+A crossing at a ``qbar`` above ``(gamma/2) p0 M^2`` lies below sea level: it is reported
+with ``below_sea_level = True``, no altitude, and the sea-level speed (the iteration holds
+the speed there). One below ``(gamma/2) p(86 km) M^2`` lies above the model's top:
+``above_model_top = True``, the speed at 86 km.
+"""
+
+from __future__ import annotations
+
+import warnings
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, replace
+from types import MappingProxyType
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from servoelastic.vehicle import CHANNELS, Flight, FloatArray, Vehicle
+
+if TYPE_CHECKING:
+    from servoelastic.aero.result import AeroResult
+    from servoelastic.model.channel import ChannelModel
+    from servoelastic.stability.crossings import Instability
+    from servoelastic.structure.modes import ModalResult
+
+#: Convergence of the fixed-point iteration on the crossing dynamic pressure, relative.
+QBAR_RTOL = 1e-9
+#: At most this many fixed-speed analyses per crossing after the first.
+MAX_ITERATIONS = 30
+#: Points of the per-Mach sweep when ``[analysis.envelope] altitude`` sets its range.
+BAND_POINTS = 201
+
+
+@dataclass(frozen=True)
+class MatchedPoint:
+    """Where a dynamic pressure lies in the atmosphere at one Mach number.
+
+    Attributes
+    ----------
+    altitude : float or None
+        Geometric altitude, m; ``None`` outside 0 .. 86 km.
+    speed : float
+        ``M a(h)``, m/s (at sea level or 86 km when outside).
+    below_sea_level, above_model_top : bool
+        The dynamic pressure is above ``0.7 p0 M^2`` / below ``0.7 p(86 km) M^2``.
+    """
+
+    altitude: float | None
+    speed: float
+    below_sea_level: bool
+    above_model_top: bool
+
+
+def matched_point(
+    mach: float, dynamic_pressure: float, temperature_offset: float = 0.0
+) -> MatchedPoint:
+    """Altitude and speed of flight at ``mach`` with ``dynamic_pressure`` (Pa)."""
+    from servoelastic.atmosphere import (
+        GAMMA,
+        MAX_ALTITUDE,
+        MIN_PRESSURE,
+        SEA_LEVEL_PRESSURE,
+        altitude_at_pressure,
+        standard_atmosphere,
+    )
+
+    pressure = dynamic_pressure / (0.5 * GAMMA * mach**2)
+    below, above = pressure > SEA_LEVEL_PRESSURE, pressure < MIN_PRESSURE
+    if below or above:
+        edge = 0.0 if below else MAX_ALTITUDE
+        sound = float(standard_atmosphere(edge, temperature_offset).speed_of_sound)
+        return MatchedPoint(None, mach * sound, below, above)
+    altitude = float(altitude_at_pressure(pressure))
+    sound = float(standard_atmosphere(altitude, temperature_offset).speed_of_sound)
+    return MatchedPoint(altitude, mach * sound, False, False)
+
+
+@dataclass(frozen=True)
+class MatchedCrossing:
+    """One flutter or divergence crossing on a matched sweep at one Mach.
+
+    Attributes
+    ----------
+    kind, onset, branch : str, bool, str
+        As :class:`~servoelastic.stability.crossings.Instability`.
+    dynamic_pressure : float
+        Critical dynamic pressure, Pa.
+    frequency_hz : float
+        Hz (0 for divergence).
+    point : MatchedPoint
+        Altitude (m) and speed (m/s) of the crossing.
+    iterations : int
+        Fixed-speed analyses the fixed point took after the first sweep.
+    converged : bool
+        The iteration met :data:`QBAR_RTOL` within :data:`MAX_ITERATIONS`.
+    """
+
+    kind: str
+    onset: bool
+    dynamic_pressure: float
+    frequency_hz: float
+    branch: str
+    point: MatchedPoint
+    iterations: int
+    converged: bool
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready ``{kind, onset, dynamic_pressure, altitude, speed, frequency_hz,
+        branch, below_sea_level, above_model_top, iterations, converged}``."""
+        return {
+            "kind": self.kind,
+            "onset": self.onset,
+            "dynamic_pressure": self.dynamic_pressure,
+            "altitude": self.point.altitude,
+            "speed": self.point.speed,
+            "frequency_hz": self.frequency_hz,
+            "branch": self.branch,
+            "below_sea_level": self.point.below_sea_level,
+            "above_model_top": self.point.above_model_top,
+            "iterations": self.iterations,
+            "converged": self.converged,
+        }
+
+
+@dataclass(frozen=True)
+class EnvelopeMach:
+    """The envelope at one Mach number.
+
+    Attributes
+    ----------
+    mach : float
+    aero : AeroResult
+        The aerodynamics at this Mach (per unit dynamic pressure).
+    dynamic_pressure : FloatArray
+        The sweep grid, Pa.
+    channels : mapping of str to tuple of MatchedCrossing
+        Crossings per channel, by dynamic pressure.
+    warnings : tuple of str
+        The aerodynamics' range warnings at this Mach (a fin method outside its range).
+    """
+
+    mach: float
+    aero: AeroResult
+    dynamic_pressure: FloatArray
+    channels: Mapping[str, tuple[MatchedCrossing, ...]]
+    warnings: tuple[str, ...] = ()
+
+    def to_dict(self) -> dict[str, Any]:
+        """``{mach, channels: {channel: {instabilities: [...]}}}``."""
+        return {
+            "mach": self.mach,
+            "warnings": list(self.warnings),
+            "channels": {
+                name: {"instabilities": [c.to_dict() for c in crossings]}
+                for name, crossings in self.channels.items()
+            },
+        }
+
+
+@dataclass(frozen=True)
+class Envelope:
+    """A matched-point envelope: one :class:`EnvelopeMach` per Mach, ascending."""
+
+    points: tuple[EnvelopeMach, ...]
+    temperature_offset: float = 0.0
+
+    def to_list(self) -> list[dict[str, Any]]:
+        """JSON-ready list, one entry per Mach."""
+        return [p.to_dict() for p in self.points]
+
+    def lowest(self, kind: str) -> dict[str, tuple[float, MatchedCrossing] | None]:
+        """Per channel, ``(mach, crossing)`` of the lowest-``qbar`` onset of ``kind``."""
+        names = [c for c in CHANNELS if any(c in p.channels for p in self.points)]
+        out: dict[str, tuple[float, MatchedCrossing] | None] = {}
+        for name in names:
+            onsets = [
+                (p.mach, c)
+                for p in self.points
+                for c in p.channels.get(name, ())
+                if c.kind == kind and c.onset
+            ]
+            out[name] = min(onsets, key=lambda mc: mc[1].dynamic_pressure, default=None)
+        return out
+
+
+def envelope_grid(vehicle: Vehicle, mach: float) -> FloatArray:
+    """The dynamic-pressure sweep (Pa) at ``mach``: the altitude band's, else the case's."""
+    from servoelastic.atmosphere import matched_dynamic_pressure
+
+    spec = vehicle.analysis.envelope
+    if spec is not None and spec.altitude is not None:
+        low, high = spec.altitude
+        q = matched_dynamic_pressure(np.array([high, low]), mach, vehicle.temperature_offset)
+        return np.linspace(float(q[0]), float(q[1]), BAND_POINTS)
+    assert vehicle.analysis.dynamic_pressure is not None  # check_runnable
+    return vehicle.analysis.dynamic_pressure.values()
+
+
+def envelope_analysis(
+    vehicle: Vehicle,
+    modes: ModalResult,
+    progress: Callable[[int, int], None] | None = None,
+) -> Envelope:
+    """Matched-point flutter and divergence onsets at every Mach of ``analysis.envelope``.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        A runnable case with ``analysis.envelope``; its loops and gains are used as given.
+    modes : ModalResult
+        Its free-free modes (shared by every Mach).
+    progress : callable(done, total), optional
+        Called after each Mach number.
+
+    Returns
+    -------
+    Envelope
+
+    Raises
+    ------
+    ValueError
+        From the aerodynamics or model assembly at some Mach.
+    """
+    from servoelastic.aero.model import aerodynamics
+    from servoelastic.aero.ranges import AeroRangeWarning
+
+    spec = vehicle.analysis.envelope
+    assert spec is not None and vehicle.aerodynamics is not None
+    points = []
+    for done, mach in enumerate(spec.mach):
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always", AeroRangeWarning)
+            # the aerodynamics use the Mach number only (aero.model); the speed is a placeholder
+            flight = Flight(mach=mach, speed=1.0)
+            aero = aerodynamics(vehicle.aerodynamics, flight, modes.cg_station)
+        notes = tuple(dict.fromkeys(str(w.message) for w in caught))
+        grid = envelope_grid(vehicle, mach)
+        channels = _matched_channels(vehicle, modes, aero, mach, grid)
+        points.append(EnvelopeMach(mach, aero, grid, MappingProxyType(channels), notes))
+        if progress is not None:
+            progress(done + 1, len(spec.mach))
+    return Envelope(tuple(points), vehicle.temperature_offset)
+
+
+def _matched_channels(
+    vehicle: Vehicle, modes: ModalResult, aero: AeroResult, mach: float, grid: FloatArray
+) -> dict[str, tuple[MatchedCrossing, ...]]:
+    from servoelastic.model.build import channel_model, channel_models
+
+    offset = vehicle.temperature_offset
+    start_speed = matched_point(mach, float(np.median(grid)), offset).speed
+    start = replace(vehicle, flight=Flight(mach=mach, speed=start_speed))
+    models = channel_models(start, modes, aero)
+    out: dict[str, tuple[MatchedCrossing, ...]] = {}
+    for name, model in models.items():
+        source = model.mirrored_from
+        if source in out and _same_matrices(models[source], model):
+            out[name] = out[source]  # the mirrored plane's matrices are its source's
+            continue
+
+        def build(speed: float, channel: str = name) -> ChannelModel:
+            flight = Flight(mach=mach, speed=speed)
+            return channel_model(replace(vehicle, flight=flight), modes, aero, channel)
+
+        out[name] = matched_crossings(build, model, mach, grid, offset)
+    return out
+
+
+def _same_matrices(a: ChannelModel, b: ChannelModel) -> bool:
+    return bool(np.array_equal(a.A0, b.A0) and np.array_equal(a.A1, b.A1))
+
+
+def fixed_speed_crossings(model: ChannelModel, grid: FloatArray) -> tuple[Instability, ...]:
+    """Every crossing of ``A0 + qbar A1`` at the model's fixed speed over ``grid`` (Pa)."""
+    from servoelastic.stability.crossings import find_instabilities
+    from servoelastic.stability.sweep import sweep_roots
+
+    return find_instabilities(model, sweep_roots(model, grid))
+
+
+def matched_crossings(
+    build: Callable[[float], ChannelModel],
+    first: ChannelModel,
+    mach: float,
+    grid: FloatArray,
+    temperature_offset: float = 0.0,
+) -> tuple[MatchedCrossing, ...]:
+    """The crossings of one channel on the matched sweep at ``mach``, each a fixed point.
+
+    Parameters
+    ----------
+    build : callable(speed) -> ChannelModel
+        The channel's model at this Mach and a speed (m/s).
+    first : ChannelModel
+        ``build`` at a first speed; its crossings seed the iterations.
+    mach : float
+    grid : FloatArray
+        Ascending dynamic pressures, Pa.
+    temperature_offset : float
+        K, the day of the atmosphere.
+    """
+    found = []
+    for seed in fixed_speed_crossings(first, grid):
+        found.append(_fixed_point(build, seed, mach, grid, temperature_offset))
+    return tuple(sorted(found, key=lambda c: (c.dynamic_pressure, c.branch)))
+
+
+def _fixed_point(
+    build: Callable[[float], ChannelModel],
+    seed: Instability,
+    mach: float,
+    grid: FloatArray,
+    temperature_offset: float,
+) -> MatchedCrossing:
+    # Solve q = q_c(u(q)), q_c(u) the fixed-speed crossing at speed u, u(q) the matched
+    # speed: plain fixed-point steps, then secant steps on g(q) = q_c(u(q)) - q once two
+    # are known (the plain iteration is linear and slow where q_c depends strongly on u).
+    scale_floor = float(grid[-1]) * 1e-12
+    trial = seed.dynamic_pressure
+    crossing, point = seed, matched_point(mach, trial, temperature_offset)
+    history: list[tuple[float, float]] = []
+    iterations, converged = 0, False
+    while iterations < MAX_ITERATIONS:
+        iterations += 1
+        point = matched_point(mach, trial, temperature_offset)
+        match = _crossing_at_speed(build(point.speed), grid, crossing)
+        if match is None:
+            break  # the crossing left the range at the matched speed: keep the last one
+        crossing = match
+        residual = crossing.dynamic_pressure - trial
+        if abs(residual) <= QBAR_RTOL * max(abs(crossing.dynamic_pressure), scale_floor):
+            converged = True
+            break
+        history.append((trial, residual))
+        trial = crossing.dynamic_pressure
+        if len(history) >= 2:
+            (q0, g0), (q1, g1) = history[-2], history[-1]
+            if g1 != g0:
+                secant = q1 - g1 * (q1 - q0) / (g1 - g0)
+                if grid[0] <= secant <= grid[-1]:
+                    trial = secant
+    return MatchedCrossing(
+        kind=crossing.kind,
+        onset=crossing.onset,
+        dynamic_pressure=crossing.dynamic_pressure,
+        frequency_hz=crossing.frequency_hz,
+        branch=crossing.branch,
+        point=point,
+        iterations=iterations,
+        converged=converged,
+    )
+
+
+def _crossing_at_speed(
+    model: ChannelModel, grid: FloatArray, previous: Instability
+) -> Instability | None:
+    # the sweep up to just past the crossing: the same start (and so the same branch
+    # labels) at a fraction of the cost of the whole range
+    stop = max(int(np.searchsorted(grid, previous.dynamic_pressure * 1.5)) + 2, 3)
+    match = _nearest(fixed_speed_crossings(model, grid[:stop]), previous)
+    if match is None and stop < grid.size:
+        match = _nearest(fixed_speed_crossings(model, grid), previous)
+    return match
+
+
+def _nearest(candidates: tuple[Instability, ...], previous: Instability) -> Instability | None:
+    same = [c for c in candidates if c.kind == previous.kind and c.onset == previous.onset]
+    labelled = [c for c in same if c.branch == previous.branch] or same
+    return min(
+        labelled,
+        key=lambda c: abs(c.dynamic_pressure - previous.dynamic_pressure),
+        default=None,
+    )
+
+
+__all__ = [
+    "Envelope",
+    "EnvelopeMach",
+    "MatchedCrossing",
+    "MatchedPoint",
+    "envelope_analysis",
+    "envelope_grid",
+    "fixed_speed_crossings",
+    "matched_crossings",
+    "matched_point",
+]
