@@ -2,11 +2,12 @@
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
-from typing import TYPE_CHECKING, Annotated
+from typing import TYPE_CHECKING, Annotated, Any
 
 import numpy as np
-from pydantic import Field, model_validator
+from pydantic import Field, field_validator, model_validator
 
 from servoelastic.case.base import CaseModel, NonNegative, Positive
 from servoelastic.vehicle import EnvelopeSpec
@@ -55,8 +56,29 @@ class EnvelopeSection(CaseModel):
     """``[analysis.envelope]``: ``mach`` (a list or ``{start, stop, points}``), optional
     ``altitude = {min, max}`` in m."""
 
-    mach: list[Positive] | MachRange
+    # one form or the other, told apart here so a bad value gets one message, not one per
+    # union member
+    mach: Any
     altitude: AltitudeBand | None = None
+
+    @field_validator("mach", mode="before")
+    @classmethod
+    def _mach_form(cls, value: Any) -> list[float] | MachRange:
+        if isinstance(value, dict):
+            return MachRange.model_validate(value)
+        if not isinstance(value, list):
+            raise ValueError(
+                f"analysis.envelope.mach = {value!r}: give a list of Mach numbers or "
+                "{ start, stop, points }"
+            )
+        for i, item in enumerate(value):
+            ok = isinstance(item, int | float) and not isinstance(item, bool)
+            if not ok or not math.isfinite(item) or item <= 0.0:
+                raise ValueError(
+                    f"analysis.envelope.mach[{i}] = {item!r}: a Mach number must be a finite "
+                    "number > 0"
+                )
+        return [float(item) for item in value]
 
     @model_validator(mode="after")
     def _some_mach(self) -> EnvelopeSection:

@@ -88,8 +88,12 @@ def command(
     messages = list(dict.fromkeys(str(w.message) for w in caught))
     for message in messages:
         err_console.print(f"[bold yellow]warning:[/] {message}", markup=True, soft_wrap=True)
+    from servoelastic.cli.atmosphere import flight_dict, flight_text
+
     summary = aero_summary(result)
     summary["warnings"] = messages
+    summary["flight"] = flight_dict(vehicle.flight)
+    summary["flight_text"] = flight_text(vehicle.flight)
     if plot is not None:
         from servoelastic.plot.aero import aero_figure
 
@@ -110,7 +114,8 @@ def print_tables(name: str, summary: dict[str, Any]) -> None:
     """Human tables with units in the headers."""
     from rich.table import Table
 
-    overall = Table(title=f"{name}: aerodynamics at Mach {summary['mach']:g}", title_justify="left")
+    where = summary.get("flight_text", f"Mach {summary['mach']:g}")
+    overall = Table(title=f"{name}: aerodynamics at {where}", title_justify="left")
     for header in ("quantity", "value", "unit"):
         overall.add_column(header, justify="right" if header == "value" else "left")
     rows = (

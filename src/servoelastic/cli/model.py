@@ -112,6 +112,10 @@ def command(
         except ValueError as exc:
             fail(str(exc))
     summary = model_summary(models, dynamic_pressure)
+    if vehicle.flight is not None:
+        from servoelastic.cli.atmosphere import flight_dict
+
+        summary["flight"] = flight_dict(vehicle.flight)
     if export is not None:
         from servoelastic.model.export import save_npz
 
