@@ -251,6 +251,15 @@ def envelope_analysis(
         notes = tuple(dict.fromkeys(str(w.message) for w in caught))
         grid = envelope_grid(vehicle, mach)
         channels = _matched_channels(vehicle, modes, aero, mach, grid)
+        notes += tuple(
+            f"{name} {c.kind} {'onset' if c.onset else 'recovery'} ({c.branch}) near "
+            f"{c.dynamic_pressure / 1e3:.4g} kPa: the fixed point on the speed did not "
+            "converge (it leaves the sweep range at its matched speed); reported with "
+            "converged = false, not exact"
+            for name, crossings in channels.items()
+            for c in crossings
+            if not c.converged
+        )
         points.append(EnvelopeMach(mach, aero, grid, MappingProxyType(channels), notes))
         if progress is not None:
             progress(done + 1, len(spec.mach))
