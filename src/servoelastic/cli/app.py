@@ -33,13 +33,14 @@ def _root(
 def _register() -> None:
     # Each subcommand module defines ``command``; importing them here (not at package
     # import) keeps ``import servoelastic`` free of CLI and plotting imports.
-    from servoelastic.cli import aero, margins, model, modes, run
+    from servoelastic.cli import aero, import_ork, margins, model, modes, run
 
     app.command("run", help=run.__doc__)(run.command)
     app.command("modes", help=modes.__doc__)(modes.command)
     app.command("aero", help=aero.__doc__)(aero.command)
     app.command("model", help=model.__doc__)(model.command)
     app.command("margins", help=margins.__doc__)(margins.command)
+    app.command("import-ork", help=import_ork.__doc__)(import_ork.command)
 
 
 def main() -> None:

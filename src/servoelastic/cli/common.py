@@ -48,6 +48,15 @@ def user_errors() -> Iterator[None]:
 def load_vehicle(case: Path | None, overrides: Sequence[str] = ()) -> Vehicle:
     """Load ``case`` (or the bundled example), exiting cleanly on bad input."""
     with user_errors():
+        if case is not None and case.suffix.lower() == ".ork":  # import in memory
+            from servoelastic.case.load import load_case_document
+            from servoelastic.io.ork_case import import_ork
+            from servoelastic.io.ork_toml import case_document
+
+            imported = import_ork(case)
+            for note in imported.notes:
+                err_console.print(note, markup=False, soft_wrap=True)
+            return load_case_document(case_document(imported), case.stem, overrides)
         return load_case(case, overrides)
 
 

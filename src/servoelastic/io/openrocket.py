@@ -1,0 +1,362 @@
+"""OpenRocket ``.ork`` designs: the container, the XML tree, positions and ``auto`` radii.
+
+An ``.ork`` is a ZIP holding ``rocket.ork`` (the XML), or, for old and hand-made files, gzip
+or plain XML. This module turns it into a tree of :class:`Part` with every component's
+absolute front station (m aft of the nose tip) and its ``auto`` radii resolved; the masses
+and stiffnesses are in ``io/ork_components.py``, the case document in ``io/ork_case.py``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from xml.etree import ElementTree as ET
+
+from servoelastic.case.errors import CaseError
+from servoelastic.io.ork_xml import (
+    alignment_length,
+    number,
+    radius,
+    read_xml,
+    text,
+    thickness,
+)
+
+BODY_KINDS = ("nosecone", "bodytube", "transition")
+FIN_KINDS = ("trapezoidfinset", "ellipticalfinset", "freeformfinset")
+INNER_KINDS = (
+    "innertube",
+    "tubecoupler",
+    "centeringring",
+    "bulkhead",
+    "engineblock",
+    "launchlug",
+    "railbutton",
+    "parachute",
+    "streamer",
+    "shockcord",
+    "masscomponent",
+)
+KNOWN_KINDS = BODY_KINDS + FIN_KINDS + INNER_KINDS
+UNSUPPORTED_KINDS = {
+    "parallelstage": "parallel (strap-on) stages",
+    "podset": "pods",
+    "tubefinset": "tube fins",
+}
+
+
+@dataclass(frozen=True)
+class Part:
+    """One placed component.
+
+    Attributes
+    ----------
+    kind : str
+        The XML tag (``bodytube``, ``trapezoidfinset``, ...) or ``stage``.
+    name, path : str
+        Its name and ``Stage/Parent/.../Name`` for messages.
+    element : Element
+        The XML element, for the fields each kind reads.
+    top : float
+        Front station, m aft of the nose tip.
+    length : float
+        Axial length used for the alignment rules, m.
+    outer_radius, inner_radius : float
+        Resolved radii, m: of the body outline at its aft end for body components, of the
+        tube or ring otherwise (fins, lugs: of the body they sit on; packed parts: the space).
+    fore_radius : float
+        Outline radius at the front (body components), m; else ``outer_radius``.
+    children : tuple of Part
+    """
+
+    kind: str
+    name: str
+    path: str
+    element: ET.Element
+    top: float
+    length: float
+    outer_radius: float
+    inner_radius: float
+    fore_radius: float
+    children: tuple[Part, ...]
+
+    @property
+    def bottom(self) -> float:
+        """Aft station, m."""
+        return self.top + self.length
+
+
+@dataclass(frozen=True)
+class Simulation:
+    """A stored simulation: its name, motor configuration and first data branch columns."""
+
+    name: str
+    config: str | None
+    columns: dict[str, tuple[float, ...]]
+
+
+@dataclass(frozen=True)
+class Design:
+    """An OpenRocket design: its stages (placed), simulations and default configuration."""
+
+    name: str
+    version: str
+    stages: tuple[Part, ...]
+    simulations: tuple[Simulation, ...]
+    default_config: str | None
+
+    @property
+    def length(self) -> float:
+        """Nose tip to the aft end of the last body component, m."""
+        return max(p.bottom for s in self.stages for p in s.children if p.kind in BODY_KINDS)
+
+
+def _offset(element: ET.Element, path: str, body: bool) -> tuple[str, float]:
+    for tag, attribute in (("axialoffset", "method"), ("position", "type")):
+        child = element.find(tag)
+        if child is not None:
+            method = child.get(attribute, "top").lower()
+            value = number(element, tag, path, minimum=-math.inf)
+            return method, value
+    return ("after" if body else "top"), 0.0
+
+
+def _place_top(
+    method: str,
+    value: float,
+    length: float,
+    parent_top: float,
+    parent_length: float,
+    after: float,
+    path: str,
+) -> float:
+    if method == "top":
+        return parent_top + value
+    if method == "middle":
+        return parent_top + parent_length / 2 - length / 2 + value
+    if method == "bottom":
+        return parent_top + parent_length - length + value
+    if method == "absolute":
+        return value
+    if method == "after":
+        return after + value
+    raise CaseError(
+        f"{path}.axialoffset method = {method!r}: expected top, middle, bottom, absolute or after"
+    )
+
+
+def _subcomponents(element: ET.Element) -> list[ET.Element]:
+    holder = element.find("subcomponents")
+    return [] if holder is None else list(holder)
+
+
+def _check_kind(child: ET.Element, path: str) -> None:
+    name = text(child, "name") or child.tag
+    if child.tag in UNSUPPORTED_KINDS:
+        raise CaseError(
+            f"component {path}/{name} ({child.tag}): {UNSUPPORTED_KINDS[child.tag]} are not "
+            "supported by the import (the beam model is one axisymmetric body)"
+        )
+    if child.tag not in KNOWN_KINDS and child.tag != "stage":
+        raise CaseError(f"component {path}/{name}: unknown component <{child.tag}>")
+
+
+def _body_radii(bodies: list[tuple[ET.Element, str]]) -> list[tuple[float, float]]:
+    """(fore, aft) outline radius of each body component, bare ``auto`` from neighbours."""
+    fore: list[float | None] = []
+    aft: list[float | None] = []
+    for element, path in bodies:
+        if element.tag == "bodytube":
+            r = radius(element, "radius", path)
+            fore.append(r)
+            aft.append(r)
+        elif element.tag == "nosecone" and text(element, "isflipped") == "true":
+            fore.append(radius(element, "aftradius", path))
+            aft.append(0.0)
+        elif element.tag == "nosecone":
+            fore.append(0.0)
+            aft.append(radius(element, "aftradius", path))
+        else:
+            fore.append(radius(element, "foreradius", path))
+            aft.append(radius(element, "aftradius", path))
+    n = len(bodies)
+    for _ in range(n + 1):  # propagate across chains of auto radii
+        for i in range(n):
+            tube = bodies[i][0].tag == "bodytube"
+            if fore[i] is None:
+                fore[i] = (
+                    aft[i - 1] if i > 0 and aft[i - 1] is not None else (aft[i] if tube else None)
+                )
+            if aft[i] is None:
+                aft[i] = (
+                    fore[i + 1]
+                    if i + 1 < n and fore[i + 1] is not None
+                    else (fore[i] if tube else None)
+                )
+            if tube and fore[i] is None and aft[i] is not None:
+                fore[i] = aft[i]
+    out = []
+    for (_element, path), f, a in zip(bodies, fore, aft, strict=True):
+        if f is None or a is None:
+            raise CaseError(f"component {path}: its 'auto' radius has no neighbour to take it from")
+        out.append((f, a))
+    return out
+
+
+def _place_children(
+    element: ET.Element, path: str, top: float, length: float, outer: float, inner: float
+) -> tuple[Part, ...]:
+    """Children of a placed component (recursively), given its top, length and radii (m)."""
+    placed: list[Part] = []
+    after = top
+    for child in _subcomponents(element):
+        _check_kind(child, path)
+        if child.tag in BODY_KINDS or child.tag == "stage":
+            raise CaseError(
+                f"component {path}/{text(child, 'name')}: a {child.tag} cannot sit "
+                "inside another component"
+            )
+        name = text(child, "name") or child.tag
+        cpath = f"{path}/{name}"
+        clen = alignment_length(child, child.tag, cpath)
+        method, value = _offset(child, cpath, body=False)
+        ctop = _place_top(method, value, clen, top, length, after, cpath)
+        after = ctop + clen
+        c_outer, c_inner = outer, inner
+        if child.tag in ("innertube", "tubecoupler", "launchlug"):
+            tag = "radius" if child.tag == "launchlug" else "outerradius"
+            c_outer = radius(child, tag, cpath) or inner
+            c_inner = max(c_outer - thickness(child, cpath, c_outer), 0.0)
+            if child.tag == "launchlug":
+                c_outer, c_inner = outer, c_outer  # the lug sits on the body of radius outer
+        placed.append(
+            Part(
+                child.tag,
+                name,
+                cpath,
+                child,
+                ctop,
+                clen,
+                c_outer,
+                c_inner,
+                c_outer,
+                _place_children(
+                    child,
+                    cpath,
+                    ctop,
+                    clen,
+                    c_outer if child.tag != "launchlug" else c_inner,
+                    c_inner,
+                ),
+            )
+        )
+    return tuple(placed)
+
+
+def place(root: ET.Element) -> tuple[Part, ...]:
+    """The stages of the design with every component placed (nose tip at station 0)."""
+    rocket = root.find("rocket")
+    if rocket is None:
+        raise CaseError("design: no <rocket> element")
+    stage_elements = _subcomponents(rocket)
+    for element in stage_elements:
+        _check_kind(element, "rocket")
+        if element.tag != "stage":
+            raise CaseError(f"design: <{element.tag}> directly under the rocket (expected <stage>)")
+    if not stage_elements:
+        raise CaseError("design: the rocket has no stage")
+    bodies: list[tuple[ET.Element, str, str]] = []
+    for stage in stage_elements:
+        sname = text(stage, "name") or "stage"
+        children = _subcomponents(stage)
+        for child in children:
+            _check_kind(child, sname)
+            if child.tag not in BODY_KINDS:
+                raise CaseError(
+                    f"component {sname}/{text(child, 'name') or child.tag}: a "
+                    f"{child.tag} must sit inside a body component, not in the stage"
+                )
+        bodies += [(c, f"{sname}/{text(c, 'name') or c.tag}", sname) for c in children]
+    if not bodies:
+        raise CaseError("design: the stages hold no body component (nose cone, body tube)")
+    radii = _body_radii([(e, p) for e, p, _s in bodies])
+    placed: dict[str, list[Part]] = {}
+    after = 0.0
+    for (element, path, sname), (fore, aft) in zip(bodies, radii, strict=True):
+        length = number(element, "length", path)
+        method, value = _offset(element, path, body=True)
+        top = (
+            after + value
+            if method == "after"
+            else _place_top(method, value, length, 0.0, 0.0, after, path)
+        )
+        after = top + length
+        wall = thickness(element, path, max(fore, aft))
+        inner = (
+            max(aft - wall, 0.0) if element.tag != "nosecone" or aft > 0 else max(fore - wall, 0.0)
+        )
+        if element.tag == "bodytube":
+            inner = max(aft - wall, 0.0)
+        outer = max(fore, aft)
+        part = Part(
+            element.tag,
+            text(element, "name") or element.tag,
+            path,
+            element,
+            top,
+            length,
+            aft,
+            inner,
+            fore,
+            _place_children(element, path, top, length, outer, inner),
+        )
+        placed.setdefault(sname, []).append(part)
+    stages = []
+    for stage in stage_elements:
+        sname = text(stage, "name") or "stage"
+        parts = tuple(placed.get(sname, []))
+        top = parts[0].top if parts else 0.0
+        bottom = parts[-1].bottom if parts else 0.0
+        stages.append(Part("stage", sname, sname, stage, top, bottom - top, 0.0, 0.0, 0.0, parts))
+    return tuple(stages)
+
+
+def _simulations(root: ET.Element) -> tuple[Simulation, ...]:
+    sims: list[Simulation] = []
+    for element in root.iterfind("simulations/simulation"):
+        name = text(element, "name") or f"Simulation {len(sims) + 1}"
+        config = text(element, "conditions/configid")
+        columns: dict[str, tuple[float, ...]] = {}
+        branch = element.find("flightdata/databranch")
+        if branch is not None:
+            types = [t.strip() for t in branch.get("types", "").split(",")]
+            rows = []
+            for point in branch.iterfind("datapoint"):
+                values = [_float(v) for v in (point.text or "").split(",")]
+                if len(values) == len(types):
+                    rows.append(values)
+            columns = {t: tuple(r[i] for r in rows) for i, t in enumerate(types)} if rows else {}
+        sims.append(Simulation(name, config, columns))
+    return tuple(sims)
+
+
+def _float(raw: str) -> float:
+    try:
+        return float(raw)
+    except ValueError:
+        return math.nan
+
+
+def read_design(path: Path) -> Design:
+    """Read and place an ``.ork`` file (CaseError for anything the import cannot take)."""
+    root = read_xml(path)
+    rocket = root.find("rocket")
+    default = None
+    if rocket is not None:
+        for config in rocket.iterfind("motorconfiguration"):
+            if default is None or config.get("default") == "true":
+                default = config.get("configid")
+    stages = place(root)
+    name = (text(rocket, "name") if rocket is not None else None) or path.stem
+    return Design(name, root.get("version", ""), stages, _simulations(root), default)

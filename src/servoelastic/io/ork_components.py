@@ -1,0 +1,361 @@
+"""Masses, inertias and wall stiffnesses of placed OpenRocket components.
+
+Tubes and shells (body tubes, nose cones, transitions and their shoulders, inner tubes,
+couplers) become :class:`Segment` s, uniform over their span (shells cut into
+:data:`SHELL_PIECES` pieces, each integrated by Gauss quadrature); small parts (rings,
+bulkheads, lugs, buttons, recovery gear, mass components, fins) become :class:`Lump` s at their
+centre of mass with their own inertias. Load-carrying walls carry ``EI = E pi/4 (ro^4 - ri^4)``
+and ``GJ = G pi/2 (ro^4 - ri^4)``; nested tubes add in parallel (an upper bound: slip joints,
+glue lines and rings are not rigid).
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from servoelastic.case.errors import CaseError
+from servoelastic.io.materials import MaterialTable, lookup, missing_modulus
+from servoelastic.io.openrocket import Part
+from servoelastic.io.ork_shapes import transition_radius
+from servoelastic.io.ork_small import (
+    FinGeometry,
+    Lump,
+    button,
+    density,
+    fins,
+    lug,
+    packed,
+    ring,
+)
+from servoelastic.io.ork_xml import number, text
+
+#: Pieces a nose cone or transition shell is cut into along its length.
+SHELL_PIECES = 24
+_GAUSS_X, _GAUSS_W = np.polynomial.legendre.leggauss(6)
+#: OpenRocket's inner-tube cluster names and their tube counts.
+CLUSTERS = {
+    "single": 1,
+    "double": 2,
+    "3-row": 3,
+    "triangle": 3,
+    "4-row": 4,
+    "square": 4,
+    "5-row": 5,
+    "diamond": 4,
+    "6-row": 6,
+    "hexagon": 6,
+    "7-ring": 7,
+    "8-ring": 8,
+    "9-square": 9,
+    "9-ring": 9,
+}
+
+
+@dataclass(frozen=True)
+class Segment:
+    """Mass spread uniformly over ``start .. end`` (m); inertia and stiffness over the span."""
+
+    owner: str
+    start: float
+    end: float
+    mass: float  # kg
+    roll_inertia: float  # kg m^2 about the axis, whole segment
+    bending: float = 0.0  # EI, N m^2
+    torsion: float = 0.0  # GJ, N m^2
+
+
+@dataclass(frozen=True)
+class MotorSlot:
+    """A motor mount's motor for one configuration: its aft end station (m) and names."""
+
+    mount: str
+    aft: float
+    designation: str
+    maker: str
+    length: float  # m, as the design stores it
+    diameter: float
+
+
+@dataclass(frozen=True)
+class Parts:
+    """Everything the components contribute."""
+
+    segments: tuple[Segment, ...]
+    lumps: tuple[Lump, ...]
+    motors: tuple[MotorSlot, ...]
+    fins: tuple[FinGeometry, ...]
+    notes: tuple[str, ...]
+
+    @property
+    def mass(self) -> float:
+        """Total, kg."""
+        return sum(s.mass for s in self.segments) + sum(p.mass for p in self.lumps)
+
+
+class _Context:
+    """The material table and the notes collected while walking the tree."""
+
+    def __init__(self, table: MaterialTable, config: str | None) -> None:
+        self.table = table
+        self.config = config
+        self.notes: list[str] = []
+        self.motors: list[MotorSlot] = []
+        self.fins: list[FinGeometry] = []
+
+    def moduli(self, part: Part) -> tuple[float, float]:
+        element = part.element.find("material")
+        name = "" if element is None else (element.text or "").strip()
+        group = None if element is None else element.get("group")
+        shear = None
+        if element is not None and element.get("shearModulus"):
+            try:
+                shear = float(element.get("shearModulus", ""))
+            except ValueError:
+                shear = None
+        found = lookup(self.table, part.name, name, group, shear, self.notes)
+        if found is None:
+            raise missing_modulus(part.path, name)
+        return found.young, found.shear
+
+
+def _tube(
+    ctx: _Context,
+    part: Part,
+    start: float,
+    length: float,
+    ro: float,
+    ri: float,
+    carries: bool,
+    count: int = 1,
+) -> Segment:
+    rho = density(part)
+    quartic = ro**4 - ri**4
+    bending = torsion = 0.0
+    if carries and quartic > 0 and count == 1:
+        young, shear = ctx.moduli(part)
+        bending, torsion = young * math.pi / 4 * quartic, shear * math.pi / 2 * quartic
+    return Segment(
+        part.path,
+        start,
+        start + length,
+        count * rho * math.pi * (ro**2 - ri**2) * length,
+        count * rho * math.pi / 2 * quartic * length,
+        bending,
+        torsion,
+    )
+
+
+def _shell(ctx: _Context, part: Part, fore: float, aft: float) -> list[Segment]:
+    e = part.element
+    length = part.length
+    shape = (text(e, "shape") or "conical").lower()
+    param = number(e, "shapeparameter", part.path, default=1.0 if shape == "ogive" else 0.0)
+    filled = text(e, "thickness") == "filled"
+    wall = 0.0 if filled else number(e, "thickness", part.path, default=0.0)
+    rho = density(part)
+    young, shear = ctx.moduli(part) if rho > 0 else (0.0, 0.0)
+
+    def radii(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        r = transition_radius(shape, param, x, length, fore, aft)
+        if filled:
+            return r, np.zeros_like(r)
+        h = 1e-6 * length
+        slope = (
+            transition_radius(shape, param, x + h, length, fore, aft)
+            - transition_radius(shape, param, x - h, length, fore, aft)
+        ) / (2 * h)
+        return r, np.maximum(r - wall * np.sqrt(1 + slope**2), 0.0)
+
+    segments = []
+    edges = np.linspace(0.0, length, SHELL_PIECES + 1)
+    for a, b in itertools.pairwise(edges):
+        x = a + (b - a) * (_GAUSS_X + 1) / 2
+        w = (b - a) * _GAUSS_W / 2
+        ro, ri = radii(x)
+        quartic = float(np.dot(w, ro**4 - ri**4))
+        segments.append(
+            Segment(
+                part.path,
+                part.top + a,
+                part.top + b,
+                rho * math.pi * float(np.dot(w, ro**2 - ri**2)),
+                rho * math.pi / 2 * quartic,
+                young * math.pi / 4 * quartic / (b - a),
+                shear * math.pi / 2 * quartic / (b - a),
+            )
+        )
+    for side, sign in (("aft", 1), ("fore", -1)):
+        slen = number(e, f"{side}shoulderlength", part.path, default=0.0)
+        sro = number(e, f"{side}shoulderradius", part.path, default=0.0)
+        if slen <= 0 or sro <= 0:
+            continue
+        sri = max(sro - number(e, f"{side}shoulderthickness", part.path, default=0.0), 0.0)
+        start = part.bottom if sign > 0 else part.top - slen
+        segments.append(_tube(ctx, part, start, slen, sro, sri, carries=rho > 0))
+        if text(e, f"{side}shouldercapped") == "true" and sri > 0:
+            cap = min(sro - sri, slen)
+            at = start + slen - cap if sign > 0 else start
+            segments.append(
+                Segment(
+                    part.path,
+                    at,
+                    at + cap,
+                    rho * math.pi * sri**2 * cap,
+                    rho * math.pi / 2 * sri**4 * cap,
+                )
+            )
+    return segments
+
+
+def _motor_slots(ctx: _Context, part: Part) -> None:
+    mount = part.element.find("motormount")
+    if mount is None:
+        return
+    overhang = number(mount, "overhang", part.path + ".motormount", default=0.0, minimum=-math.inf)
+    for motor in mount.iterfind("motor"):
+        if ctx.config is not None and motor.get("configid") != ctx.config:
+            continue
+        ctx.motors.append(
+            MotorSlot(
+                part.path,
+                part.bottom + overhang,
+                text(motor, "designation") or "",
+                text(motor, "manufacturer") or "",
+                number(motor, "length", part.path + ".motor", default=0.0),
+                number(motor, "diameter", part.path + ".motor", default=0.0),
+            )
+        )
+        break
+
+
+def _own(ctx: _Context, part: Part, siblings: tuple[Part, ...]) -> tuple[list[Segment], list[Lump]]:
+    kind = part.kind
+    if kind == "bodytube":
+        return [
+            _tube(
+                ctx, part, part.top, part.length, part.outer_radius, part.inner_radius, carries=True
+            )
+        ], []
+    if kind in ("nosecone", "transition"):
+        return _shell(ctx, part, part.fore_radius, part.outer_radius), []
+    if kind in ("innertube", "tubecoupler"):
+        cluster = (text(part.element, "clusterconfiguration") or "single").lower()
+        count = CLUSTERS.get(cluster)
+        if count is None:
+            raise CaseError(f"component {part.path}: cluster {cluster!r} is not supported")
+        if count > 1:
+            ctx.notes.append(
+                f"note: {part.path}: a {cluster} cluster of {count} tubes adds "
+                "mass only, no stiffness"
+            )
+        return [
+            _tube(
+                ctx,
+                part,
+                part.top,
+                part.length,
+                part.outer_radius,
+                part.inner_radius,
+                carries=True,
+                count=count,
+            )
+        ], []
+    handlers: dict[str, Callable[[], list[Lump]]] = {
+        "centeringring": lambda: ring(part, siblings),
+        "bulkhead": lambda: ring(part, siblings),
+        "engineblock": lambda: ring(part, siblings),
+        "launchlug": lambda: lug(part),
+        "railbutton": lambda: button(part),
+    }
+    if kind in handlers:
+        return [], handlers[kind]()
+    if kind in ("parachute", "streamer", "shockcord", "masscomponent"):
+        return [], packed(part)
+    return [], fins(part, ctx.notes, ctx.fins)
+
+
+def _scaled(
+    segments: list[Segment], lumps: list[Lump], factor: float
+) -> tuple[list[Segment], list[Lump]]:
+    return (
+        [replace(s, mass=s.mass * factor, roll_inertia=s.roll_inertia * factor) for s in segments],
+        [
+            replace(
+                p,
+                mass=p.mass * factor,
+                pitch_inertia=p.pitch_inertia * factor,
+                roll_inertia=p.roll_inertia * factor,
+            )
+            for p in lumps
+        ],
+    )
+
+
+def _override(
+    part: Part, segments: list[Segment], lumps: list[Lump], notes: list[str]
+) -> tuple[list[Segment], list[Lump]]:
+    """OpenRocket's mass override (scales) and CG override (one lump at that CG)."""
+    mass = sum(s.mass for s in segments) + sum(p.mass for p in lumps)
+    if text(part.element, "overridemass") is not None:
+        wanted = number(part.element, "overridemass", part.path)
+        if mass > 0:
+            segments, lumps = _scaled(segments, lumps, wanted / mass)
+        else:
+            lumps = [*lumps, Lump(part.path, part.top + part.length / 2, wanted)]
+        mass = wanted
+    if text(part.element, "overridecg") is not None and mass > 0:
+        cg = part.top + number(part.element, "overridecg", part.path, minimum=-math.inf)
+        own = (
+            sum(s.mass * (s.start + s.end) / 2 for s in segments)
+            + sum(p.mass * p.station for p in lumps)
+        ) / mass
+        pitch = sum(
+            s.mass * ((s.end - s.start) ** 2 / 12 + ((s.start + s.end) / 2 - own) ** 2)
+            for s in segments
+        ) + sum(p.pitch_inertia + p.mass * (p.station - own) ** 2 for p in lumps)
+        roll = sum(s.roll_inertia for s in segments) + sum(p.roll_inertia for p in lumps)
+        notes.append(f"note: {part.path}: CG override: its mass is one point mass at {cg:.4g} m")
+        segments = [replace(s, mass=0.0, roll_inertia=0.0) for s in segments]
+        lumps = [Lump(part.path, cg, mass, pitch, roll)]
+    return segments, lumps
+
+
+def _walk(
+    ctx: _Context, part: Part, siblings: tuple[Part, ...]
+) -> tuple[list[Segment], list[Lump]]:
+    segments, lumps = ([], []) if part.kind == "stage" else _own(ctx, part, siblings)
+    if part.kind != "stage":
+        _motor_slots(ctx, part)
+    subtree = text(part.element, "overridesubcomponentsmass") == "true"
+    if not subtree:
+        segments, lumps = _override(part, segments, lumps, ctx.notes)
+    for child in part.children:
+        s, p = _walk(ctx, child, part.children)
+        segments += s
+        lumps += p
+    if subtree:
+        segments, lumps = _override(part, segments, lumps, ctx.notes)
+    return segments, lumps
+
+
+def components(stages: tuple[Part, ...], table: MaterialTable, config: str | None) -> Parts:
+    """Every component's segments and lumps, the motors of ``config`` and the fin sets."""
+    ctx = _Context(table, config)
+    segments: list[Segment] = []
+    lumps: list[Lump] = []
+    for stage in stages:
+        s, p = _walk(ctx, stage, stages)
+        segments += s
+        lumps += p
+    return Parts(
+        tuple(segments),
+        tuple(p for p in lumps if p.mass > 0),
+        tuple(ctx.motors),
+        tuple(ctx.fins),
+        tuple(dict.fromkeys(ctx.notes)),
+    )

@@ -1,0 +1,213 @@
+"""Small parts of an OpenRocket design as point masses, and fin sets (mass and planform).
+
+Rings, bulkheads, engine blocks, launch lugs, rail buttons, parachutes, streamers, shock cords,
+mass components and fins: each a :class:`Lump` at its centre of mass with its own pitch and roll
+inertia (kg m^2), per instance.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from servoelastic.case.errors import CaseError
+from servoelastic.io.openrocket import Part
+from servoelastic.io.ork_shapes import equivalent_trapezoid, polygon, trapezoid
+from servoelastic.io.ork_xml import number, text
+
+
+@dataclass(frozen=True)
+class Lump:
+    """A point mass (kg) at ``station`` (m) with its own pitch and roll inertia (kg m^2)."""
+
+    owner: str
+    station: float
+    mass: float
+    pitch_inertia: float = 0.0
+    roll_inertia: float = 0.0
+
+
+@dataclass(frozen=True)
+class FinGeometry:
+    """A fin set as the aerodynamics sees it (trapezoid, m), with its panel count."""
+
+    name: str
+    panels: int
+    root_leading_edge: float
+    root_chord: float
+    tip_chord: float
+    span: float
+    sweep: float
+
+
+def density(part: Part, tag: str = "material") -> float:
+    element = part.element.find(tag)
+    if element is None:
+        return 0.0
+    try:
+        return max(float(element.get("density", "0")), 0.0)
+    except ValueError:
+        raise CaseError(
+            f"{part.path}.{tag} density = {element.get('density')!r}: not a number"
+        ) from None
+
+
+def instances(part: Part) -> list[float]:
+    """Front stations (m) of each instance of a ring, lug or button."""
+    count = int(number(part.element, "instancecount", part.path, default=1.0))
+    gap = number(part.element, "instanceseparation", part.path, default=0.0)
+    return [part.top + i * gap for i in range(max(count, 1))]
+
+
+def ring(part: Part, siblings: tuple[Part, ...]) -> list[Lump]:
+    e = part.element
+    ro_raw = text(e, "outerradius")
+    ro = part.inner_radius if ro_raw in (None, "auto") else number(e, "outerradius", part.path)
+    if part.kind == "engineblock":
+        ri = max(ro - number(e, "thickness", part.path, default=0.0), 0.0)
+    elif part.kind == "bulkhead":
+        ri = 0.0
+    elif text(e, "innerradius") in (None, "auto"):
+        overlapping = [
+            s.outer_radius
+            for s in siblings
+            if s.kind == "innertube" and s.top < part.bottom and s.bottom > part.top
+        ]
+        ri = max(overlapping, default=0.0)
+    else:
+        ri = number(e, "innerradius", part.path)
+    if ri > ro:
+        raise CaseError(f"component {part.path}: inner radius {ri:g} m > outer radius {ro:g} m")
+    mass = density(part) * math.pi * (ro**2 - ri**2) * part.length
+    pitch = mass * ((ro**2 + ri**2) / 4 + part.length**2 / 12)
+    return [
+        Lump(part.path, top + part.length / 2, mass, pitch, mass * (ro**2 + ri**2) / 2)
+        for top in instances(part)
+    ]
+
+
+def lug(part: Part) -> list[Lump]:
+    e = part.element
+    r_lug = part.inner_radius
+    ri = max(r_lug - number(e, "thickness", part.path, default=0.0), 0.0)
+    mass = density(part) * math.pi * (r_lug**2 - ri**2) * part.length
+    arm = part.outer_radius + r_lug
+    return [
+        Lump(part.path, top + part.length / 2, mass, mass * part.length**2 / 12, mass * arm**2)
+        for top in instances(part)
+    ]
+
+
+def button(part: Part) -> list[Lump]:
+    e = part.element
+    outer = number(e, "outerdiameter", part.path, default=0.0)
+    inner = number(e, "innerdiameter", part.path, default=0.0)
+    height = number(e, "height", part.path, default=0.0)
+    flange = number(e, "baseheight", part.path, default=0.0) + number(
+        e, "flangeheight", part.path, default=0.0
+    )
+    volume = math.pi / 4 * (outer**2 * flange + inner**2 * max(height - flange, 0.0))
+    mass = density(part) * volume + number(e, "screwmass", part.path, default=0.0)
+    arm = part.outer_radius + height / 2
+    return [
+        Lump(part.path, top + part.length / 2, mass, mass * outer**2 / 16, mass * arm**2)
+        for top in instances(part)
+    ]
+
+
+def packed(part: Part) -> list[Lump]:
+    e = part.element
+    if part.kind == "masscomponent":
+        mass = number(e, "mass", part.path, default=0.0)
+    elif part.kind == "parachute":
+        d = number(e, "diameter", part.path, default=0.0)
+        lines = number(e, "linecount", part.path, default=0.0) * number(
+            e, "linelength", part.path, default=0.0
+        )
+        mass = density(part) * math.pi * d**2 / 4 + lines * density(part, "linematerial")
+    elif part.kind == "streamer":
+        mass = (
+            density(part)
+            * number(e, "striplength", part.path, default=0.0)
+            * number(e, "stripwidth", part.path, default=0.0)
+        )
+    else:  # shock cord
+        mass = density(part) * number(e, "cordlength", part.path, default=0.0)
+    raw = text(e, "packedradius")
+    r = part.inner_radius if raw in (None, "auto") else number(e, "packedradius", part.path)
+    return [
+        Lump(
+            part.path,
+            part.top + part.length / 2,
+            mass,
+            mass * (3 * r**2 + part.length**2) / 12,
+            mass * r**2 / 2,
+        )
+    ]
+
+
+def fins(part: Part, notes: list[str], found: list[FinGeometry]) -> list[Lump]:
+    """A fin set's panels (and tabs) as lumps; its trapezoid (or equivalent) into ``found``."""
+    e = part.element
+    count = int(
+        number(e, "fincount", part.path, default=number(e, "instancecount", part.path, default=3.0))
+    )
+    t = number(e, "thickness", part.path, default=0.0)
+    if part.kind == "trapezoidfinset":
+        root = number(e, "rootchord", part.path)
+        tip = number(e, "tipchord", part.path, default=0.0)
+        span = number(e, "height", part.path)
+        sweep = number(e, "sweeplength", part.path, default=0.0, minimum=-math.inf)
+        area, cx, cy = trapezoid(root, tip, span, sweep)
+    else:
+        if part.kind == "ellipticalfinset":
+            root, span = number(e, "rootchord", part.path), number(e, "height", part.path)
+            area, cx, cy = math.pi * root * span / 4, root / 2, 4 * span / (3 * math.pi)
+        else:
+            points = [(float(p.get("x", "0")), float(p.get("y", "0"))) for p in e.iter("point")]
+            if len(points) < 3:
+                raise CaseError(f"component {part.path}: a freeform fin needs 3 finpoints or more")
+            x0 = min(p[0] for p in points)
+            area, cx, cy = polygon(points)
+            cx -= x0
+            root, span = part.length, max(p[1] for p in points)
+        tip, sweep = equivalent_trapezoid(area, root, span, cx) if span > 0 else (0.0, 0.0)
+        notes.append(
+            f"warning: {part.path} ({part.kind}) is an equivalent trapezoid for the "
+            f"aerodynamics: same root chord {root:.4g} m, span {span:.4g} m, area "
+            f"{area:.4g} m^2 and centroid station; tip chord {tip:.4g} m, sweep {sweep:.4g} m"
+        )
+    rho = density(part)
+    lumps = []
+    if span > 0 and root > 0:
+        found.append(FinGeometry(part.path, count, part.top, root, tip, span, sweep))
+        mass = count * rho * area * t
+        arm = part.outer_radius + cy
+        lumps.append(Lump(part.path, part.top + cx, mass, mass * root**2 / 12, mass * arm**2))
+    tab_h = number(e, "tabheight", part.path, default=0.0)
+    tab_l = number(e, "tablength", part.path, default=0.0)
+    if tab_h > 0 and tab_l > 0:
+        tab = e.find("tabposition")
+        where = (tab.get("relativeto", "front") if tab is not None else "front").lower()
+        shift = number(e, "tabposition", part.path, default=0.0, minimum=-math.inf)
+        start = {
+            "front": 0.0,
+            "top": 0.0,
+            "center": root / 2 - tab_l / 2,
+            "middle": root / 2 - tab_l / 2,
+            "end": root - tab_l,
+            "bottom": root - tab_l,
+        }.get(where, 0.0)
+        mass = count * rho * tab_h * tab_l * t
+        lumps.append(
+            Lump(
+                part.path,
+                part.top + start + shift + tab_l / 2,
+                mass,
+                mass * tab_l**2 / 12,
+                mass * (part.outer_radius - tab_h / 2) ** 2,
+            )
+        )
+    if number(e, "filletradius", part.path, default=0.0) > 0:
+        notes.append(f"note: {part.path}: fin fillets are left out of the mass")
+    return lumps
