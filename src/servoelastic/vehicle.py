@@ -41,6 +41,29 @@ class PointMass:
 
 
 @dataclass(frozen=True)
+class Propellant:
+    """A propellant grain spread uniformly between two stations.
+
+    Attributes
+    ----------
+    start, end : float
+        Stations of the grain's ends, m aft of the nose tip (``start < end``).
+    mass : float
+        Loaded mass, kg.
+    roll_inertia_per_length : float
+        Polar mass moment of inertia per length of the loaded grain, kg m (scaled with
+        the remaining mass like the mass per length).
+    name : str
+    """
+
+    start: float
+    end: float
+    mass: float
+    roll_inertia_per_length: float = 0.0
+    name: str = ""
+
+
+@dataclass(frozen=True)
 class Structure:
     """Beam properties along the body, linear between stations.
 
@@ -61,6 +84,11 @@ class Structure:
         Structural damping ratios of every bending / torsion mode (the seed's mu_i, nu_i).
     elements : int or None
         Number of beam elements; ``None`` lets the solver choose its converged default.
+    propellant : tuple of Propellant
+        Grains added to the tables (which describe the dry vehicle).
+    propellant_fraction : float
+        Remaining fraction of every grain's loaded mass, 0 (burnt out) .. 1 (loaded); what
+        remains stays spread uniformly over the grain (see ``structure/grain.py``).
     """
 
     station: FloatArray
@@ -72,6 +100,8 @@ class Structure:
     bending_damping_ratio: float = 0.0
     torsion_damping_ratio: float = 0.0
     elements: int | None = None
+    propellant: tuple[Propellant, ...] = ()
+    propellant_fraction: float = 1.0
 
     @property
     def length(self) -> float:
@@ -175,6 +205,36 @@ class Flight:
 
 
 @dataclass(frozen=True)
+class Trajectory:
+    """A flight history: time (s), altitude (m) and Mach number and/or speed (m/s).
+
+    Attributes
+    ----------
+    time, altitude : ndarray
+        Strictly increasing time, s; altitude above sea level, m.
+    mach, speed : ndarray or None
+        At least one is given; the other comes from the standard atmosphere.
+    mass : ndarray or None
+        Total vehicle mass, kg; the remaining propellant is ``mass - dry mass``.
+    burn_time : float or None
+        Without ``mass``: the propellant burns linearly from t = 0 to ``burn_time`` (s).
+    every : int
+        Analyse every ``every``-th point (the first and last are always kept).
+    source : str
+        Where the data came from (a file name or ``"[trajectory]"``), for messages.
+    """
+
+    time: FloatArray
+    altitude: FloatArray
+    mach: FloatArray | None = None
+    speed: FloatArray | None = None
+    mass: FloatArray | None = None
+    burn_time: float | None = None
+    every: int = 1
+    source: str = "[trajectory]"
+
+
+@dataclass(frozen=True)
 class TransferFunction:
     """Rational transfer function in s, coefficients highest power first."""
 
@@ -264,3 +324,4 @@ class Vehicle:
     control: dict[str, ControlLoop] = field(default_factory=dict)
     analysis: Analysis = Analysis()
     requirements: Requirements | None = None
+    trajectory: Trajectory | None = None

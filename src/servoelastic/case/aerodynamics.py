@@ -34,6 +34,8 @@ class FlightSection(CaseModel):
 
     mach: Positive
     speed: Positive
+    # remaining propellant at this condition (0 burnt out .. 1 loaded; case/propellant.py)
+    propellant_fraction: Annotated[float, Field(ge=0.0, le=1.0, allow_inf_nan=False)] = 1.0
 
     def to_flight(self) -> Flight:
         """The core's :class:`~servoelastic.vehicle.Flight`."""

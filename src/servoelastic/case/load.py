@@ -9,6 +9,7 @@ from __future__ import annotations
 import copy
 import tomllib
 from collections.abc import Callable, Iterable, Sequence
+from dataclasses import replace
 from importlib import resources
 from pathlib import Path
 from typing import Any
@@ -135,9 +136,15 @@ _UNION_TAGS = {"int", "float", "str", "bool", "none", "literal", "list", "dict"}
 
 
 def load_case_document(
-    document: dict[str, Any], name: str = "case", overrides: Iterable[str] = ()
+    document: dict[str, Any],
+    name: str = "case",
+    overrides: Iterable[str] = (),
+    base_dir: Path | None = None,
 ) -> Vehicle:
-    """Validate an already parsed case document and convert it to a :class:`Vehicle`."""
+    """Validate an already parsed case document and convert it to a :class:`Vehicle`.
+
+    ``base_dir`` is where a ``[trajectory] file`` is looked for (default: the current
+    directory)."""
     from servoelastic.case.checks import CROSS_CHECKS
 
     doc = apply_overrides(document, overrides)
@@ -147,7 +154,7 @@ def load_case_document(
         raise CaseError(format_validation_error(exc)) from None
     for check in CROSS_CHECKS:
         check(case)
-    return to_vehicle(case, name)
+    return to_vehicle(case, name, base_dir)
 
 
 def load_case(path: str | Path | None = None, overrides: Iterable[str] = ()) -> Vehicle:
@@ -167,18 +174,31 @@ def load_case(path: str | Path | None = None, overrides: Iterable[str] = ()) -> 
     """
     file = bundled_case_path() if path is None else Path(path)
     document = read_toml(file)
-    return load_case_document(document, name=file.stem, overrides=overrides)
+    return load_case_document(document, name=file.stem, overrides=overrides, base_dir=file.parent)
 
 
-def to_vehicle(case: CaseFile, default_name: str) -> Vehicle:
-    """Convert a validated schema object to the core's :class:`Vehicle`."""
+def to_vehicle(case: CaseFile, default_name: str, base_dir: Path | None = None) -> Vehicle:
+    """Convert a validated schema object to the core's :class:`Vehicle`.
+
+    The structure carries the ``[flight] propellant_fraction`` (1 = loaded without
+    ``[flight]``); a ``[trajectory] file`` is read relative to ``base_dir``.
+    """
+    structure = case.structure.to_structure()
+    if case.flight is not None:
+        structure = replace(structure, propellant_fraction=case.flight.propellant_fraction)
+    trajectory = None
+    if case.trajectory is not None:
+        from servoelastic.io.trajectory import to_trajectory
+
+        trajectory = to_trajectory(case.trajectory, structure, base_dir or Path.cwd())
     return Vehicle(
         name=case.name or default_name,
-        structure=case.structure.to_structure(),
+        structure=structure,
         aerodynamics=None if case.aerodynamics is None else case.aerodynamics.to_aerodynamics(),
         flight=None if case.flight is None else case.flight.to_flight(),
         control={} if case.control is None else case.control.to_loops(),
         analysis=case.analysis.to_analysis(),
         requirements=None if case.requirements is None else case.requirements.to_requirements(),
         description=case.description or "",
+        trajectory=trajectory,
     )

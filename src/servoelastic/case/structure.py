@@ -18,6 +18,7 @@ from servoelastic.case.base import (
     check_table_lengths,
 )
 from servoelastic.case.errors import field_error
+from servoelastic.case.propellant import PropellantSection
 from servoelastic.vehicle import PointMass, Structure
 
 #: Largest mesh a case may ask for (see ``structure.elements``).
@@ -47,6 +48,7 @@ class StructureSection(CaseModel):
     # the frequencies (rounding ~1e-7 at 2000); the default (200) is converged to 1e-7
     elements: Annotated[int, Field(ge=2, le=MAX_ELEMENTS, strict=True)] | None = None
     point_mass: list[PointMassSection] = []
+    propellant: list[PropellantSection] = []
 
     @model_validator(mode="after")
     def _tables_consistent(self) -> StructureSection:
@@ -94,6 +96,7 @@ class StructureSection(CaseModel):
             bending_damping_ratio=self.bending_damping_ratio,
             torsion_damping_ratio=self.torsion_damping_ratio,
             elements=self.elements,
+            propellant=tuple(g.to_propellant() for g in self.propellant),
         )
 
 

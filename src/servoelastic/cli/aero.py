@@ -42,7 +42,10 @@ def structure_cg_station(structure: Structure) -> float:
     for pm in structure.point_masses:
         mass += pm.mass
         moment += pm.mass * pm.station
-    return moment / mass
+    from servoelastic.structure.grain import grain_moments  # the remaining propellant
+
+    grain_mass, grain_moment, _ = grain_moments(structure)
+    return (moment + grain_moment) / (mass + grain_mass)
 
 
 def command(

@@ -18,6 +18,7 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy import sparse
 
+from servoelastic.structure.grain import grain_ends, grain_mass_per_length
 from servoelastic.vehicle import FloatArray, Structure
 
 #: Elements of the default mesh. Bending (Hermite cubics) and torsion (quadratic
@@ -55,8 +56,8 @@ class Mesh:
 
 
 def key_stations(structure: Structure) -> FloatArray:
-    """Stations that must be nodes: every table station and every point-mass station, m."""
-    points = [pm.station for pm in structure.point_masses]
+    """Stations that must be nodes: every table station, point-mass station and grain end, m."""
+    points = [pm.station for pm in structure.point_masses] + grain_ends(structure)
     keys = np.unique(np.concatenate([structure.station, np.asarray(points, dtype=float)]))
     # A sliver element (two key stations a hair apart) ruins the conditioning (its EI/h^3
     # dwarfs the rest: rounding reaches 2e-9 at 1e-7 L and the solve fails at 1e-8 L), so
@@ -203,7 +204,8 @@ def node_index(mesh: Mesh, station: float) -> int:
 def bending_matrices(structure: Structure, mesh: Mesh) -> tuple[sparse.csr_array, sparse.csr_array]:
     """Global bending stiffness (N m^2 -> N/m, ...) and consistent mass (kg) matrices.
 
-    Point masses add their mass on the translation dof and their own pitch inertia
+    The remaining propellant adds its uniform mass per length over each grain (see
+    :mod:`.grain`). Point masses add their mass on the translation dof and their own pitch inertia
     (kg m^2) on the slope dof of their node. The distributed rotary inertia of the
     cross-sections is neglected (Euler-Bernoulli).
 
@@ -215,7 +217,7 @@ def bending_matrices(structure: Structure, mesh: Mesh) -> tuple[sparse.csr_array
     s = gauss_stations(mesh)
     xi = np.broadcast_to(GAUSS_POINTS[None, :], s.shape)
     ei = table(structure, structure.bending_stiffness, s)
-    m = table(structure, structure.mass_per_length, s)
+    m = table(structure, structure.mass_per_length, s) + grain_mass_per_length(structure, s)
     n = hermite_basis(xi, h)  # (4, n_el, n_g)
     b = hermite_basis_curvature(xi, h)
     weight = GAUSS_WEIGHTS[None, :] * h  # (n_el, n_g)

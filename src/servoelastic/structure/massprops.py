@@ -4,7 +4,7 @@ The distributed mass is integrated in closed form interval by interval (Simpson'
 is exact for the cubic integrands ``m(s) s^k``, k <= 2); point masses add their mass at
 their station and their own inertias. The cross-sections' own rotary inertia in pitch is
 not part of the Euler-Bernoulli model and is left out, consistently with the beam's
-mass matrix (see docs/structure.md).
+mass matrix (see docs/structure.md). Propellant grains add uniform rods (``grain.py``).
 """
 
 from __future__ import annotations
@@ -13,6 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from servoelastic.structure.grain import grain_moments, grain_roll_inertia
 from servoelastic.vehicle import FloatArray, Structure
 
 
@@ -58,14 +59,16 @@ def mass_properties(structure: Structure) -> MassProperties:
         integral is 0 when the case gives no roll inertia per length).
     """
     m0, m1, _ = _moments(structure.station, structure.mass_per_length)
+    g0, g1, _ = grain_moments(structure)
     points = structure.point_masses
-    mass = m0 + sum(p.mass for p in points)
-    cg = (m1 + sum(p.mass * p.station for p in points)) / mass
+    mass = m0 + g0 + sum(p.mass for p in points)
+    cg = (m1 + g1 + sum(p.mass * p.station for p in points)) / mass
     # second moment taken about the CG directly rather than by the parallel-axis shift,
     # which would cancel digits when the stations are large compared with the length
     _, _, about_cg = _moments(structure.station - cg, structure.mass_per_length)
+    about_cg += grain_moments(structure, about=cg)[2]
     pitch = about_cg + sum(p.mass * (p.station - cg) ** 2 + p.pitch_inertia for p in points)
-    roll = sum(p.roll_inertia for p in points)
+    roll = sum(p.roll_inertia for p in points) + grain_roll_inertia(structure)
     if structure.roll_inertia_per_length is not None:
         roll += line_integral(structure.station, structure.roll_inertia_per_length)
     return MassProperties(mass=mass, cg_station=cg, pitch_inertia=pitch, roll_inertia=roll)

@@ -22,6 +22,7 @@ from servoelastic.structure.fem import (
     node_index,
     table,
 )
+from servoelastic.structure.grain import grain_roll_inertia_per_length
 from servoelastic.vehicle import FloatArray, Structure
 
 
@@ -76,7 +77,7 @@ def torsion_matrices(structure: Structure, mesh: Mesh) -> tuple[sparse.csr_array
     dn = quadratic_basis_slope(xi, h)
     weight = GAUSS_WEIGHTS[None, :] * h
     gj = table(structure, gj_table, s)
-    ip = table(structure, inertia_table, s)
+    ip = table(structure, inertia_table, s) + grain_roll_inertia_per_length(structure, s)
     k_el = np.einsum("ieg,jeg,eg->eij", dn, dn, gj * weight)
     m_el = np.einsum("ieg,jeg,eg->eij", n, n, ip * weight)
     size = torsion_size(mesh)

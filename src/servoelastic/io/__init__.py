@@ -1,0 +1,1 @@
+"""Input edges: files other than the case file (trajectories, ...)."""

@@ -1,0 +1,329 @@
+"""Reading a flight history: a CSV export or the case's inline arrays -> ``Trajectory``.
+
+The input edge of the trajectory analysis (the core in ``servoelastic.trajectory`` never
+reads files). Headers are matched by name after dropping a leading ``#``, a unit in
+parentheses or brackets and the case: ``"Time (s)"``, ``"# Time (s)"``, ``"time[s]"`` are
+all ``time``. The unit in the header is converted to SI (``g``, ``lb`` -> kg; ``ft``,
+``km`` -> m; ``ft/s``, ``km/h`` -> m/s; ``ms`` -> s). OpenRocket CSV exports ("Time (s)",
+"Altitude (m)", "Mach number", "Total velocity (m/s)", "Mass (g)") and RocketPy exports
+("# Time (s)", "Z (m)" or "Altitude AGL (m)", "Mach Number", "Speed - Velocity Magnitude
+(m/s)") are read as they are; ``[trajectory.columns]`` names the headers of any other file.
+Every problem is one :class:`~servoelastic.case.errors.CaseError` line naming the file,
+the row (1-based line of the file) and the column.
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+import re
+from collections.abc import Callable
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from servoelastic.case.errors import CaseError
+from servoelastic.vehicle import FloatArray, Structure, Trajectory
+
+if TYPE_CHECKING:
+    from servoelastic.case.propellant import TrajectorySection
+
+#: Altitudes the standard atmosphere covers, m (servoelastic.atmosphere: 0 .. 86 km).
+ALTITUDE_RANGE = (0.0, 86_000.0)
+
+#: A trajectory mass may lie this far (relative) outside dry .. loaded mass and is clipped
+#: there: exports round the mass (OpenRocket writes grams with a few digits).
+MASS_TOLERANCE = 0.01
+
+#: Header names (lower case, unit removed) read as each of our columns, first match wins.
+ALIASES: dict[str, tuple[str, ...]] = {
+    "time": ("time", "t"),
+    # RocketPy's Z is above sea level, preferred to its "altitude agl"
+    "altitude": ("altitude", "z", "altitude asl", "altitude agl", "height"),
+    "mach": ("mach", "mach number"),
+    "speed": (
+        "speed",
+        "total velocity",
+        "speed - velocity magnitude",
+        "velocity magnitude",
+        "velocity",
+        "airspeed",
+    ),
+    "mass": ("mass", "total mass"),
+}
+
+#: Unit (lower case, as in a header) -> factor to SI, per column.
+UNITS: dict[str, dict[str, float]] = {
+    "time": {"": 1.0, "s": 1.0, "ms": 1e-3, "min": 60.0},
+    "altitude": {"": 1.0, "m": 1.0, "km": 1e3, "ft": 0.3048},
+    "mach": {"": 1.0, "-": 1.0, "1": 1.0},
+    "speed": {"": 1.0, "m/s": 1.0, "km/h": 1.0 / 3.6, "ft/s": 0.3048, "kn": 1852.0 / 3600.0},
+    "mass": {"": 1.0, "kg": 1.0, "g": 1e-3, "lb": 0.45359237},
+}
+
+_UNIT = re.compile(r"^(.*?)\s*[\(\[]([^\)\]]*)[\)\]]\s*$")
+
+
+def split_header(header: str) -> tuple[str, str]:
+    """``"# Time (s)"`` -> ``("time", "s")``: name and unit, lower case, stripped."""
+    text = header.replace("\u200b", "").replace("\ufeff", "").strip().lstrip("#").strip()
+    match = _UNIT.match(text)
+    name, unit = (match.group(1), match.group(2)) if match else (text, "")
+    return " ".join(name.lower().split()), unit.strip().lower()
+
+
+def _sniff(line: str) -> str:
+    counts = {d: line.count(d) for d in (",", ";", "\t")}
+    best = max(counts, key=lambda d: counts[d])
+    return best if counts[best] else ","
+
+
+def _is_number(text: str) -> bool:
+    try:
+        float(text)
+    except ValueError:
+        return False
+    return True
+
+
+def read_table(path: Path) -> tuple[list[str], list[tuple[int, list[str]]]]:
+    """Headers and data rows ``(line number, fields)`` of a CSV export.
+
+    The header is the nearest line above the first data line (a line whose first field is
+    a number) with as many fields; comment lines (``#``) after the data starts are
+    skipped (OpenRocket's events).
+    """
+    try:
+        text = path.read_text(encoding="utf-8-sig")
+    except FileNotFoundError:
+        raise CaseError(f"trajectory.file = {str(path)!r}: the file does not exist") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise CaseError(f"trajectory.file = {str(path)!r}: cannot be read ({exc})") from None
+    lines = text.splitlines()
+    first_data = next(
+        (
+            i
+            for i, line in enumerate(lines)
+            if line.strip()
+            and not line.lstrip().startswith("#")
+            and _is_number(re.split(r"[,;\t]", line)[0].strip())
+        ),
+        None,
+    )
+    if first_data is None:
+        raise CaseError(f"trajectory.file = {str(path)!r}: no data rows (numbers) found")
+    delimiter = _sniff(lines[first_data])
+    width = len(next(csv.reader([lines[first_data]], delimiter=delimiter)))
+    # the nearest line above with as many fields (OpenRocket puts event comments between)
+    header_line = next(
+        (
+            lines[i]
+            for i in range(first_data - 1, -1, -1)
+            if len(next(csv.reader([lines[i]], delimiter=delimiter), [])) == width
+        ),
+        None,
+    )
+    if header_line is None:
+        raise CaseError(f"trajectory.file = {str(path)!r}: no header line above the data")
+    headers = [h.strip() for h in next(csv.reader([header_line], delimiter=delimiter))]
+    rows = []
+    for i in range(first_data, len(lines)):
+        line = lines[i]
+        if not line.strip() or line.lstrip().startswith("#"):
+            continue
+        rows.append((i + 1, [f.strip() for f in next(csv.reader([line], delimiter=delimiter))]))
+    return headers, rows
+
+
+def find_columns(headers: list[str], mapping: dict[str, str | None], source: str) -> dict[str, int]:
+    """Index of each of our columns in ``headers`` (those found)."""
+    names = [split_header(h)[0] for h in headers]
+    found: dict[str, int] = {}
+    for ours, aliases in ALIASES.items():
+        wanted = mapping.get(ours)
+        if wanted is not None:
+            key = split_header(wanted)[0]
+            hits = [i for i, h in enumerate(headers) if h == wanted or names[i] == key]
+            if not hits:
+                raise CaseError(
+                    f"trajectory.columns.{ours} = {wanted!r}: no such column in {source} "
+                    f"(columns: {', '.join(repr(h) for h in headers)})"
+                )
+            found[ours] = hits[0]
+            continue
+        for alias in aliases:
+            if alias in names:
+                found[ours] = names.index(alias)
+                break
+    return found
+
+
+def _column_error(source: str, row: int | None, header: str, reason: str) -> CaseError:
+    where = f"{source}" if row is None else f"{source}, row {row}"
+    return CaseError(f"{where}, column {header!r}: {reason}")
+
+
+def read_trajectory_file(
+    path: Path, mapping: dict[str, str | None]
+) -> dict[str, tuple[FloatArray, list[int], str]]:
+    """Columns (SI values, file line numbers, header) of a trajectory CSV."""
+    source = f"trajectory file {str(path)!r}"
+    headers, rows = read_table(path)
+    index = find_columns(headers, mapping, source)
+    for required in ("time", "altitude"):
+        if required not in index:
+            raise CaseError(
+                f"{source}: no {required} column (columns: "
+                f"{', '.join(repr(h) for h in headers)}); name it in [trajectory.columns]"
+            )
+    if "mach" not in index and "speed" not in index:
+        raise CaseError(
+            f"{source}: no Mach number or speed column (columns: "
+            f"{', '.join(repr(h) for h in headers)}); name one in [trajectory.columns]"
+        )
+    out: dict[str, tuple[FloatArray, list[int], str]] = {}
+    for ours, col in index.items():
+        header = headers[col]
+        unit = split_header(header)[1]
+        factor = UNITS[ours].get(unit)
+        if factor is None:
+            raise _column_error(
+                source,
+                None,
+                header,
+                f"unit {unit!r} not understood (known: {', '.join(u for u in UNITS[ours] if u)})",
+            )
+        values = []
+        for line, fields in rows:
+            text = fields[col] if col < len(fields) else ""
+            try:
+                value = float(text)
+            except ValueError:
+                raise _column_error(source, line, header, f"{text!r} is not a number") from None
+            values.append(value * factor)
+        out[ours] = (np.asarray(values, dtype=float), [line for line, _ in rows], header)
+    return out
+
+
+def check_columns(
+    columns: dict[str, tuple[FloatArray, list[int] | None, str]],
+    where: Callable[[str, int], str],
+) -> None:
+    """Finite values, strictly increasing time, altitudes in the atmosphere, Mach and
+    speed >= 0 (the mass is checked against the vehicle by :func:`check_mass`);
+    ``where(column, index)`` names the place of a bad value."""
+    for name, (values, _, _) in columns.items():
+        for i, v in enumerate(values):
+            if not math.isfinite(v):
+                raise CaseError(f"{where(name, i)}: {v!r} is not a finite number")
+    time = columns["time"][0]
+    for i in range(1, time.size):
+        if not time[i] > time[i - 1]:
+            raise CaseError(
+                f"{where('time', i)}: time {time[i]!r} s does not increase (previous "
+                f"{time[i - 1]!r} s); the time must increase strictly"
+            )
+    low, high = ALTITUDE_RANGE
+    for i, h in enumerate(columns["altitude"][0]):
+        if not low <= h <= high:
+            raise CaseError(
+                f"{where('altitude', i)}: altitude {h!r} m lies outside the standard "
+                f"atmosphere ({low:g} .. {high:g} m above sea level)"
+            )
+    # on the pad (Mach 0) is allowed: the analysis skips points without airflow
+    for name, unit, least in (("mach", "-", 0.0), ("speed", "m/s", 0.0)):
+        if name in columns:
+            for i, v in enumerate(columns[name][0]):
+                if not v >= least:
+                    raise CaseError(f"{where(name, i)}: {v!r} {unit} must be >= 0")
+
+
+def check_mass(mass: FloatArray, structure: Structure, where: Callable[[int], str]) -> FloatArray:
+    """The trajectory mass (kg) within dry .. loaded mass (clipped inside the tolerance)."""
+    from dataclasses import replace
+
+    from servoelastic.structure.massprops import mass_properties
+
+    dry = mass_properties(replace(structure, propellant_fraction=0.0)).mass
+    loaded = mass_properties(replace(structure, propellant_fraction=1.0)).mass
+    slack = MASS_TOLERANCE * loaded
+    for i, m in enumerate(mass):
+        if m < dry - slack:
+            raise CaseError(
+                f"{where(i)}: mass {m:.6g} kg is below the dry mass {dry:.6g} kg (the "
+                f"structure tables and point masses, without propellant)"
+            )
+        if m > loaded + slack:
+            raise CaseError(
+                f"{where(i)}: mass {m:.6g} kg is above the loaded mass {loaded:.6g} kg "
+                f"(dry {dry:.6g} kg plus {loaded - dry:.6g} kg of [[structure.propellant]])"
+            )
+    return np.clip(mass, dry, loaded)
+
+
+def to_trajectory(section: TrajectorySection, structure: Structure, base_dir: Path) -> Trajectory:
+    """Read and check ``[trajectory]`` (a file relative to ``base_dir``, or inline arrays)."""
+    columns: dict[str, tuple[FloatArray, list[int] | None, str]]
+    if section.file is not None:
+        path = Path(section.file)
+        path = path if path.is_absolute() else base_dir / path
+        mapping = {} if section.columns is None else section.columns.model_dump()
+        columns = dict(read_trajectory_file(path, mapping).items())
+        source = f"trajectory file {str(path)!r}"
+
+        def where(name: str, i: int) -> str:
+            _, lines, header = columns[name]
+            assert lines is not None
+            return f"{source}, row {lines[i]}, column {header!r}"
+
+        if columns["time"][0].size == 0:
+            raise CaseError(f"{source}: no data rows")
+    else:
+        source = "[trajectory]"
+        columns = {
+            name: (np.asarray(values, dtype=float), None, name)
+            for name in ("time", "altitude", "mach", "speed", "mass")
+            if (values := getattr(section, name)) is not None
+        }
+
+        def where(name: str, i: int) -> str:
+            return f"trajectory.{name}[{i}] = {columns[name][0][i]!r}"
+
+    offset = section.altitude_offset
+    if offset:
+        values, lines, header = columns["altitude"]
+        columns["altitude"] = (values + offset, lines, header)
+    check_columns(columns, where)
+    mass = None
+    if "mass" in columns:
+        mass = check_mass(columns["mass"][0], structure, lambda i: where("mass", i))
+    elif structure.propellant and section.burn_time is None:
+        raise CaseError(
+            f"{source}: no mass column and no trajectory.burn_time (s): the vehicle has "
+            "propellant, so give one of them"
+        )
+    return Trajectory(
+        time=columns["time"][0],
+        altitude=columns["altitude"][0],
+        mach=columns["mach"][0] if "mach" in columns else None,
+        speed=columns["speed"][0] if "speed" in columns else None,
+        mass=mass,
+        burn_time=section.burn_time,
+        every=section.every,
+        source=source,
+    )
+
+
+__all__ = [
+    "ALIASES",
+    "ALTITUDE_RANGE",
+    "MASS_TOLERANCE",
+    "UNITS",
+    "check_columns",
+    "find_columns",
+    "read_table",
+    "read_trajectory_file",
+    "split_header",
+    "to_trajectory",
+]
