@@ -1,4 +1,5 @@
-"""Input edge for other tools' files: OpenRocket designs (.ork) and RASP motors (.eng).
+"""Input edges: files other than the case file (trajectories, OpenRocket designs (.ork),
+RASP motors (.eng), ...).
 
 Nothing here is imported by ``import servoelastic``; the CLI imports it on demand.
 """
