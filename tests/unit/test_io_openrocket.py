@@ -29,6 +29,7 @@ from servoelastic.io.ork_shapes import SHAPES, equivalent_trapezoid, nose_radius
 from servoelastic.io.rasp import find_motor, parse_rasp
 
 RHO_CARD, RHO_PLASTIC = 680.0, 1000.0
+PLASTIC_T = '<material type="bulk" density="1000.0" group="Plastics">Polystyrene</material>'
 
 
 def parts_of(tmp_path: Path, xml: str):
@@ -115,12 +116,21 @@ def test_tables_conserve_mass_exactly(tmp_path: Path) -> None:
     imported = import_ork(path, eng)
     s = imported.document["structure"]
     assert np.all(np.diff(s["station"]) > 0)
-    total = np.trapezoid(s["mass_per_length"], s["station"]) + sum(
-        p["mass"] for p in s["point_mass"]
+    grains = s["propellant"]
+    assert [(g["start"], g["end"], g["mass"]) for g in grains] == [(0.53, 0.6, 0.01)]
+    total = (
+        np.trapezoid(s["mass_per_length"], s["station"])
+        + sum(p["mass"] for p in s["point_mass"])
+        + sum(g["mass"] for g in grains)
     )
     _, parts = parts_of(tmp_path, FULL)
     assert total == pytest.approx(parts.mass + 0.025, rel=1e-12)  # the motor's 25 g
     assert imported.checks[0][1] == pytest.approx(parts.mass + 0.025, rel=1e-12)
+    # the fixture's maximum qbar is its second row, where OpenRocket's mass (0.19 kg) says
+    # the 10 g grain is burnt (0.2 kg at t = 0); the trajectory's mass is ours
+    assert imported.document["flight"]["propellant_fraction"] == pytest.approx(0.0, abs=1e-12)
+    masses = imported.document["trajectory"]["mass"]
+    assert masses == pytest.approx([parts.mass + 0.025, parts.mass + 0.015, parts.mass + 0.015])
 
 
 def test_thin_wall_bending_stiffness_limit(tmp_path: Path) -> None:
@@ -219,3 +229,102 @@ def test_unknown_load_carrying_material_is_an_error(tmp_path: Path) -> None:
     )
     with pytest.raises(CaseError, match=r"'Unobtainium' has no elastic modulus.*--materials"):
         parts_of(tmp_path, design(nose() + odd))
+
+
+def _one(tmp_path: Path, child: str, name: str) -> tuple[float, float, object]:
+    _, parts = parts_of(tmp_path, design(nose() + tube(child)))
+    return (*owned(parts, name), parts)
+
+
+def test_bulkhead_engine_block_lug_button(tmp_path: Path) -> None:
+    bulk = f"""<bulkhead><name>B</name><axialoffset method="middle">0.0</axialoffset>{CARD}
+      <length>0.01</length><outerradius>auto</outerradius></bulkhead>"""
+    m, x, _ = _one(tmp_path, bulk, "/B")
+    assert m == pytest.approx(RHO_CARD * math.pi * 0.019**2 * 0.01)
+    assert x == pytest.approx(0.1 + 0.25)  # middle-aligned in the body tube
+    block = INNER.replace(
+        "</motormount>",
+        f"""</motormount><subcomponents><engineblock><name>K</name>{CARD}
+      <axialoffset method="top">0.0</axialoffset><length>0.005</length>
+      <outerradius>auto</outerradius><thickness>0.002</thickness></engineblock></subcomponents>""",
+    )
+    m, x, _ = _one(tmp_path, block, "/K")
+    assert m == pytest.approx(RHO_CARD * math.pi * (0.0095**2 - 0.0075**2) * 0.005)
+    assert x == pytest.approx(0.5 + 0.0025)  # top of the mount (bottom-aligned, 0.1 long)
+    lug = f"""<launchlug><name>L</name><axialoffset method="absolute">0.2</axialoffset>{CARD}
+      <radius>0.005</radius><thickness>0.001</thickness><length>0.03</length>
+      <instancecount>2</instancecount><instanceseparation>0.1</instanceseparation></launchlug>"""
+    m, x, parts = _one(tmp_path, lug, "/L")
+    assert m == pytest.approx(2 * RHO_CARD * math.pi * (0.005**2 - 0.004**2) * 0.03)
+    assert x == pytest.approx(0.2 + 0.015 + 0.05)  # two instances 0.1 m apart
+    lugs = [p for p in parts.lumps if p.owner.endswith("/L")]
+    assert lugs[0].roll_inertia == pytest.approx(lugs[0].mass * (0.02 + 0.005) ** 2)
+    button = """<railbutton><name>R</name><axialoffset method="top">0.3</axialoffset>
+      <material type="bulk" density="1200" group="Plastics">Delrin</material>
+      <outerdiameter>0.01</outerdiameter><innerdiameter>0.006</innerdiameter>
+      <height>0.008</height><baseheight>0.002</baseheight><flangeheight>0.002</flangeheight>
+      <screwheight>0.003</screwheight></railbutton>"""
+    m, x, _ = _one(tmp_path, button, "/R")
+    volume = math.pi / 4 * (0.01**2 * 0.004 + 0.006**2 * 0.004) + 2 / 3 * math.pi * 0.005**2 * 0.003
+    assert m == pytest.approx(1200 * volume)
+    assert x == pytest.approx(0.1 + 0.3 + 0.005)  # aligned on its outer diameter
+
+
+def test_streamer_and_shock_cord(tmp_path: Path) -> None:
+    streamer = """<streamer><name>S</name><packedlength>0.03</packedlength>
+      <material type="surface" density="0.04" group="Fabrics">Mylar</material>
+      <striplength>1.0</striplength><stripwidth>0.05</stripwidth></streamer>"""
+    m, x, _ = _one(tmp_path, streamer, "/S")
+    assert (m, x) == pytest.approx((0.04 * 0.05, 0.1 + 0.015))  # top 0 by default
+    cord = """<shockcord><name>C</name><axialoffset method="bottom">0.0</axialoffset>
+      <packedlength>0.02</packedlength><cordlength>2.0</cordlength>
+      <material type="line" density="0.003" group="Custom">Kevlar</material></shockcord>"""
+    m, x, _ = _one(tmp_path, cord, "/C")
+    assert (m, x) == pytest.approx((0.006, 0.6 - 0.01))
+
+
+def test_transition_shoulder_and_two_stages(tmp_path: Path) -> None:
+    shoulder = (
+        "<aftshoulderradius>0.019</aftshoulderradius><aftshoulderlength>0.03"
+        "</aftshoulderlength><aftshoulderthickness>0.001</aftshoulderthickness>"
+        "<aftshouldercapped>true</aftshouldercapped>"
+    )
+    transition = f"""<transition><name>T</name>{PLASTIC_T}<length>0.05</length>
+      <thickness>filled</thickness><shape>conical</shape><foreradius>auto</foreradius>
+      <aftradius>0.03</aftradius></transition>"""
+    booster = (
+        tube()
+        .replace("<name>Body</name>", "<name>Booster</name>")
+        .replace("<radius>auto</radius>", "<radius>0.03</radius>")
+    )
+    xml = design(nose(shoulder) + tube() + transition).replace(
+        "</subcomponents></stage>",
+        f"</subcomponents></stage><stage><name>Booster</name><subcomponents>{booster}"
+        "</subcomponents></stage>",
+    )
+    d, parts = parts_of(tmp_path, xml)
+    assert d.length == pytest.approx(0.1 + 0.5 + 0.05 + 0.5)
+    m, x = owned(parts, "/Booster")
+    assert x == pytest.approx(0.65 + 0.25)  # the second stage stacks after the first
+    r1, r2, length = 0.02, 0.03, 0.05
+    m, x = owned(parts, "/T")
+    assert m == pytest.approx(RHO_PLASTIC * math.pi * length / 3 * (r1**2 + r1 * r2 + r2**2))
+    cg = length * (r1**2 + 2 * r1 * r2 + 3 * r2**2) / (4 * (r1**2 + r1 * r2 + r2**2))
+    assert x == pytest.approx(0.6 + cg, abs=1e-5)
+    shells = [s for s in parts.segments if s.owner.endswith("/Nose") and s.start >= 0.1 - 1e-12]
+    tube_mass = RHO_PLASTIC * math.pi * (0.019**2 - 0.018**2) * 0.03
+    cap_mass = RHO_PLASTIC * math.pi * 0.018**2 * 0.001
+    assert sum(s.mass for s in shells) == pytest.approx(tube_mass + cap_mass)
+
+
+def test_legacy_position_and_after_method(tmp_path: Path) -> None:
+    legacy = PAYLOAD.replace(
+        '<axialoffset method="top">0.1</axialoffset>', '<position type="bottom">-0.1</position>'
+    )
+    after = PAYLOAD.replace("<name>Payload</name>", "<name>Next</name>").replace(
+        '<axialoffset method="top">0.1</axialoffset>',
+        '<axialoffset method="after">0.01</axialoffset>',
+    )
+    _, parts = parts_of(tmp_path, design(nose() + tube(legacy + after)))
+    assert owned(parts, "/Payload")[1] == pytest.approx(0.6 - 0.1 - 0.02)
+    assert owned(parts, "/Next")[1] == pytest.approx(0.6 - 0.1 + 0.01 + 0.02)

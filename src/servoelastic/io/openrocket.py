@@ -9,7 +9,7 @@ and stiffnesses are in ``io/ork_components.py``, the case document in ``io/ork_c
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from xml.etree import ElementTree as ET
 
@@ -94,6 +94,8 @@ class Simulation:
     name: str
     config: str | None
     columns: dict[str, tuple[float, ...]]
+    #: Half the last written digit of each column's first value (OpenRocket rounds its output).
+    rounding: dict[str, float] = field(default_factory=dict)
 
 
 @dataclass(frozen=True)
@@ -332,13 +334,26 @@ def _simulations(root: ET.Element) -> tuple[Simulation, ...]:
         if branch is not None:
             types = [t.strip() for t in branch.get("types", "").split(",")]
             rows = []
+            first: list[str] = []
             for point in branch.iterfind("datapoint"):
-                values = [_float(v) for v in (point.text or "").split(",")]
-                if len(values) == len(types):
-                    rows.append(values)
+                raw = (point.text or "").split(",")
+                if len(raw) == len(types):
+                    first = first or raw
+                    rows.append([_float(v) for v in raw])
             columns = {t: tuple(r[i] for r in rows) for i, t in enumerate(types)} if rows else {}
-        sims.append(Simulation(name, config, columns))
+            rounding = {t: _half_digit(v) for t, v in zip(types, first, strict=True)}
+        sims.append(Simulation(name, config, columns, rounding if branch is not None else {}))
     return tuple(sims)
+
+
+def _half_digit(raw: str) -> float:
+    """``"0.001"`` -> 0.0005, ``"1.001e-5"`` -> 5e-9: half a unit of the last digit written."""
+    mantissa, _, exponent = raw.strip().lower().partition("e")
+    decimals = len(mantissa.partition(".")[2])
+    try:
+        return 0.5 * 10.0 ** (-decimals + (int(exponent) if exponent else 0))
+    except ValueError:
+        return 0.0
 
 
 def _float(raw: str) -> float:

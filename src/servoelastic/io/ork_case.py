@@ -21,6 +21,12 @@ from servoelastic.case.errors import CaseError
 from servoelastic.io.materials import load_table
 from servoelastic.io.openrocket import BODY_KINDS, Design, Simulation, read_design
 from servoelastic.io.ork_components import Parts, components
+from servoelastic.io.ork_flight import (
+    check_mass_properties,
+    flight_condition,
+    remaining_propellant,
+    trajectory_rows,
+)
 from servoelastic.io.ork_shapes import transition_radius
 from servoelastic.io.ork_small import Lump
 from servoelastic.io.ork_xml import text
@@ -30,10 +36,10 @@ from servoelastic.io.rasp import Motor, find_motor, read_rasp
 RAMP = 2e-8
 #: Floor on tables where no wall is modelled (kg/m, N m^2, kg m): a tiny positive value.
 FLOOR = 1e-9
-#: Warn when our total mass, CG, inertia differ from OpenRocket's by more than these.
-CHECK_LIMITS = {"mass": 0.02, "cg": 0.01, "inertia": 0.05}
 #: The dynamic-pressure sweep runs to this multiple of the simulation's maximum.
 SWEEP_FACTOR = 5.0
+#: At most about this many trajectory points are analysed (``[trajectory] every``).
+TRAJECTORY_POINTS = 40
 
 
 @dataclass(frozen=True)
@@ -43,7 +49,7 @@ class Imported:
     document: dict[str, Any]
     notes: tuple[str, ...]
     checks: tuple[tuple[str, float, float | None, str], ...]  # quantity, ours, theirs, unit
-    trajectory: dict[str, tuple[float, ...]] | None
+    trajectory: dict[str, list[float]] | None
     motors: tuple[tuple[Motor, float], ...]  # motor and its aft station (m)
     simulation: str | None
 
@@ -168,79 +174,42 @@ def _mass_properties(parts: Parts, lumps: list[Lump]) -> tuple[float, float, flo
     return mass, cg, inertia
 
 
-def _flight(sim: Simulation | None) -> tuple[dict[str, float] | None, float | None]:
-    if sim is None or not sim.columns.get("Mach number"):
-        return None, None
-    c = {k: np.asarray(v, dtype=float) for k, v in sim.columns.items()}
-    speed, mach = c["Total velocity"], c["Mach number"]
-    if "Air density" in c:
-        rho = c["Air density"]
-    elif "Air pressure" in c and "Air temperature" in c:
-        rho = c["Air pressure"] / (287.053 * c["Air temperature"])
-    else:  # ISA troposphere (the 1.8 format stores no density); see docs/openrocket.md
-        altitude = c.get("Altitude above sea level", c.get("Altitude", np.zeros_like(speed)))
-        rho = 1.225 * np.maximum(1 - 2.25577e-5 * altitude, 0.0) ** 4.2559
-    q = np.where(np.isfinite(rho * speed), 0.5 * rho * speed**2, -1.0)
-    i = int(np.argmax(q))
-    if not (q[i] > 0 and mach[i] > 0):
-        return None, None
-    return {"mach": float(mach[i]), "speed": float(speed[i])}, float(q[i])
-
-
-def build_case(
-    design: Design,
-    parts: Parts,
-    motors: tuple[tuple[Motor, float], ...],
-    sim: Simulation | None,
-    notes: list[str],
-) -> Imported:
-    """Assemble the case document from a placed design, its parts and resolved motors."""
-    start, end = 0.0, design.length
-    lumps = list(parts.lumps)
+def _motor_masses(
+    motors: tuple[tuple[Motor, float], ...], start: float, end: float, notes: list[str]
+) -> tuple[list[Lump], list[dict[str, Any]]]:
+    """Each motor's casing as a point mass and its loaded grain as a propellant table."""
+    lumps: list[Lump] = []
+    grains: list[dict[str, Any]] = []
     for motor, aft in motors:
-        centre = min(max(aft - motor.length / 2, start), end)
-        if aft - motor.length / 2 > end:
+        front, back = max(aft - motor.length, start), min(aft, end)
+        if back < aft or front > aft - motor.length:
             notes.append(
-                f"warning: motor {motor.name}'s centre lies aft of the body: "
-                f"placed at the aft end ({end:.4g} m)"
+                f"note: motor {motor.name} ({aft - motor.length:.4g} .. {aft:.4g} m) overhangs "
+                f"the beam: its casing and grain are put on {front:.4g} .. {back:.4g} m"
             )
         r = motor.diameter / 2
-        for label, m in (("casing", motor.casing_mass), ("propellant", motor.propellant_mass)):
-            if m > 0:
-                lumps.append(
-                    Lump(
-                        f"motor {motor.name} {label}",
-                        centre,
-                        m,
-                        m * (3 * r**2 + motor.length**2) / 12,
-                        m * r**2 / 2,
-                    )
-                )
-    structure: dict[str, Any] = structure_tables(parts, start, end)
-    for p in lumps:
-        if not start <= p.station <= end:
-            raise CaseError(
-                f"component {p.owner}: its centre of mass at {p.station:.4g} m lies "
-                f"off the body (0 .. {end:.4g} m)"
+        m = motor.casing_mass
+        if m > 0:
+            inertia = m * (3 * r**2 + motor.length**2) / 12
+            lumps.append(
+                Lump(f"motor {motor.name} casing", (front + back) / 2, m, inertia, m * r**2 / 2)
             )
-    structure["point_mass"] = [
-        {
-            "station": p.station,
-            "mass": p.mass,
-            "pitch_inertia": p.pitch_inertia,
-            "roll_inertia": p.roll_inertia,
-            "_name": p.owner,
-        }
-        for p in lumps
-    ]
-    structure["bending_damping_ratio"] = 0.01
-    structure["torsion_damping_ratio"] = 0.01
-    doc: dict[str, Any] = {"name": design.name, "structure": structure}
-    doc["description"] = f"imported from OpenRocket ({design.version})" + (
-        f", simulation {sim.name!r}" if sim else ""
-    )
-    flight, qmax = _flight(sim)
-    aero: dict[str, Any] = {"body": outline(design)}
+        if motor.propellant_mass > 0:
+            # a solid cylinder of the casing's radius: an upper bound on the grain's roll inertia
+            per_length = motor.propellant_mass / (back - front)
+            grains.append(
+                {
+                    "name": f"motor {motor.name}",
+                    "start": front,
+                    "end": back,
+                    "mass": motor.propellant_mass,
+                    "roll_inertia_per_length": per_length * r**2 / 2,
+                }
+            )
+    return lumps, grains
+
+
+def _fin_sets(parts: Parts, notes: list[str]) -> list[dict[str, Any]]:
     fins = []
     for fin in parts.fins:
         if fin.panels not in (2, 3, 4, 6, 8):
@@ -260,11 +229,59 @@ def build_case(
                 "tip_leading_edge_offset": fin.sweep,
             }
         )
+    return fins
+
+
+def build_case(
+    design: Design,
+    parts: Parts,
+    motors: tuple[tuple[Motor, float], ...],
+    sim: Simulation | None,
+    notes: list[str],
+) -> Imported:
+    """Assemble the case document from a placed design, its parts and resolved motors."""
+    # the beam runs from the nose tip to the aft end of the last wall (a mount may stick out)
+    start = 0.0
+    end = max(design.length, *(s.end for s in parts.segments if s.bending > 0))
+    motor_lumps, grains = _motor_masses(motors, start, end, notes)
+    lumps = [*parts.lumps, *motor_lumps]
+    structure: dict[str, Any] = structure_tables(parts, start, end)
+    for p in lumps:
+        if not start <= p.station <= end:
+            raise CaseError(
+                f"component {p.owner}: its centre of mass at {p.station:.4g} m lies "
+                f"off the body (0 .. {end:.4g} m)"
+            )
+    structure["point_mass"] = [
+        {
+            "station": p.station,
+            "mass": p.mass,
+            "pitch_inertia": p.pitch_inertia,
+            "roll_inertia": p.roll_inertia,
+            "_name": p.owner,
+        }
+        for p in lumps
+    ]
+    if grains:
+        structure["propellant"] = grains
+    structure["bending_damping_ratio"] = 0.01
+    structure["torsion_damping_ratio"] = 0.01
+    doc: dict[str, Any] = {"name": design.name, "structure": structure}
+    doc["description"] = f"imported from OpenRocket ({design.version})" + (
+        f", simulation {sim.name!r}" if sim else ""
+    )
+    loaded = sum(g["mass"] for g in grains)
+    remaining = None if sim is None or not loaded else remaining_propellant(sim, loaded)
+    flight, qmax, at = flight_condition(sim)
+    aero: dict[str, Any] = {"body": outline(design)}
+    fins = _fin_sets(parts, notes)
     if fins:
         aero["fin_set"] = fins
     doc["aerodynamics"] = aero
     analysis: dict[str, Any] = {"bending_modes": 4, "torsion_modes": 2}
     if flight is not None and qmax is not None:
+        if remaining is not None:
+            flight["propellant_fraction"] = float(remaining[at] / loaded)
         doc["flight"] = flight
         analysis["dynamic_pressure"] = {"start": 0.0, "stop": SWEEP_FACTOR * qmax, "points": 201}
         doc["requirements"] = {
@@ -277,19 +294,23 @@ def build_case(
             "(add mach and speed, m/s, before running)"
         )
     doc["analysis"] = analysis
-    mass, cg, inertia = _mass_properties(parts, lumps)
-    checks = _checks(sim, mass, cg, inertia, design.length, notes)
-    trajectory = None
-    if sim is not None and sim.columns.get("Time"):
-        keys = {
-            "time": "Time",
-            "altitude": "Altitude",
-            "mach": "Mach number",
-            "speed": "Total velocity",
-            "mass": "Mass",
-        }
-        if all(v in sim.columns for v in keys.values()):
-            trajectory = {k: sim.columns[v] for k, v in keys.items()}
+    grain_lumps = [
+        Lump(
+            g["name"],
+            (g["start"] + g["end"]) / 2,
+            g["mass"],
+            g["mass"] * (g["end"] - g["start"]) ** 2 / 12,
+        )
+        for g in grains
+    ]
+    mass, cg, inertia = _mass_properties(parts, lumps + grain_lumps)
+    checks = check_mass_properties(sim, mass, cg, inertia, design.length, notes)
+    trajectory = (
+        None if sim is None else trajectory_rows(sim, mass - loaded, loaded, remaining, notes)
+    )
+    if trajectory is not None:
+        every = max(1, math.ceil(len(trajectory["time"]) / TRAJECTORY_POINTS))
+        doc["trajectory"] = {**trajectory, "every": every}
     return Imported(
         doc,
         tuple(dict.fromkeys(notes)),
@@ -297,38 +318,6 @@ def build_case(
         trajectory,
         motors,
         None if sim is None else sim.name,
-    )
-
-
-def _checks(
-    sim: Simulation | None, mass: float, cg: float, inertia: float, length: float, notes: list[str]
-) -> tuple[tuple[str, float, float | None, str], ...]:
-    theirs: dict[str, float | None] = {"mass": None, "cg": None, "inertia": None}
-    if sim is not None:
-        for key, column in (
-            ("mass", "Mass"),
-            ("cg", "CG location"),
-            ("inertia", "Longitudinal moment of inertia"),
-        ):
-            values = sim.columns.get(column)
-            if values and math.isfinite(values[0]):
-                theirs[key] = values[0]
-    ours = {"mass": mass, "cg": cg, "inertia": inertia}
-    for key, limit in CHECK_LIMITS.items():
-        other = theirs[key]
-        if other is None or other <= 0:
-            continue
-        scale = length if key == "cg" else other
-        if abs(ours[key] - other) > limit * scale:
-            what = "of the length" if key == "cg" else ""
-            notes.append(
-                f"warning: {key} {ours[key]:.4g} differs from OpenRocket's {other:.4g} "
-                f"by more than {limit:.0%} {what}".rstrip()
-            )
-    return (
-        ("total mass", mass, theirs["mass"], "kg"),
-        ("CG station", cg, theirs["cg"], "m"),
-        ("pitch inertia about the CG", inertia, theirs["inertia"], "kg m^2"),
     )
 
 

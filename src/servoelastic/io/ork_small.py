@@ -99,6 +99,9 @@ def lug(part: Part) -> list[Lump]:
 
 
 def button(part: Part) -> list[Lump]:
+    """Base and flange discs of the outer diameter, a post of the inner diameter between
+    them (``height`` is the total), and the screw head as a half ellipsoid of the outer
+    diameter and ``screwheight``."""
     e = part.element
     outer = number(e, "outerdiameter", part.path, default=0.0)
     inner = number(e, "innerdiameter", part.path, default=0.0)
@@ -106,8 +109,10 @@ def button(part: Part) -> list[Lump]:
     flange = number(e, "baseheight", part.path, default=0.0) + number(
         e, "flangeheight", part.path, default=0.0
     )
+    screw = number(e, "screwheight", part.path, default=0.0)
     volume = math.pi / 4 * (outer**2 * flange + inner**2 * max(height - flange, 0.0))
-    mass = density(part) * volume + number(e, "screwmass", part.path, default=0.0)
+    volume += 2 / 3 * math.pi * (outer / 2) ** 2 * screw
+    mass = density(part) * volume
     arm = part.outer_radius + height / 2
     return [
         Lump(part.path, top + part.length / 2, mass, mass * outer**2 / 16, mass * arm**2)

@@ -95,14 +95,17 @@ def render(imported: Imported, source: str, trajectory_file: str | None) -> str:
             unit = {"station": "m", "mass": "kg"}.get(key, "kg m^2")
             lines.append(f"{key} = {_value(point[key])}   # {unit}")
         lines.append("")
-    for extra in structure.get("propellant", []):
-        lines.append("[[structure.propellant]]")
-        lines += [f"{k} = {_value(v)}" for k, v in extra.items()]
+    for grain in structure.get("propellant", []):
+        lines.append("[[structure.propellant]]   # loaded grain over the motor (m, kg, kg m)")
+        lines += [f"{k} = {_value(v)}" for k, v in grain.items()]
         lines.append("")
     if "flight" in doc:
         lines.append("[flight]")
         lines.append(f"mach = {_value(doc['flight']['mach'])}")
         lines.append(f"speed = {_value(doc['flight']['speed'])}   # m/s")
+        if "propellant_fraction" in doc["flight"]:
+            fraction = _value(doc["flight"]["propellant_fraction"])
+            lines.append(f"propellant_fraction = {fraction}   # of the loaded grain, then")
         lines.append("")
     aero = doc["aerodynamics"]
     _table(lines, "[aerodynamics.body]", aero["body"])
@@ -111,6 +114,11 @@ def render(imported: Imported, source: str, trajectory_file: str | None) -> str:
         lines += [f"{k} = {_value(v)}" for k, v in fin.items()]
         lines.append("")
     _table(lines, "[analysis]   # dynamic pressure in Pa", doc["analysis"])
+    if "trajectory" in doc and trajectory_file is not None:
+        lines.append("[trajectory]   # the simulation's flight; mass: ours dry + its propellant")
+        lines.append(f"file = {_value(trajectory_file)}")
+        lines.append(f"every = {doc['trajectory']['every']}")
+        lines.append("")
     if "requirements" in doc:
         lines.append("[requirements]   # Pa: operating = the simulation's maximum, limit 1.5x")
         lines += [f"{k} = {_value(v)}" for k, v in doc["requirements"].items()]
@@ -126,9 +134,9 @@ def case_document(imported: Imported) -> dict[str, Any]:
     return doc
 
 
-def trajectory_csv(columns: dict[str, tuple[float, ...]]) -> str:
-    """``time,altitude,mach,speed,mass`` rows (s, m, -, m/s, kg)."""
-    keys = ["time", "altitude", "mach", "speed", "mass"]
+def trajectory_csv(columns: dict[str, list[float]]) -> str:
+    """``time,altitude,mach,speed[,mass]`` rows (s, m above sea level, -, m/s, kg)."""
+    keys = [k for k in ("time", "altitude", "mach", "speed", "mass") if k in columns]
     rows = [",".join(keys)]
     for values in zip(*(columns[k] for k in keys), strict=True):
         rows.append(",".join(repr(float(v)) for v in values))
