@@ -46,6 +46,10 @@ def test_import_writes_a_case_that_runs(tmp_path: Path) -> None:
     )
     assert result.exit_code == 0, result.output
     assert "total mass" in result.output and "OpenRocket 0.2 kg" in result.output
+    # the fixture's stored CG (0.4 m) is not the design's (0.304 m): 16 % of the length
+    assert "warning: cg 0.3043 differs from OpenRocket's 0.4 by more than 1% of the length" in (
+        result.output
+    )
     text = case.read_text()
     assert "# motor T10 (ES)" in text and "[0.1, 10.0]" in text  # thrust curve kept
     vehicle = load_case(case)

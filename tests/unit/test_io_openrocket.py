@@ -328,3 +328,41 @@ def test_legacy_position_and_after_method(tmp_path: Path) -> None:
     _, parts = parts_of(tmp_path, design(nose() + tube(legacy + after)))
     assert owned(parts, "/Payload")[1] == pytest.approx(0.6 - 0.1 - 0.02)
     assert owned(parts, "/Next")[1] == pytest.approx(0.6 - 0.1 + 0.01 + 0.02)
+
+
+def test_stage_override_is_the_whole_stage(tmp_path: Path) -> None:
+    xml = design(nose() + tube(PAYLOAD)).replace(
+        "<stage><name>Sustainer</name>",
+        "<stage><name>Sustainer</name><overridemass>1.5</overridemass>",
+    )
+    _, parts = parts_of(tmp_path, xml)
+    assert parts.mass == pytest.approx(1.5)
+
+
+def test_material_family_fallback_file_shear_modulus_and_overrides(tmp_path: Path) -> None:
+    quantum = (
+        '<material type="bulk" density="1050" group="Plastics">[material:Quantum tubing]</material>'
+    )
+    _, parts = parts_of(tmp_path, design(nose() + tube().replace(CARD, quantum)))
+    body = next(s for s in parts.segments if s.owner.endswith("/Body"))
+    quartic = 0.02**4 - 0.019**4
+    assert body.bending == pytest.approx(3.2e9 * math.pi / 4 * quartic)  # plastic: Polystyrene
+    assert any("'[material:Quantum tubing]'" in n and "plastic family" in n for n in parts.notes)
+    own_g = CARD.replace('group="PaperProducts"', 'group="PaperProducts" shearModulus="7.0e8"')
+    _, parts = parts_of(tmp_path, design(nose() + tube().replace(CARD, own_g)))
+    body = next(s for s in parts.segments if s.owner.endswith("/Body"))
+    assert body.torsion == pytest.approx(7.0e8 * math.pi / 2 * quartic)
+    user = tmp_path / "m.toml"
+    user.write_text('[material."cardboard"]\nE = 2.0e9\nG = 0.5e9\n')
+    d = read_design(write(tmp_path / "d.ork", design(nose() + tube())))
+    parts = components(d.stages, load_table(user), None)
+    body = next(s for s in parts.segments if s.owner.endswith("/Body"))
+    assert body.bending == pytest.approx(2.0e9 * math.pi / 4 * quartic)
+
+
+def test_simulation_by_name_number_and_unknown(tmp_path: Path) -> None:
+    path = write(tmp_path / "d.ork", FULL)
+    assert import_ork(path, simulation="Flight A").simulation == "Flight A"
+    assert import_ork(path, simulation="1").simulation == "Flight A"
+    with pytest.raises(CaseError, match=r"--simulation = '2': no such simulation.*1: 'Flight A'"):
+        import_ork(path, simulation="2")

@@ -331,7 +331,8 @@ def _walk(
     segments, lumps = ([], []) if part.kind == "stage" else _own(ctx, part, siblings)
     if part.kind != "stage":
         _motor_slots(ctx, part)
-    subtree = text(part.element, "overridesubcomponentsmass") == "true"
+    # a stage's override is always of its whole subtree (a stage has no mass of its own)
+    subtree = part.kind == "stage" or text(part.element, "overridesubcomponentsmass") == "true"
     if not subtree:
         segments, lumps = _override(part, segments, lumps, ctx.notes)
     for child in part.children:
