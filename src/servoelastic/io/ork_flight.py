@@ -15,6 +15,8 @@ CHECK_LIMITS = {"mass": 0.02, "cg": 0.01, "inertia": 0.05}
 
 
 def flight_condition(sim: Simulation | None) -> tuple[dict[str, float] | None, float | None, int]:
+    """``{mach, speed}`` (m/s) at the maximum ``qbar = rho V^2 / 2`` (Pa) of the simulation,
+    that qbar and its row; ``(None, None, 0)`` without flight data."""
     if sim is None or not sim.columns.get("Mach number"):
         return None, None, 0
     c = {k: np.asarray(v, dtype=float) for k, v in sim.columns.items()}

@@ -41,6 +41,7 @@ class FinGeometry:
 
 
 def density(part: Part, tag: str = "material") -> float:
+    """Density of the ``tag`` material: kg/m^3 (bulk), kg/m^2 (surface), kg/m (line); 0 if none."""
     element = part.element.find(tag)
     if element is None:
         return 0.0
@@ -60,6 +61,8 @@ def instances(part: Part) -> list[float]:
 
 
 def ring(part: Part, siblings: tuple[Part, ...]) -> list[Lump]:
+    """A centering ring, bulkhead or engine block (an annulus, auto radii from the parent and
+    the inner tube it overlaps) per instance, at its middle."""
     e = part.element
     ro_raw = text(e, "outerradius")
     ro = part.inner_radius if ro_raw in (None, "auto") else number(e, "outerradius", part.path)
@@ -87,6 +90,7 @@ def ring(part: Part, siblings: tuple[Part, ...]) -> list[Lump]:
 
 
 def lug(part: Part) -> list[Lump]:
+    """A launch lug (a tube of the lug radius, on the body surface) per instance, at its middle."""
     e = part.element
     r_lug = part.inner_radius
     ri = max(r_lug - number(e, "thickness", part.path, default=0.0), 0.0)
@@ -121,6 +125,8 @@ def button(part: Part) -> list[Lump]:
 
 
 def packed(part: Part) -> list[Lump]:
+    """A mass component, parachute (canopy + lines), streamer or shock cord as a packed
+    solid cylinder at the middle of its packed length."""
     e = part.element
     if part.kind == "masscomponent":
         mass = number(e, "mass", part.path, default=0.0)
