@@ -40,6 +40,8 @@ class FlightSection(CaseModel):
     mach: Positive | None = None
     speed: Positive | None = None
     altitude: NonNegative | None = None
+    # remaining propellant at this condition (0 burnt out .. 1 loaded; case/propellant.py)
+    propellant_fraction: Annotated[float, Field(ge=0.0, le=1.0, allow_inf_nan=False)] = 1.0
 
     @model_validator(mode="after")
     def _two_of_three(self) -> FlightSection:

@@ -48,12 +48,22 @@ def _section_checks() -> list[Callable[[CaseFile], None]]:
         atmosphere,
         control,
         envelope,
+        propellant,
         requirements,
         structure,
     )
 
     checks: list[Callable[[CaseFile], None]] = [check_torsion_data]
-    for module in (structure, analysis, envelope, atmosphere, aerodynamics, control, requirements):
+    for module in (
+        structure,
+        analysis,
+        envelope,
+        atmosphere,
+        aerodynamics,
+        control,
+        requirements,
+        propellant,
+    ):
         checks.extend(module.CROSS_CHECKS)
     return checks
 

@@ -9,6 +9,7 @@ from servoelastic.case.analysis import AnalysisSection
 from servoelastic.case.atmosphere import AtmosphereSection
 from servoelastic.case.base import CaseModel
 from servoelastic.case.control import ControlSection
+from servoelastic.case.propellant import TrajectorySection
 from servoelastic.case.requirements import RequirementsSection
 from servoelastic.case.structure import StructureSection
 
@@ -25,3 +26,4 @@ class CaseFile(CaseModel):
     aerodynamics: AerodynamicsSection | None = None
     control: ControlSection | None = None
     requirements: RequirementsSection | None = None
+    trajectory: TrajectorySection | None = None
