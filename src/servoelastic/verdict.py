@@ -10,7 +10,9 @@ A channel passes when
   is not known to be absent);
 - no root is already unstable at the first dynamic pressure of the sweep;
 - every clearance row of its loop margins passes (operating and limit rigid/aeroelastic
-  rows, stability at ``factor * limit``; :mod:`servoelastic.margins.clearance`).
+  rows, stability at ``factor * limit``; :mod:`servoelastic.margins.clearance`);
+- with a matched-point envelope (``[analysis.envelope]``, docs/envelope.md), no flutter or
+  divergence onset at any of its Mach numbers lies at or below ``factor * limit`` either.
 
 The restrained elastic divergence (elastic modes alone at fixed incidence, see
 ``docs/theory.md``, "the two divergences") is reported as a ratio too but not judged: the
@@ -27,6 +29,7 @@ from typing import Any
 
 import numpy as np
 
+from servoelastic.envelope import Envelope, MatchedCrossing
 from servoelastic.margins.clearance import ClearanceRow
 from servoelastic.pipeline import ChannelRun, RunResult
 from servoelastic.vehicle import Requirements
@@ -59,6 +62,9 @@ class ChannelVerdict:
         The last dynamic pressure of the sweep, Pa.
     failing_rows : tuple of ClearanceRow
         The clearance rows of the loop margins that fail.
+    envelope_flutter, envelope_divergence : MatchedCrossing or None
+        The lowest matched-point onsets over the envelope (``None``: no envelope, or
+        none found), with their Mach number in ``envelope_flutter_mach`` etc.
     reasons : tuple of str
         Why the channel fails, one plain sentence each (empty when it passes).
     """
@@ -77,6 +83,10 @@ class ChannelVerdict:
     sweep_stop: float
     failing_rows: tuple[ClearanceRow, ...] = ()
     reasons: tuple[str, ...] = ()
+    envelope_flutter: MatchedCrossing | None = None
+    envelope_flutter_mach: float | None = None
+    envelope_divergence: MatchedCrossing | None = None
+    envelope_divergence_mach: float | None = None
 
     def ratio(self, dynamic_pressure: float | None) -> float | None:
         """``dynamic_pressure / limit`` (``None`` when either is unknown)."""
@@ -116,7 +126,15 @@ class ChannelVerdict:
             "sweep_stop": self.sweep_stop,
             "failing_margin_rows": [row.to_dict() for row in self.failing_rows],
             "reasons": list(self.reasons),
+            "envelope_flutter": _matched(self.envelope_flutter, self.envelope_flutter_mach),
+            "envelope_divergence": _matched(
+                self.envelope_divergence, self.envelope_divergence_mach
+            ),
         }
+
+
+def _matched(crossing: MatchedCrossing | None, mach: float | None) -> dict[str, Any] | None:
+    return None if crossing is None else {**crossing.to_dict(), "mach": mach}
 
 
 @dataclass(frozen=True)
@@ -154,7 +172,9 @@ class Verdict:
 def verdict(result: RunResult) -> Verdict:
     """Judge a run against its vehicle's ``[requirements]`` (see the module docstring)."""
     requirements = result.vehicle.requirements
-    channels = tuple(channel_verdict(run, requirements) for run in result.channels.values())
+    channels = tuple(
+        channel_verdict(run, requirements, result.envelope) for run in result.channels.values()
+    )
     if requirements is None:
         passed = None
     else:
@@ -162,7 +182,9 @@ def verdict(result: RunResult) -> Verdict:
     return Verdict(passed, channels, result.warnings)
 
 
-def channel_verdict(run: ChannelRun, requirements: Requirements | None) -> ChannelVerdict:
+def channel_verdict(
+    run: ChannelRun, requirements: Requirements | None, envelope: Envelope | None = None
+) -> ChannelVerdict:
     """One channel's verdict (``passed`` is ``None`` when ``requirements`` is ``None``)."""
     stability = run.stability
     sweep = stability.sweep
@@ -172,6 +194,7 @@ def channel_verdict(run: ChannelRun, requirements: Requirements | None) -> Chann
     if restrained is not None and not np.isfinite(restrained):
         restrained = None
     failing = tuple(row for row in run.margins.clearance if not row.passed) if run.margins else ()
+    lowest = _envelope_lowest(envelope, run.channel)
     limit = factor = None
     reasons: list[str] = []
     passed: bool | None = None
@@ -192,6 +215,21 @@ def channel_verdict(run: ChannelRun, requirements: Requirements | None) -> Chann
                 f"the sweep stops at {stop / 1e3:.4g} kPa, below the required "
                 f"{factor:.4g} x limit ({required / 1e3:.4g} kPa): stability there is unknown"
             )
+        for kind in ("flutter", "divergence"):
+            matched = lowest.get(kind)
+            if matched is not None and matched[1].dynamic_pressure <= required:
+                mach, crossing = matched
+                where = (
+                    "below sea level"
+                    if crossing.point.below_sea_level or crossing.point.altitude is None
+                    else f"at {crossing.point.altitude / 1e3:.3g} km"
+                )
+                reasons.append(
+                    f"envelope: {kind} onset of {crossing.branch} at Mach {mach:.3g}, "
+                    f"{crossing.dynamic_pressure / 1e3:.4g} kPa ({where}) = "
+                    f"{crossing.dynamic_pressure / limit:.3g} x limit, at or below the "
+                    f"required {factor:.4g} x limit ({required / 1e3:.4g} kPa)"
+                )
         start = _unstable_at_start(run)
         if start:
             reasons.append(
@@ -219,7 +257,26 @@ def channel_verdict(run: ChannelRun, requirements: Requirements | None) -> Chann
         sweep_stop=stop,
         failing_rows=failing,
         reasons=tuple(reasons),
+        envelope_flutter=lowest["flutter"][1] if "flutter" in lowest else None,
+        envelope_flutter_mach=lowest["flutter"][0] if "flutter" in lowest else None,
+        envelope_divergence=lowest["divergence"][1] if "divergence" in lowest else None,
+        envelope_divergence_mach=lowest["divergence"][0] if "divergence" in lowest else None,
     )
+
+
+def _envelope_lowest(
+    envelope: Envelope | None, channel: str
+) -> dict[str, tuple[float, MatchedCrossing]]:
+    # the lowest onset of each kind over every Mach of the envelope, with its Mach
+    lowest: dict[str, tuple[float, MatchedCrossing]] = {}
+    for point in () if envelope is None else envelope.points:
+        for crossing in point.channels.get(channel, ()):
+            best = lowest.get(crossing.kind)
+            if crossing.onset and (
+                best is None or crossing.dynamic_pressure < best[1].dynamic_pressure
+            ):
+                lowest[crossing.kind] = (point.mach, crossing)
+    return lowest
 
 
 def _unstable_at_start(run: ChannelRun) -> list[str]:

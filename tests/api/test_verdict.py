@@ -71,3 +71,55 @@ def test_notch_passes() -> None:
     verdict = servoelastic.run(case).verdict
     assert verdict.passed is True
     assert all(item.failing_rows == () for item in verdict.channels)
+
+
+def test_an_envelope_onset_below_the_required_ratio_fails(baseline) -> None:
+    """With a matched-point envelope the verdict judges every Mach: an envelope flutter
+    onset at 0.5 x limit (constructed, at Mach 3) fails pitch with a reason naming the
+    Mach and branch, while the same run without that crossing keeps pitch's own reasons
+    only. The lowest envelope onset is reported per channel with its Mach number."""
+    from dataclasses import replace
+
+    from servoelastic.envelope import Envelope, EnvelopeMach, MatchedCrossing, MatchedPoint
+    from servoelastic.verdict import verdict
+
+    run = baseline.pipeline
+    limit = run.vehicle.requirements.limit_dynamic_pressure
+    low = MatchedCrossing(
+        kind="flutter",
+        onset=True,
+        dynamic_pressure=0.5 * limit,
+        frequency_hz=5.0,
+        branch="bending-1",
+        point=MatchedPoint(
+            altitude=25e3, speed=900.0, below_sea_level=False, above_model_top=False
+        ),
+        iterations=1,
+        converged=True,
+    )
+    high = replace(low, dynamic_pressure=3.0 * limit)
+    envelope = Envelope(
+        points=(
+            EnvelopeMach(
+                mach=3.0,
+                aero=run.aero,
+                dynamic_pressure=run.dynamic_pressure,
+                channels={"pitch": (low,)},
+            ),
+            EnvelopeMach(
+                mach=4.0,
+                aero=run.aero,
+                dynamic_pressure=run.dynamic_pressure,
+                channels={"pitch": (high,)},
+            ),
+        )
+    )
+    judged = verdict(replace(run, envelope=envelope))["pitch"]
+    assert judged.envelope_flutter == low and judged.envelope_flutter_mach == 3.0
+    assert any(
+        r.startswith("envelope: flutter onset of bending-1 at Mach 3") for r in judged.reasons
+    )
+    clean = verdict(replace(run, envelope=replace(envelope, points=envelope.points[1:])))["pitch"]
+    assert clean.envelope_flutter == high
+    assert not any(r.startswith("envelope:") for r in clean.reasons)
+    assert verdict(replace(run, envelope=envelope))["roll"].envelope_flutter is None
