@@ -24,6 +24,7 @@ if TYPE_CHECKING:
     from servoelastic.model.channel import ChannelModel
     from servoelastic.stability.analysis import ChannelStability
     from servoelastic.structure.modes import ModalResult
+    from servoelastic.trajectory_result import TrajectoryResult
 
 #: ``progress(task, done, total)``: ``task`` names the work (e.g. ``"pitch: gain study"``),
 #: ``done`` of ``total`` steps are finished. The CLI draws a progress bar from it.
@@ -90,6 +91,8 @@ class RunResult:
         The channel whose gain was swept; ``None`` when no gain study ran.
     notes : tuple of str
         Plain-language remarks for the report (skipped studies and why).
+    trajectory : TrajectoryResult or None
+        The analysis along the case's ``[trajectory]`` (``servoelastic.trajectory``).
     """
 
     vehicle: Vehicle
@@ -99,6 +102,7 @@ class RunResult:
     channels: Mapping[str, ChannelRun]
     gain_study_channel: str | None
     notes: tuple[str, ...] = ()
+    trajectory: TrajectoryResult | None = None
 
 
 def check_runnable(vehicle: Vehicle) -> None:
@@ -202,6 +206,10 @@ def run_pipeline(vehicle: Vehicle, progress: Progress | None = None) -> RunResul
                 gains=sweep.values if sweep is not None and name == study_channel else None,
                 progress=progress,
             )
+    # after the fixed-condition run: the same analysis at each trajectory point
+    from servoelastic.trajectory import run_trajectory
+
+    trajectory = None if vehicle.trajectory is None else run_trajectory(vehicle, progress)
     return RunResult(
         vehicle=vehicle,
         modes=modes,
@@ -210,6 +218,7 @@ def run_pipeline(vehicle: Vehicle, progress: Progress | None = None) -> RunResul
         channels=MappingProxyType(channels),  # read-only: the result is frozen data
         gain_study_channel=study_channel,
         notes=tuple(notes),
+        trajectory=trajectory,
     )
 
 

@@ -41,6 +41,13 @@ def command(
         metavar="KEY=VALUE",
     ),
     quiet: bool = typer.Option(False, "--quiet", help="No progress bar and no summary table."),
+    example: str | None = typer.Option(
+        None,
+        "--example",
+        help="Run a bundled case instead of CASE: example, boost (with a trajectory).",
+        show_default=False,
+        metavar="NAME",
+    ),
 ) -> None:
     """Run the whole analysis of a case and write results, plots and a report.
 
@@ -53,6 +60,7 @@ def command(
     from servoelastic.report.results import CaseSource
     from servoelastic.report.writer import check_target
 
+    case = _bundled(case, example)
     vehicle = load_vehicle(case, overrides)
     target = out if out is not None else Path("servoelastic-out") / safe_name(vehicle.name)
     with user_errors():
@@ -70,7 +78,23 @@ def command(
             )
     if not quiet:
         print_summary(results)
+        _print_trajectory(results)
         console.print(f"results in {target}/ (report.md, report.html, results.json)")
+
+
+def _bundled(case: Path | None, example: str | None) -> Path | None:
+    """The bundled case ``example`` names (``--example boost``), or ``case``."""
+    if example is None:
+        return case
+    from servoelastic.case.load import bundled_case_path
+    from servoelastic.cli.common import fail
+
+    if case is not None:
+        fail(f"--example = {example!r}: give either CASE.toml or --example, not both")
+    path = bundled_case_path(f"{example}.toml")
+    if not re.fullmatch(r"[a-z0-9_]+", example) or not path.is_file():
+        fail(f"--example = {example!r}: no such bundled case (bundled: example, boost)")
+    return path
 
 
 def safe_name(name: str) -> str:
@@ -162,3 +186,11 @@ def print_summary(results: dict[str, Any]) -> None:
     console.print(limits)
     for note in results.get("notes", ()):
         console.print(f"note: {note}")
+
+
+def _print_trajectory(results: dict[str, Any]) -> None:
+    from servoelastic.report.trajectory import trajectory_verdict
+
+    sentence = trajectory_verdict(results)
+    if sentence is not None:
+        console.print(sentence)

@@ -80,6 +80,7 @@ def report_blocks(results: Mapping[str, Any], plots: Iterable[str] = ()) -> list
     swept = results.get("gain_study_channel")
     for name, channel in results["channels"].items():
         blocks += _channel(name, channel, available, swept)
+    blocks += trajectory_section(results, available)
     if "mode_shapes.png" in available:
         blocks += [
             Heading(2, "Mode shapes"),
@@ -93,6 +94,15 @@ def report_blocks(results: Mapping[str, Any], plots: Iterable[str] = ()) -> list
         Bullets(tuple(f"`{name}`" for name in results.get("files", ()))),
     ]
     return blocks
+
+
+def trajectory_section(results: Mapping[str, Any], plots: Iterable[str] = ()) -> list[Block]:
+    """The section on the analysis along the trajectory (empty without one); the content
+    is in :mod:`servoelastic.report.trajectory` (also ``trajectory_verdict``, one sentence
+    for a verdict section)."""
+    from servoelastic.report.trajectory import trajectory_blocks
+
+    return trajectory_blocks(results, plots)
 
 
 #: Units of the structure and aerodynamics summaries' scalars, for the report's tables;

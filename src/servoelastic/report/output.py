@@ -64,6 +64,8 @@ def write_files(result: RunResult, directory: Path, source: CaseSource) -> dict[
         files.append("roots_all.npz")
     plots = write_plots(result, directory)
     files += plots
+    files += write_trajectory_files(result, directory)
+    plots = [f for f in files if f.endswith(".png")]
     files += ["results.json", "report.md", "report.html"]
     results = results_dict(result, source, files)
     # through JSON text and back: the report reads exactly what results.json holds
@@ -107,4 +109,22 @@ def write_plots(result: RunResult, directory: Path) -> list[str]:
     return names
 
 
-__all__ = ["DPI", "write_files", "write_plots", "write_run"]
+def write_trajectory_files(result: RunResult, directory: Path) -> list[str]:
+    """``trajectory.csv`` and the trajectory plots (nothing without a trajectory)."""
+    if result.trajectory is None:
+        return []
+    from servoelastic.plot.trajectory import critical_pressure_figure, damping_history_figure
+    from servoelastic.report.trajectory import (
+        DAMPING_PLOT,
+        PRESSURE_PLOT,
+        write_trajectory_csv,
+    )
+
+    data = result.trajectory.to_dict()
+    write_trajectory_csv(directory / "trajectory.csv", data)
+    critical_pressure_figure(data).savefig(directory / PRESSURE_PLOT, dpi=DPI)
+    damping_history_figure(data).savefig(directory / DAMPING_PLOT, dpi=DPI)
+    return ["trajectory.csv", PRESSURE_PLOT, DAMPING_PLOT]
+
+
+__all__ = ["DPI", "write_files", "write_plots", "write_run", "write_trajectory_files"]

@@ -81,6 +81,7 @@ def results_dict(
         "gain_study_channel": result.gain_study_channel,
         "notes": list(result.notes),
         "files": sorted(files),
+        "trajectory": None if result.trajectory is None else result.trajectory.to_dict(),
     }
 
 

@@ -1,0 +1,225 @@
+"""Results of the analysis along a trajectory, and its verdict (frozen data, no I/O)."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from servoelastic.vehicle import FloatArray
+
+
+@dataclass(frozen=True)
+class FlightHistory:
+    """Every trajectory point: time (s), altitude (m), Mach, speed (m/s), dynamic pressure
+    (Pa) and remaining propellant fraction (0 .. 1)."""
+
+    time: FloatArray
+    altitude: FloatArray
+    mach: FloatArray
+    speed: FloatArray
+    dynamic_pressure: FloatArray
+    propellant_fraction: FloatArray
+
+
+@dataclass(frozen=True)
+class ChannelPoint:
+    """One channel at one trajectory point.
+
+    Attributes
+    ----------
+    roots : ndarray of complex
+        Closed-loop roots at the flight's dynamic pressure, rad/s (ascending frequency).
+    labels : tuple of str
+        Each root's mode label (``rigid``, ``bending-1``, ``actuator``, ...).
+    flutter_dynamic_pressure, divergence_dynamic_pressure : float or None
+        Lowest onsets in the case's ``analysis.dynamic_pressure`` range, Pa; None when none.
+    flutter_branch, divergence_branch : str or None
+        The branch that crosses (None when none, or not named: see
+        :func:`servoelastic.trajectory.analyse_point`).
+    gain_margin_db, phase_margin_deg : float or None
+        Smallest loop margins at the flight's dynamic pressure (thinned points only).
+    """
+
+    roots: NDArray[np.complex128]
+    labels: tuple[str, ...]
+    flutter_dynamic_pressure: float | None
+    flutter_branch: str | None
+    divergence_dynamic_pressure: float | None
+    divergence_branch: str | None
+    gain_margin_db: float | None = None
+    phase_margin_deg: float | None = None
+
+    @property
+    def damping_ratio(self) -> FloatArray:
+        """``-Re / |lambda|`` per root (NaN at the origin)."""
+        magnitude = np.abs(self.roots)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            return np.where(magnitude > 0.0, -self.roots.real / magnitude, np.nan)
+
+    @property
+    def min_damping_ratio(self) -> float | None:
+        """Least damping ratio over the roots (roots at the origin left out)."""
+        zeta = self.damping_ratio
+        zeta = zeta[np.isfinite(zeta)]
+        return float(zeta.min()) if zeta.size else None
+
+    def branch_damping(self) -> dict[str, float]:
+        """Least damping ratio of each mode label's roots."""
+        out: dict[str, float] = {}
+        for label, zeta in zip(self.labels, self.damping_ratio, strict=True):
+            if np.isfinite(zeta):
+                out[label] = min(out.get(label, math.inf), float(zeta))
+        return out
+
+    @property
+    def unstable(self) -> bool:
+        """A root in the right half plane (beyond rounding, ``stability.structural``)."""
+        from servoelastic.stability.structural import zero_tolerance
+
+        return bool(np.any(self.roots.real > zero_tolerance(self.roots)))
+
+    def critical(self) -> tuple[float, str] | None:
+        """Lowest critical dynamic pressure (Pa) and ``"<branch> flutter|divergence"``
+        (just the kind when the branch is not named)."""
+        found = [
+            (q, kind if branch is None else f"{branch} {kind}")
+            for q, branch, kind in (
+                (self.flutter_dynamic_pressure, self.flutter_branch, "flutter"),
+                (self.divergence_dynamic_pressure, self.divergence_branch, "divergence"),
+            )
+            if q is not None
+        ]
+        return min(found, key=lambda item: item[0]) if found else None
+
+
+@dataclass(frozen=True)
+class TrajectoryPoint:
+    """One analysed point: time (s), mass (kg), CG (m), first bending frequency (Hz) and
+    each channel's :class:`ChannelPoint`."""
+
+    time: float
+    mass: float
+    cg_station: float
+    first_bending_hz: float
+    channels: Mapping[str, ChannelPoint]
+
+
+@dataclass(frozen=True)
+class TrajectoryVerdict:
+    """The smallest margin ``qbar_crit / qbar(t)`` over the flight, when and where.
+
+    ``min_margin`` is None when no channel has a critical dynamic pressure in range at any
+    analysed point; ``unstable_at_any_time`` says whether any closed-loop root is in the
+    right half plane at the flight's own dynamic pressure at some analysed time.
+    """
+
+    min_margin: float | None
+    time_of_min_margin: float | None
+    channel: str | None
+    branch: str | None
+    unstable_at_any_time: bool
+    first_unstable_time: float | None
+
+    def to_dict(self) -> dict[str, object]:
+        return {
+            "min_margin": self.min_margin,
+            "time_of_min_margin": self.time_of_min_margin,
+            "channel": self.channel,
+            "branch": self.branch,
+            "unstable_at_any_time": self.unstable_at_any_time,
+            "first_unstable_time": self.first_unstable_time,
+        }
+
+
+@dataclass(frozen=True)
+class TrajectoryResult:
+    """The flight history, the analysed point indices and each analysed point."""
+
+    history: FlightHistory
+    indices: tuple[int, ...]
+    points: tuple[TrajectoryPoint, ...]
+
+    def column(self, name: str) -> FloatArray:
+        """A history column (``time``, ``mach``, ...) at the analysed points."""
+        return np.asarray(getattr(self.history, name))[list(self.indices)]
+
+    @property
+    def channel_names(self) -> tuple[str, ...]:
+        return tuple(self.points[0].channels) if self.points else ()
+
+    def margin(self, channel: str) -> list[float | None]:
+        """``qbar_crit / qbar(t)`` of ``channel`` at each analysed point (None: none)."""
+        qbar = self.column("dynamic_pressure")
+        out: list[float | None] = []
+        for q, point in zip(qbar, self.points, strict=True):
+            crit = point.channels[channel].critical()
+            out.append(None if crit is None else crit[0] / float(q))
+        return out
+
+    def verdict(self) -> TrajectoryVerdict:
+        """Smallest margin over channels and time; any unstable root at any time."""
+        best: tuple[float, float, str, str] | None = None
+        first_unstable = None
+        times = self.column("time")
+        for name in self.channel_names:
+            for k, value in enumerate(self.margin(name)):
+                crit = self.points[k].channels[name].critical()
+                if value is not None and crit is not None and (best is None or value < best[0]):
+                    best = (value, float(times[k]), name, crit[1])
+        for k, point in enumerate(self.points):
+            if any(ch.unstable for ch in point.channels.values()):
+                first_unstable = float(times[k])
+                break
+        return TrajectoryVerdict(
+            min_margin=None if best is None else best[0],
+            time_of_min_margin=None if best is None else best[1],
+            channel=None if best is None else best[2],
+            branch=None if best is None else best[3],
+            unstable_at_any_time=first_unstable is not None,
+            first_unstable_time=first_unstable,
+        )
+
+    def to_dict(self) -> dict[str, object]:
+        """JSON-ready ``results.json["trajectory"]`` (lists over the analysed points)."""
+        channels: dict[str, object] = {}
+        for name in self.channel_names:
+            per = [p.channels[name] for p in self.points]
+            labels = list(dict.fromkeys(lab for c in per for lab in c.branch_damping()))
+            channels[name] = {
+                "min_damping_ratio": [c.min_damping_ratio for c in per],
+                "flutter_dynamic_pressure": [c.flutter_dynamic_pressure for c in per],
+                "divergence_dynamic_pressure": [c.divergence_dynamic_pressure for c in per],
+                "margin": self.margin(name),
+                "gain_margin_db": [c.gain_margin_db for c in per],
+                "phase_margin_deg": [c.phase_margin_deg for c in per],
+                "unstable": [c.unstable for c in per],
+                "branch_damping_ratio": {
+                    lab: [c.branch_damping().get(lab) for c in per] for lab in labels
+                },
+            }
+        return {
+            "time": self.column("time").tolist(),
+            "altitude": self.column("altitude").tolist(),
+            "mach": self.column("mach").tolist(),
+            "speed": self.column("speed").tolist(),
+            "dynamic_pressure": self.column("dynamic_pressure").tolist(),
+            "propellant_fraction": self.column("propellant_fraction").tolist(),
+            "mass": [p.mass for p in self.points],
+            "cg_station": [p.cg_station for p in self.points],
+            "first_bending_hz": [p.first_bending_hz for p in self.points],
+            "channels": channels,
+            "verdict": self.verdict().to_dict(),
+        }
+
+
+__all__ = [
+    "ChannelPoint",
+    "FlightHistory",
+    "TrajectoryPoint",
+    "TrajectoryResult",
+    "TrajectoryVerdict",
+]
