@@ -65,8 +65,13 @@ def flight_history(
     from servoelastic.structure.burn import fraction_from_burn_time, fraction_from_mass
 
     density, sound = (atmosphere or standard_atmosphere_state)(trajectory.altitude)
-    speed = trajectory.speed if trajectory.speed is not None else trajectory.mach * sound  # type: ignore[operator]
-    mach = trajectory.mach if trajectory.mach is not None else speed / sound
+    if trajectory.speed is not None:
+        speed = trajectory.speed
+        mach = trajectory.mach if trajectory.mach is not None else speed / sound
+    elif trajectory.mach is not None:
+        mach, speed = trajectory.mach, trajectory.mach * sound
+    else:
+        raise ValueError(f"{trajectory.source}: neither Mach number nor speed is given")
     structure = vehicle.structure
     if trajectory.mass is not None:
         fraction = fraction_from_mass(structure, trajectory.mass)
@@ -117,7 +122,7 @@ def analyse_point(
 
     ``branches=False`` takes the gain study's path for the critical dynamic pressures of
     a channel with a loop (batched eigenvalues without eigenvectors, the same refinement:
-    the same values as the sweep, about half the cost) and leaves the crossing branches
+    the same values as the sweep, for less work) and leaves the crossing branches
     unnamed; ``True`` runs the labelled sweep of a plain ``run``."""
     from servoelastic.aero.model import aerodynamics
     from servoelastic.model.build import channel_models

@@ -131,3 +131,24 @@ def test_verdict_takes_the_smallest_margin_and_the_first_unstable_time() -> None
         0.1 / np.hypot(0.1, 10)
     )
     assert data["channels"]["pitch"]["unstable"] == [False, False, True, True]
+
+
+def test_fast_critical_pressures_equal_the_labelled_sweep() -> None:
+    """The gain-study path (no branch names) finds the sweep's onsets: both refine the same
+    brackets to ``QBAR_RTOL`` = 1e-10 (stability.crossings), so 1e-9 bounds any difference."""
+    from servoelastic.trajectory import analyse_point, vehicle_at
+
+    vehicle = load_case(bundled_case_path("boost.toml"), FAST)
+    at = vehicle_at(vehicle, 4.2, 1250.0, 0.2)
+    fast = analyse_point(at, 6.0, 6e4, with_margins=False, branches=False)
+    full = analyse_point(at, 6.0, 6e4, with_margins=False, branches=True)
+    for name, point in full.channels.items():
+        quick = fast.channels[name]
+        for key in ("flutter_dynamic_pressure", "divergence_dynamic_pressure"):
+            value, reference = getattr(quick, key), getattr(point, key)
+            assert (value is None) == (reference is None)
+            if reference is not None:
+                assert value == pytest.approx(reference, rel=1e-9)
+    assert full.channels["pitch"].flutter_branch == "bending-1"
+    assert fast.channels["pitch"].flutter_branch is None
+    assert full.channels["pitch"].flutter_dynamic_pressure is not None

@@ -241,12 +241,10 @@ def check_columns(
 
 def check_mass(mass: FloatArray, structure: Structure, where: Callable[[int], str]) -> FloatArray:
     """The trajectory mass (kg) within dry .. loaded mass (clipped inside the tolerance)."""
-    from dataclasses import replace
+    from servoelastic.structure.burn import burn_limits
 
-    from servoelastic.structure.massprops import mass_properties
-
-    dry = mass_properties(replace(structure, propellant_fraction=0.0)).mass
-    loaded = mass_properties(replace(structure, propellant_fraction=1.0)).mass
+    limits = burn_limits(structure)
+    dry, loaded = limits.dry.mass, limits.loaded.mass
     slack = MASS_TOLERANCE * loaded
     for i, m in enumerate(mass):
         if m < dry - slack:
