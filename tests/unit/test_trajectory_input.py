@@ -123,6 +123,7 @@ def test_inline_arrays_and_propellant_fraction() -> None:
         ("time,altitude,mach,mass (kg)\n0,0,1,40\n", "above the loaded mass"),
         ("time,altitude,mach,mass (kg)\n0,0,1,10\n", "below the dry mass"),
         ("time,altitude (furlong),mach\n0,0,1\n", "unit 'furlong' not understood"),
+        ("time,altitude,mach\n0,0,0\n1,0,0\n", "no point in flight"),
     ],
 )
 def test_bad_files_name_row_and_column(tmp_path: Path, csv: str, message: str) -> None:

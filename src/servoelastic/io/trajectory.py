@@ -293,6 +293,15 @@ def to_trajectory(section: TrajectorySection, structure: Structure, base_dir: Pa
         values, lines, header = columns["altitude"]
         columns["altitude"] = (values + offset, lines, header)
     check_columns(columns, where)
+    moving = np.ones(columns["time"][0].shape, dtype=bool)
+    for name in ("mach", "speed"):
+        if name in columns:
+            moving &= columns[name][0] > 0.0
+    if not np.any(moving):
+        raise CaseError(
+            f"{source}: no point in flight (every point has Mach number or speed 0); "
+            "nothing to analyse"
+        )
     mass = None
     if "mass" in columns:
         mass = check_mass(columns["mass"][0], structure, lambda i: where("mass", i))
