@@ -27,6 +27,7 @@ if TYPE_CHECKING:
     from servoelastic.stability.crossings import Instability
     from servoelastic.stability.sweep import RootSweep
     from servoelastic.structure.modes import ModalResult
+    from servoelastic.trajectory_result import TrajectoryResult
 
 #: ``progress(task, done, total)``: ``task`` names the work (e.g. ``"pitch: gain study"``),
 #: ``done`` of ``total`` steps are finished. The CLI draws a progress bar from it.
@@ -119,6 +120,8 @@ class RunResult:
         outside its range, :class:`~servoelastic.aero.ranges.AeroRangeWarning`), each once.
     envelope : Envelope or None
         The matched-point envelope when the case has ``[analysis.envelope]``.
+    trajectory : TrajectoryResult or None
+        The analysis along the case's ``[trajectory]`` (``servoelastic.trajectory``).
     """
 
     vehicle: Vehicle
@@ -130,6 +133,7 @@ class RunResult:
     notes: tuple[str, ...] = ()
     warnings: tuple[str, ...] = ()
     envelope: Envelope | None = None
+    trajectory: TrajectoryResult | None = None
 
 
 def check_runnable(vehicle: Vehicle) -> None:
@@ -236,6 +240,10 @@ def run_pipeline(vehicle: Vehicle, progress: Progress | None = None) -> RunResul
                 progress=progress,
             )
     envelope = run_envelope(vehicle, modes, progress)
+    # after the fixed-condition run: the same analysis at each trajectory point
+    from servoelastic.trajectory import run_trajectory
+
+    trajectory = None if vehicle.trajectory is None else run_trajectory(vehicle, progress)
     return RunResult(
         vehicle=vehicle,
         modes=modes,
@@ -246,6 +254,7 @@ def run_pipeline(vehicle: Vehicle, progress: Progress | None = None) -> RunResul
         notes=tuple(notes),
         warnings=aero_warnings,
         envelope=envelope,
+        trajectory=trajectory,
     )
 
 

@@ -241,12 +241,10 @@ def check_columns(
 
 def check_mass(mass: FloatArray, structure: Structure, where: Callable[[int], str]) -> FloatArray:
     """The trajectory mass (kg) within dry .. loaded mass (clipped inside the tolerance)."""
-    from dataclasses import replace
+    from servoelastic.structure.burn import burn_limits
 
-    from servoelastic.structure.massprops import mass_properties
-
-    dry = mass_properties(replace(structure, propellant_fraction=0.0)).mass
-    loaded = mass_properties(replace(structure, propellant_fraction=1.0)).mass
+    limits = burn_limits(structure)
+    dry, loaded = limits.dry.mass, limits.loaded.mass
     slack = MASS_TOLERANCE * loaded
     for i, m in enumerate(mass):
         if m < dry - slack:
@@ -295,6 +293,15 @@ def to_trajectory(section: TrajectorySection, structure: Structure, base_dir: Pa
         values, lines, header = columns["altitude"]
         columns["altitude"] = (values + offset, lines, header)
     check_columns(columns, where)
+    moving = np.ones(columns["time"][0].shape, dtype=bool)
+    for name in ("mach", "speed"):
+        if name in columns:
+            moving &= columns[name][0] > 0.0
+    if not np.any(moving):
+        raise CaseError(
+            f"{source}: no point in flight (every point has Mach number or speed 0); "
+            "nothing to analyse"
+        )
     mass = None
     if "mass" in columns:
         mass = check_mass(columns["mass"][0], structure, lambda i: where("mass", i))

@@ -84,6 +84,7 @@ def results_dict(
         "notes": list(result.notes),
         "files": sorted(files),
         "envelope": None if result.envelope is None else result.envelope.to_list(),
+        "trajectory": None if result.trajectory is None else result.trajectory.to_dict(),
     }
 
 
