@@ -8,11 +8,15 @@ takes them as plain data. Stations ``s`` are metres aft of the nose tip.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import NDArray
 
 FloatArray = NDArray[np.float64]
+
+if TYPE_CHECKING:
+    from servoelastic.propulsion.data import Propulsion
 
 #: Channels a control loop can close; yaw is the pitch plane by symmetry.
 CHANNELS: tuple[str, ...] = ("pitch", "yaw", "roll")
@@ -264,3 +268,5 @@ class Vehicle:
     control: dict[str, ControlLoop] = field(default_factory=dict)
     analysis: Analysis = Analysis()
     requirements: Requirements | None = None
+    #: Thrust, nozzle and gimbals (``None``: unpowered flight).
+    propulsion: Propulsion | None = None

@@ -42,10 +42,17 @@ def check_on_body(path: str, station: float, case: CaseFile) -> None:
 def _section_checks() -> list[Callable[[CaseFile], None]]:
     # Each section module owns the checks of its own fields that need other sections
     # (a fin root on the body, a sensor station on the body); they are listed here.
-    from servoelastic.case import aerodynamics, analysis, control, requirements, structure
+    from servoelastic.case import (
+        aerodynamics,
+        analysis,
+        control,
+        propulsion,
+        requirements,
+        structure,
+    )
 
     checks: list[Callable[[CaseFile], None]] = [check_torsion_data]
-    for module in (structure, analysis, aerodynamics, control, requirements):
+    for module in (structure, analysis, aerodynamics, propulsion, control, requirements):
         checks.extend(module.CROSS_CHECKS)
     return checks
 

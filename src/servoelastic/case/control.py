@@ -176,10 +176,13 @@ def check_sensor_stations(case: CaseFile) -> None:
 
 def actuated_channels(case: CaseFile) -> set[str]:
     """Channels some fin set or control surface of ``[aerodynamics]`` deflects for."""
+    from servoelastic.case.propulsion import gimbal_channels
+
     aero = case.aerodynamics
+    channels: set[str] = gimbal_channels(case)
     if aero is None:
-        return set()
-    channels: set[str] = {ch for fin in aero.fin_set for ch in fin.control}
+        return channels
+    channels |= {ch for fin in aero.fin_set for ch in fin.control}
     channels |= {ch for surface in aero.control_surface for ch in surface.channels}
     return channels
 

@@ -181,4 +181,7 @@ def to_vehicle(case: CaseFile, default_name: str) -> Vehicle:
         analysis=case.analysis.to_analysis(),
         requirements=None if case.requirements is None else case.requirements.to_requirements(),
         description=case.description or "",
+        propulsion=None
+        if case.propulsion is None
+        else case.propulsion.to_propulsion(case.structure.station[-1]),
     )

@@ -8,6 +8,7 @@ from servoelastic.case.aerodynamics import AerodynamicsSection, FlightSection
 from servoelastic.case.analysis import AnalysisSection
 from servoelastic.case.base import CaseModel
 from servoelastic.case.control import ControlSection
+from servoelastic.case.propulsion import PropulsionSection
 from servoelastic.case.requirements import RequirementsSection
 from servoelastic.case.structure import StructureSection
 
@@ -23,3 +24,4 @@ class CaseFile(CaseModel):
     aerodynamics: AerodynamicsSection | None = None
     control: ControlSection | None = None
     requirements: RequirementsSection | None = None
+    propulsion: PropulsionSection | None = None

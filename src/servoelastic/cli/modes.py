@@ -57,6 +57,10 @@ def command(
             # problems of the input, reported without a traceback
             fail(f"analysis: {exc}")
     summary = modal_summary(result)
+    if vehicle.propulsion is not None:  # bending under thrust beside the unloaded modes
+        from servoelastic.propulsion.summary import loaded_modes_summary
+
+        summary["thrust"] = loaded_modes_summary(vehicle.structure, vehicle.propulsion, result)
     if plot is not None:
         from servoelastic.plot.modes import mode_shapes_figure
 
@@ -105,8 +109,33 @@ def print_tables(name: str, summary: dict[str, Any]) -> None:
                 f"{mode['damping_ratio']:.4g}",
             )
         console.print(table)
+    if "thrust" in summary:
+        print_loaded_table(summary["thrust"])
     if not summary["bending_modes"] and not summary["torsion_modes"]:
         console.print("no elastic modes asked for ([analysis] bending_modes = torsion_modes = 0)")
 
 
-__all__ = ["command", "modal_summary", "print_tables"]
+def print_loaded_table(thrust: dict[str, Any]) -> None:
+    """The bending frequencies under thrust beside the unloaded ones."""
+    from rich.table import Table
+
+    kind = "follower" if thrust["follower"] else "along the body axis"
+    table = Table(
+        title=f"bending modes under thrust {thrust['thrust_n']:.6g} N ({kind}) at "
+        f"{thrust['nozzle_station_m']:.6g} m, drag {thrust['drag_n']:.6g} N",
+        title_justify="left",
+    )
+    for header in ("mode", "unloaded (Hz)", "loaded (Hz)", "growth rate (1/s)", "stable"):
+        table.add_column(header, justify="right")
+    for row in thrust["modes"]:
+        table.add_row(
+            str(row["index"]),
+            f"{row['unloaded_frequency_hz']:.6g}",
+            f"{row['loaded_frequency_hz']:.6g}",
+            f"{row['loaded_growth_rate_1_s']:.4g}",
+            "yes" if row["stable"] else "NO",
+        )
+    console.print(table)
+
+
+__all__ = ["command", "modal_summary", "print_loaded_table", "print_tables"]

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import replace
+from typing import TYPE_CHECKING
 
 from servoelastic.aero.result import AeroResult
 from servoelastic.model.channel import ChannelModel
@@ -10,6 +11,9 @@ from servoelastic.model.pitch import build_pitch_model
 from servoelastic.model.roll import build_roll_model
 from servoelastic.structure.modes import ModalResult
 from servoelastic.vehicle import ControlLoop, Flight, Vehicle
+
+if TYPE_CHECKING:
+    from servoelastic.propulsion.modal import ThrustTerms
 
 #: Pitch state name -> yaw state name (the mirrored plane: beta = v/u, r, eta_i).
 _YAW_NAMES = {"alpha": "beta", "q": "r", "zeta": "eta"}
@@ -28,6 +32,7 @@ def build_yaw_model(
     aero: AeroResult | None,
     flight: Flight,
     loop: ControlLoop | None = None,
+    thrust: ThrustTerms | None = None,
 ) -> ChannelModel:
     """The yaw plane: for a non-spinning symmetric vehicle the pitch equations with
     ``beta, r, eta_i`` (PHYSICS.md, Trap 4), driven by the yaw control inputs and loop.
@@ -37,7 +42,7 @@ def build_yaw_model(
     ChannelModel
         ``channel="yaw"``, ``mirrored_from="pitch"``.
     """
-    model = build_pitch_model(modes, aero, flight, loop, control_channel="yaw")
+    model = build_pitch_model(modes, aero, flight, loop, control_channel="yaw", thrust=thrust)
     return replace(
         model,
         channel="yaw",
@@ -85,9 +90,6 @@ def channel_models(
     return {name: channel_model(vehicle, modes, aero, name) for name in channels}
 
 
-_BUILDERS = {"pitch": build_pitch_model, "yaw": build_yaw_model, "roll": build_roll_model}
-
-
 def channel_model(
     vehicle: Vehicle, modes: ModalResult, aero: AeroResult | None, channel: str
 ) -> ChannelModel:
@@ -100,7 +102,16 @@ def channel_model(
     """
     if vehicle.flight is None:
         raise ValueError("flight: the linear model needs a flight condition ([flight] speed)")
-    return _BUILDERS[channel](modes, aero, vehicle.flight, vehicle.control.get(channel))
+    loop = vehicle.control.get(channel)
+    if channel == "roll":
+        return build_roll_model(modes, aero, vehicle.flight, loop)
+    builder = build_pitch_model if channel == "pitch" else build_yaw_model
+    thrust = None
+    if vehicle.propulsion is not None:  # the thrust loads and steers the pitch/yaw plane
+        from servoelastic.propulsion.modal import thrust_terms
+
+        thrust = thrust_terms(vehicle.structure, vehicle.propulsion, modes, channel)
+    return builder(modes, aero, vehicle.flight, loop, thrust=thrust)
 
 
 __all__ = [

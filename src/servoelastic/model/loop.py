@@ -43,6 +43,9 @@ class Airframe:
         Sensed rate ``y = sensor_row @ x`` at the loop's sensor station (rad/s).
     elastic_stiffness, elastic_aero_stiffness : ndarray or None
         Restrained elastic problem (PHYSICS.md, Trap 2).
+    static_control : ndarray, shape (n,) or None
+        State derivative per radian of deflection that does not scale with the dynamic
+        pressure (a gimballed thrust: ``x' = ... + static_control delta``), in ``A0``.
     """
 
     channel: str
@@ -55,6 +58,7 @@ class Airframe:
     sensor_row: FloatArray | None = None
     elastic_stiffness: FloatArray | None = None
     elastic_aero_stiffness: FloatArray | None = None
+    static_control: FloatArray | None = None
 
 
 def actuator_block(loop: ControlLoop) -> StateSpaceBlock:
@@ -130,6 +134,8 @@ def close_loop(
     A1[:n_air, :n_air] = airframe.A1
     # the deflection delta = C_a x_a drives the airframe through qbar * control
     A1[:n_air, ia] = np.outer(airframe.control, act.C[0])
+    if airframe.static_control is not None:  # thrust-vector control: T delta, no qbar
+        A0[:n_air, ia] = np.outer(airframe.static_control, act.C[0])
     A0[ia, ia] = act.A
     A0[ifb, :n_air] = np.outer(sens.B[:, 0], airframe.sensor_row)
     A0[ifb, ifb] = sens.A

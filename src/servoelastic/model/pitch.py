@@ -13,6 +13,8 @@ sum phi_i zeta_i'/u`` (point lifts ``c_j`` the same at their stations) and the c
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from servoelastic.aero.result import AeroResult
@@ -21,6 +23,9 @@ from servoelastic.model.loop import Airframe, close_loop, open_airframe
 from servoelastic.model.quadrature import generalised_matrix, quadrature_rule
 from servoelastic.structure.modes import ModalResult
 from servoelastic.vehicle import ControlLoop, Flight, FloatArray
+
+if TYPE_CHECKING:
+    from servoelastic.propulsion.modal import ThrustTerms
 
 
 def _shapes(modes: ModalResult, stations: FloatArray) -> tuple[FloatArray, FloatArray]:
@@ -64,6 +69,7 @@ def pitch_airframe(
     speed: float,
     sensor_station: float | None = None,
     control_channel: str = "pitch",
+    thrust: ThrustTerms | None = None,
 ) -> Airframe:
     """The open pitch-plane airframe at speed ``speed`` (m/s).
 
@@ -80,6 +86,10 @@ def pitch_airframe(
         Rate-gyro station ``s_r`` (m): the sensed rate ``y = q + sum phi_i'(s_r) zeta_dot_i``.
     control_channel : str
         Whose control inputs drive the plane (``"pitch"``, or ``"yaw"`` for its mirror).
+    thrust : ThrustTerms, optional
+        The thrust's terms (:func:`servoelastic.propulsion.modal.thrust_terms`): loaded
+        generalised stiffness, follower force, flight-path term and gimbals, all in ``A0``
+        (none scales with the dynamic pressure). See docs/thrust.md.
     """
     if not speed > 0.0:
         raise ValueError(f"speed = {speed!r}: the flight speed must be positive (m/s)")
@@ -112,6 +122,19 @@ def pitch_airframe(
             control[1] += (modes.cg_station - c.station) * c.effectiveness / inertia
             control[izd] += -phi_c[:, 0] * c.effectiveness / M
 
+    stiffness = np.diag(M * w**2)
+    static_control = None
+    if thrust is not None:
+        _add_thrust(A0, modes, thrust, u)
+        stiffness = stiffness + thrust.stiffness
+        if thrust.gimbals:
+            static_control = np.zeros(nx)
+            for g in thrust.gimbals:  # a lateral force T delta in the lift sense, like a fin
+                phi_g, _ = _shapes(modes, np.array([g.station]))
+                static_control[0] += -thrust.thrust / (m * u)
+                static_control[1] += (modes.cg_station - g.station) * thrust.thrust / inertia
+                static_control[izd] += -phi_g[:, 0] * thrust.thrust / M
+
     sensor_row = None
     if sensor_station is not None:
         _, slope_r = _shapes(modes, np.array([float(sensor_station)]))
@@ -132,11 +155,30 @@ def pitch_airframe(
         state_names=names,
         state_labels=labels,
         sensor_row=sensor_row,
-        elastic_stiffness=np.diag(M * w**2),
+        elastic_stiffness=stiffness,
         # restrained elastic problem at alpha = q = 0 and no rates:
         # M zeta'' + K zeta = -qbar Q[phi, phi'] zeta, so A_e = -Q[phi, phi']
         elastic_aero_stiffness=-Q[2:, 2 : 2 + n].copy(),
+        static_control=static_control,
     )
+
+
+def _add_thrust(A0: FloatArray, modes: ModalResult, thrust: ThrustTerms, speed: float) -> None:
+    """Add the thrust's terms to ``A0`` in place (states ``alpha, q, zeta, zeta_dot``).
+
+    ``alpha' += -(T - D) alpha / (m u)`` (flight path); the follower's lateral force
+    ``F = lateral_force @ zeta`` (N, positive down) at ``s_n`` gives ``alpha' += F / (m u)``
+    and ``q' += (s_n - s_cg) F / I``; its modal part is in ``thrust.stiffness``.
+    """
+    n = modes.n_bending
+    m, inertia = modes.mass, modes.pitch_inertia
+    M = np.asarray(modes.bending_generalized_mass, dtype=float)
+    iz = slice(2, 2 + n)
+    izd = slice(2 + n, 2 + 2 * n)
+    A0[0, 0] -= thrust.axial_force / (m * speed)
+    A0[0, iz] += thrust.lateral_force / (m * speed)
+    A0[1, iz] += (thrust.nozzle_station - modes.cg_station) * thrust.lateral_force / inertia
+    A0[izd, iz] -= thrust.stiffness / M[:, None]
 
 
 def build_pitch_model(
@@ -145,6 +187,7 @@ def build_pitch_model(
     flight: Flight,
     loop: ControlLoop | None = None,
     control_channel: str = "pitch",
+    thrust: ThrustTerms | None = None,
 ) -> ChannelModel:
     """The pitch channel ``A0 + qbar*A1`` (closed loop when ``loop`` is given).
 
@@ -157,6 +200,8 @@ def build_pitch_model(
         Speed ``u`` (m/s) fixes the model; Mach enters only through ``aero``.
     loop : ControlLoop or None
         The pitch loop; ``None`` for the open airframe without loop states.
+    thrust : ThrustTerms or None
+        The thrust's terms (``None``: unpowered).
 
     Returns
     -------
@@ -169,6 +214,7 @@ def build_pitch_model(
         flight.speed,
         None if loop is None else loop.sensor_station,
         control_channel=control_channel,
+        thrust=thrust,
     )
     if loop is None:
         return open_airframe(airframe)
