@@ -62,7 +62,7 @@ class Structure:
         Polar mass moment of inertia per unit length, kg m.
     point_masses : tuple of PointMass
     bending_damping_ratio, torsion_damping_ratio : float
-        Structural damping ratios of every bending / torsion mode (the seed's mu_i, nu_i).
+        Structural damping ratios of every bending / torsion mode (the paper's mu_i, nu_i).
     elements : int or None
         Number of beam elements; ``None`` lets the solver choose its converged default.
     """
@@ -172,10 +172,17 @@ class Aerodynamics:
 
 @dataclass(frozen=True)
 class Flight:
-    """Flight condition: Mach number and speed (m/s)."""
+    """Flight condition: Mach number and speed (m/s).
+
+    ``altitude`` (geometric, m) and ``dynamic_pressure`` (``rho u^2 / 2`` there, Pa) are
+    data for reports and the default operating point when the case gives the flight by
+    altitude; the core uses ``mach`` and ``speed`` only.
+    """
 
     mach: float
     speed: float
+    altitude: float | None = None
+    dynamic_pressure: float | None = None
 
 
 @dataclass(frozen=True)
@@ -191,7 +198,7 @@ class ControlLoop:
     """One channel's loop ``delta = gain * G1(s) * [e + C(s) H(s) y]``.
 
     ``G1`` is the actuator, ``H`` the sensor (a rate gyro at ``sensor_station``), ``C``
-    the series compensators in the feedback path (PHYSICS.md, control loop).
+    the series compensators in the feedback path (docs/theory.md, "The control loop").
     """
 
     channel: str
@@ -217,21 +224,41 @@ class SweepRange:
 
 @dataclass(frozen=True)
 class GainSweep:
-    """Gains of one channel's loop to study (the seed's k_A range)."""
+    """Gains of one channel's loop to study (the paper's k_A range)."""
 
     channel: str
     values: tuple[float, ...]
 
 
 @dataclass(frozen=True)
+class EnvelopeSpec:
+    """A matched-point flight envelope: Mach numbers and an optional altitude band.
+
+    Attributes
+    ----------
+    mach : tuple of float
+        Mach numbers, ascending.
+    altitude : tuple of float or None
+        ``(lowest, highest)`` geometric altitude, m: at each Mach the dynamic-pressure sweep
+        covers ``0.7 p(h) M^2`` between them. ``None``: the sweep is
+        ``analysis.dynamic_pressure``, crossings beyond sea level reported as such.
+    """
+
+    mach: tuple[float, ...]
+    altitude: tuple[float, float] | None = None
+
+
+@dataclass(frozen=True)
 class Analysis:
-    """What to compute: mode counts, the dynamic-pressure range (Pa), the gain study."""
+    """What to compute: mode counts, the dynamic-pressure range (Pa), the gain study,
+    the matched-point envelope."""
 
     bending_modes: int = 4
     torsion_modes: int = 0
     dynamic_pressure: SweepRange | None = None
     gain_sweep: GainSweep | None = None
     save_roots: str = "nominal"
+    envelope: EnvelopeSpec | None = None
 
 
 @dataclass(frozen=True)
@@ -268,5 +295,6 @@ class Vehicle:
     control: dict[str, ControlLoop] = field(default_factory=dict)
     analysis: Analysis = Analysis()
     requirements: Requirements | None = None
+    temperature_offset: float = 0.0  # K, [atmosphere] hot (+) or cold (-) day
     #: Thrust, nozzle and gimbals (``None``: unpowered flight).
     propulsion: Propulsion | None = None

@@ -45,14 +45,25 @@ def _section_checks() -> list[Callable[[CaseFile], None]]:
     from servoelastic.case import (
         aerodynamics,
         analysis,
+        atmosphere,
         control,
+        envelope,
         propulsion,
         requirements,
         structure,
     )
 
     checks: list[Callable[[CaseFile], None]] = [check_torsion_data]
-    for module in (structure, analysis, aerodynamics, propulsion, control, requirements):
+    for module in (
+        structure,
+        analysis,
+        envelope,
+        atmosphere,
+        aerodynamics,
+        propulsion,
+        control,
+        requirements,
+    ):
         checks.extend(module.CROSS_CHECKS)
     return checks
 
