@@ -49,6 +49,7 @@ def _section_checks() -> list[Callable[[CaseFile], None]]:
         control,
         envelope,
         propellant,
+        propulsion,
         requirements,
         structure,
     )
@@ -63,6 +64,7 @@ def _section_checks() -> list[Callable[[CaseFile], None]]:
         control,
         requirements,
         propellant,
+        propulsion,
     ):
         checks.extend(module.CROSS_CHECKS)
     return checks

@@ -207,4 +207,7 @@ def to_vehicle(case: CaseFile, default_name: str, base_dir: Path | None = None) 
         description=case.description or "",
         temperature_offset=offset,
         trajectory=trajectory,
+        propulsion=None
+        if case.propulsion is None
+        else case.propulsion.to_propulsion(case.structure.station[-1]),
     )

@@ -10,6 +10,7 @@ from servoelastic.case.atmosphere import AtmosphereSection
 from servoelastic.case.base import CaseModel
 from servoelastic.case.control import ControlSection
 from servoelastic.case.propellant import TrajectorySection
+from servoelastic.case.propulsion import PropulsionSection
 from servoelastic.case.requirements import RequirementsSection
 from servoelastic.case.structure import StructureSection
 
@@ -27,3 +28,4 @@ class CaseFile(CaseModel):
     control: ControlSection | None = None
     requirements: RequirementsSection | None = None
     trajectory: TrajectorySection | None = None
+    propulsion: PropulsionSection | None = None
