@@ -1,7 +1,9 @@
 """Stability along a flight: the vehicle analysed at each point of its trajectory.
 
 Orchestration over the numerical core; it reads no files and plots nothing. At each
-analysed point the structure holds that time's propellant (``structure/burn.py``); the
+analysed point the structure holds that time's propellant (``structure/burn.py``) and,
+with ``[propulsion]``, the motor gives that time's thrust (its curve at ``t``: the axial
+load with inertia relief on that time's mass, the follower term, the gimbal force); the
 modes, the aerodynamics about the moving CG and the channel models are rebuilt at that
 time's Mach number and speed, then per channel
 
@@ -60,7 +62,9 @@ def flight_history(
 
     A missing ``mach`` or ``speed`` comes from the speed of sound; ``qbar = rho V^2 / 2``.
     The remaining propellant follows the mass column, else the burn time, else stays
-    loaded (a vehicle without propellant).
+    loaded (a vehicle without propellant). With ``[propulsion]`` the thrust at each time
+    is :meth:`~servoelastic.propulsion.data.Propulsion.thrust_at` (the curve there, or the
+    constant thrust).
     """
     from servoelastic.structure.burn import fraction_from_burn_time, fraction_from_mass
 
@@ -86,6 +90,9 @@ def flight_history(
         speed=np.asarray(speed, dtype=float),
         dynamic_pressure=0.5 * density * speed**2,
         propellant_fraction=fraction,
+        thrust=None
+        if vehicle.propulsion is None
+        else np.array([vehicle.propulsion.thrust_at(float(t)) for t in trajectory.time]),
     )
 
 
@@ -98,15 +105,23 @@ def analysed_indices(history: FlightHistory, every: int) -> list[int]:
     return kept
 
 
-def vehicle_at(vehicle: Vehicle, mach: float, speed: float, fraction: float) -> Vehicle:
-    """The vehicle at one flight point: that Mach, speed (m/s) and propellant fraction."""
+def vehicle_at(
+    vehicle: Vehicle, mach: float, speed: float, fraction: float, thrust: float | None = None
+) -> Vehicle:
+    """The vehicle at one flight point: that Mach, speed (m/s), propellant fraction and
+    (with ``[propulsion]``) thrust ``thrust`` (N; None keeps the case's). The axial load's
+    inertia relief then uses that point's mass (``propulsion/axial.py``)."""
     from servoelastic.structure.burn import structure_at
 
+    propulsion = vehicle.propulsion
+    if propulsion is not None and thrust is not None:
+        propulsion = replace(propulsion, thrust=float(thrust))
     return replace(
         vehicle,
         flight=Flight(mach=float(mach), speed=float(speed)),
         structure=structure_at(vehicle.structure, float(fraction)),
         trajectory=None,
+        propulsion=propulsion,
     )
 
 
@@ -264,7 +279,13 @@ def analyse_trajectory(
     margin_step = max(1, -(-len(kept) // MARGIN_POINTS))
     jobs: list[Job] = [
         (
-            vehicle_at(vehicle, history.mach[i], history.speed[i], history.propellant_fraction[i]),
+            vehicle_at(
+                vehicle,
+                history.mach[i],
+                history.speed[i],
+                history.propellant_fraction[i],
+                None if history.thrust is None else float(history.thrust[i]),
+            ),
             float(history.time[i]),
             float(history.dynamic_pressure[i]),
             k % margin_step == 0 or k == len(kept) - 1,
@@ -285,15 +306,16 @@ def analyse_trajectory(
     else:
         points = _in_processes(jobs, workers, progress, task)
     result = TrajectoryResult(history=history, indices=tuple(kept), points=tuple(points))
-    # the fast path leaves branches unnamed: name them at the point of the verdict
-    # (the critical values are the same, so the verdict's point does not move)
-    verdict = result.verdict()
-    if verdict.time_of_min_margin is not None:
-        k = [p.time for p in points].index(verdict.time_of_min_margin)
-        with threadpool_limits(1):
+    # the fast path leaves branches unnamed: name them at each channel's point of smallest
+    # margin, which the verdicts quote (the critical values are the same, so the points
+    # do not move); the overall verdict's point is one of them
+    smallest = {
+        found[1] for name in result.channel_names if (found := result.smallest_margin(name))
+    }
+    with threadpool_limits(1):
+        for k in sorted(smallest):
             points[k] = _point_job((*jobs[k][:4], True))
-        result = replace(result, points=tuple(points))
-    return result
+    return replace(result, points=tuple(points)) if smallest else result
 
 
 def run_trajectory(vehicle: Vehicle, progress: Progress | None = None) -> TrajectoryResult:

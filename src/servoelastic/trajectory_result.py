@@ -15,7 +15,8 @@ from servoelastic.vehicle import FloatArray
 @dataclass(frozen=True)
 class FlightHistory:
     """Every trajectory point: time (s), altitude (m), Mach, speed (m/s), dynamic pressure
-    (Pa) and remaining propellant fraction (0 .. 1)."""
+    (Pa), remaining propellant fraction (0 .. 1) and thrust (N; None without
+    ``[propulsion]``)."""
 
     time: FloatArray
     altitude: FloatArray
@@ -23,6 +24,7 @@ class FlightHistory:
     speed: FloatArray
     dynamic_pressure: FloatArray
     propellant_fraction: FloatArray
+    thrust: FloatArray | None = None
 
 
 @dataclass(frozen=True)
@@ -81,6 +83,13 @@ class ChannelPoint:
         from servoelastic.stability.structural import zero_tolerance
 
         return bool(np.any(self.roots.real > zero_tolerance(self.roots)))
+
+    def unstable_branches(self) -> tuple[str, ...]:
+        """Mode labels of the roots in the right half plane (each label once)."""
+        from servoelastic.stability.structural import zero_tolerance
+
+        growing = self.roots.real > zero_tolerance(self.roots)
+        return tuple(dict.fromkeys(lab for lab, g in zip(self.labels, growing, strict=True) if g))
 
     def critical(self) -> tuple[float, str] | None:
         """Lowest critical dynamic pressure (Pa) and ``"<branch> flutter|divergence"``
@@ -160,6 +169,16 @@ class TrajectoryResult:
             out.append(None if crit is None else crit[0] / float(q))
         return out
 
+    def smallest_margin(self, channel: str) -> tuple[float, int, str] | None:
+        """``(margin, k, "<branch> <kind>")`` of ``channel``'s smallest margin over the
+        analysed points (``k`` indexes :attr:`points`); None when none is in range."""
+        best: tuple[float, int, str] | None = None
+        for k, value in enumerate(self.margin(channel)):
+            crit = self.points[k].channels[channel].critical()
+            if value is not None and crit is not None and (best is None or value < best[0]):
+                best = (value, k, crit[1])
+        return best
+
     def verdict(self) -> TrajectoryVerdict:
         """Smallest margin over channels and time; any unstable root at any time."""
         best: tuple[float, float, str, str] | None = None
@@ -208,6 +227,9 @@ class TrajectoryResult:
             "speed": self.column("speed").tolist(),
             "dynamic_pressure": self.column("dynamic_pressure").tolist(),
             "propellant_fraction": self.column("propellant_fraction").tolist(),
+            "thrust": [None] * len(self.points)
+            if self.history.thrust is None
+            else self.column("thrust").tolist(),
             "mass": [p.mass for p in self.points],
             "cg_station": [p.cg_station for p in self.points],
             "first_bending_hz": [p.first_bending_hz for p in self.points],

@@ -110,6 +110,9 @@ def _verdict(name: str) -> dict[str, Any]:
         "sweep_stop": 2.0e6,
         "failing_margin_rows": [{"condition": "operating"}],
         "reasons": ["margin row operating aeroelastic at 60 kPa fails"],
+        "envelope_flutter": None,
+        "envelope_divergence": None,
+        "trajectory": None,
     }
 
 

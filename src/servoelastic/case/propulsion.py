@@ -26,7 +26,11 @@ class GimbalSection(CaseModel):
 
 
 class PropulsionSection(CaseModel):
-    """``[propulsion]``: ``thrust`` (N) or a ``curve = [[t, T], ...]`` (s, N)."""
+    """``[propulsion]``: ``thrust`` (N) or a ``curve = [[t, T], ...]`` (s, N).
+
+    With a curve, ``time`` (s) picks the thrust of the fixed flight condition; it is
+    required without a ``[trajectory]`` and defaults to 0 s with one (the trajectory's
+    points take the curve at their own times, see docs/thrust.md)."""
 
     thrust: Finite | None = None
     curve: list[list[Finite]] | None = None
@@ -56,11 +60,6 @@ class PropulsionSection(CaseModel):
                     )
                 if i and not row[0] > self.curve[i - 1][0]:
                     raise ValueError(f"propulsion.curve[{i}] = {row!r}: times must increase (s)")
-            if self.time is None:
-                raise ValueError(
-                    "propulsion.time: required with a thrust curve: the time (s) of the "
-                    "analysed flight condition"
-                )
         elif self.time is not None:
             raise ValueError(f"propulsion.time = {self.time!r}: only used with a thrust curve")
         return self
@@ -85,6 +84,7 @@ class PropulsionSection(CaseModel):
                 for g in self.gimbal
             ),
             thrust_curve=curve,
+            time=None if curve is None else (self.time or 0.0),
         )
 
 
@@ -98,11 +98,16 @@ def gimbal_channels(case: CaseFile) -> set[str]:
 def check_propulsion(case: CaseFile) -> None:
     """The nozzle and gimbals sit on the body; a gimbal needs thrust to steer with."""
     from servoelastic.case.checks import check_on_body
-    from servoelastic.case.errors import field_error
+    from servoelastic.case.errors import CaseError, field_error
 
     section = case.propulsion
     if section is None:
         return
+    if section.curve is not None and section.time is None and case.trajectory is None:
+        raise CaseError(
+            "propulsion.time: required with a thrust curve and no [trajectory]: the time (s) "
+            "of the analysed flight condition"
+        )
     if section.nozzle_station is not None:
         check_on_body("propulsion.nozzle_station", section.nozzle_station, case)
     for i, gimbal in enumerate(section.gimbal):

@@ -29,6 +29,7 @@ from servoelastic.io.ork_flight import (
 )
 from servoelastic.io.ork_shapes import transition_radius
 from servoelastic.io.ork_small import Lump
+from servoelastic.io.ork_thrust import propulsion_section
 from servoelastic.io.ork_xml import text
 from servoelastic.io.rasp import Motor, find_motor, read_rasp
 
@@ -294,6 +295,17 @@ def build_case(
             "(add mach and speed, m/s, before running)"
         )
     doc["analysis"] = analysis
+    # the fixed condition's thrust: the curve at the simulation's maximum-qbar time
+    times = None if sim is None or flight is None else sim.columns.get("Time")
+    fixed_time = float(times[at]) if times else 0.0
+    if motors and not times:
+        notes.append(
+            "note: [propulsion] time = 0 s (no simulation time): set the time (s) of the "
+            "analysed flight condition on the thrust curve"
+        )
+    propulsion = propulsion_section(motors, end, fixed_time, notes)
+    if propulsion is not None:
+        doc["propulsion"] = propulsion
     grain_lumps = [
         Lump(
             g["name"],

@@ -78,11 +78,8 @@ def render(imported: Imported, source: str, trajectory_file: str | None) -> str:
         lines.append(
             f"# motor {motor.name} ({motor.maker}): {motor.total_mass:g} kg loaded, "
             f"{motor.propellant_mass:g} kg propellant, aft end at {aft:.4g} m; "
-            "thrust curve (s, N):"
+            "its thrust curve is [propulsion] curve"
         )
-        pairs = [f"[{t!r}, {f!r}]" for t, f in zip(motor.time, motor.thrust, strict=True)]
-        for i in range(0, len(pairs), 6):
-            lines.append("#   " + ", ".join(pairs[i : i + 6]))
     lines.append("")
     lines.append(f"name = {_value(doc['name'])}")
     lines.append(f"description = {_value(doc['description'])}")
@@ -119,11 +116,30 @@ def render(imported: Imported, source: str, trajectory_file: str | None) -> str:
         lines.append(f"file = {_value(trajectory_file)}")
         lines.append(f"every = {doc['trajectory']['every']}")
         lines.append("")
+    if "propulsion" in doc:
+        _propulsion(lines, doc["propulsion"])
     if "requirements" in doc:
         lines.append("[requirements]   # Pa: operating = the simulation's maximum, limit 1.5x")
         lines += [f"{k} = {_value(v)}" for k, v in doc["requirements"].items()]
         lines.append("")
     return "\n".join(lines)
+
+
+def _propulsion(lines: list[str], section: dict[str, Any]) -> None:
+    lines.append("[propulsion]   # the motor's RASP thrust curve from ignition (t = 0)")
+    lines.append("curve = [   # [t s, T N]; along the trajectory each point takes T(t)")
+    pairs = [f"[{t!r}, {f!r}]" for t, f in section["curve"]]
+    for i in range(0, len(pairs), 6):
+        lines.append("    " + ", ".join(pairs[i : i + 6]) + ",")
+    lines.append("]")
+    if "time" in section:
+        lines.append(
+            f"time = {_value(section['time'])}   # s: the [flight] condition's time "
+            "(the simulation's maximum dynamic pressure)"
+        )
+    lines.append(f"nozzle_station = {_value(section['nozzle_station'])}   # m: the motor's aft end")
+    lines.append(f"follower = {_value(section['follower'])}   # the thrust turns with the nozzle")
+    lines.append("")
 
 
 def case_document(imported: Imported) -> dict[str, Any]:

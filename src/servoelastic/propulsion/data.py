@@ -56,6 +56,8 @@ class Propulsion:
     thrust_curve : tuple of (float, float) or None
         ``(t s, T N)`` pairs of the motor, kept for analyses along a trajectory;
         ``thrust`` is the value used by a single-condition analysis.
+    time : float or None
+        The curve's time (s) that gave ``thrust``; None for a constant thrust.
     """
 
     thrust: float
@@ -65,6 +67,7 @@ class Propulsion:
     drag_distribution: str = "nose"
     gimbals: tuple[Gimbal, ...] = ()
     thrust_curve: tuple[tuple[float, float], ...] | None = None
+    time: float | None = None
 
     def thrust_at(self, time: float) -> float:
         """Thrust (N) at ``time`` (s): the curve interpolated linearly, zero outside it;

@@ -161,11 +161,14 @@ def _case_summary(results: Mapping[str, Any]) -> list[Block]:
             )
     skip = {"mach", "cg_station"}  # already in the tables above
     aero = _scalar_rows(results["aerodynamics"], skip)
+    from servoelastic.report.propulsion_content import propulsion_blocks  # builds on this
+
     return [
         Heading(2, "Case summary"),
         Table(("quantity", "value"), tuple(rows)),
         Heading(3, "Vehicle (free-free, mean axes)"),
         Table(("quantity", "value"), tuple(vehicle)),
+        *propulsion_blocks(results),
         Heading(3, "Aerodynamics (per unit dynamic pressure, about the CG)"),
         Table(("quantity", "value"), tuple(aero)),
     ]

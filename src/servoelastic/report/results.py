@@ -85,6 +85,33 @@ def results_dict(
         "files": sorted(files),
         "envelope": None if result.envelope is None else result.envelope.to_list(),
         "trajectory": None if result.trajectory is None else result.trajectory.to_dict(),
+        "propulsion": _propulsion(result),
+    }
+
+
+def _propulsion(result: RunResult) -> dict[str, Any] | None:
+    """``results.json["propulsion"]``: the fixed condition's thrust (N, m) and the loaded
+    bending modes beside the unloaded ones; None without ``[propulsion]``."""
+    propulsion = result.vehicle.propulsion
+    if propulsion is None:
+        return None
+    from servoelastic.propulsion.summary import loaded_modes_summary
+
+    loaded = loaded_modes_summary(result.vehicle.structure, propulsion, result.modes)
+    return {
+        "thrust": propulsion.thrust,
+        "nozzle_station": propulsion.nozzle_station,
+        "follower": propulsion.follower,
+        "drag": propulsion.drag,
+        "drag_distribution": propulsion.drag_distribution,
+        "gimbals": [
+            {"channels": list(g.channels), "station": g.station} for g in propulsion.gimbals
+        ],
+        "time": propulsion.time,
+        "curve": None
+        if propulsion.thrust_curve is None
+        else [list(row) for row in propulsion.thrust_curve],
+        "loaded_modes": loaded["modes"],
     }
 
 

@@ -17,6 +17,7 @@ COMMON_COLUMNS: tuple[tuple[str, str], ...] = (
     ("speed_m_per_s", "speed"),
     ("dynamic_pressure_pa", "dynamic_pressure"),
     ("propellant_fraction", "propellant_fraction"),
+    ("thrust_n", "thrust"),
     ("mass_kg", "mass"),
     ("cg_station_m", "cg_station"),
     ("first_bending_hz", "first_bending_hz"),
