@@ -12,7 +12,11 @@ A channel passes when
 - every clearance row of its loop margins passes (operating and limit rigid/aeroelastic
   rows, stability at ``factor * limit``; :mod:`servoelastic.margins.clearance`);
 - with a matched-point envelope (``[analysis.envelope]``, docs/envelope.md), no flutter or
-  divergence onset at any of its Mach numbers lies at or below ``factor * limit`` either.
+  divergence onset at any of its Mach numbers lies at or below ``factor * limit`` either;
+- with a ``[trajectory]`` (docs/trajectory.md), no closed-loop root is unstable at the
+  flight's own dynamic pressure at any analysed time, and the margin
+  ``qbar_crit(t) / qbar(t)`` is above ``factor`` at every analysed time (the same factor:
+  at or below it fails, as for the fixed condition's onsets).
 
 The restrained elastic divergence (elastic modes alone at fixed incidence, see
 ``docs/theory.md``, "the two divergences") is reported as a ratio too but not judged: the
@@ -32,7 +36,13 @@ import numpy as np
 from servoelastic.envelope import Envelope, MatchedCrossing
 from servoelastic.margins.clearance import ClearanceRow
 from servoelastic.pipeline import ChannelRun, RunResult
+from servoelastic.trajectory_result import TrajectoryResult
 from servoelastic.vehicle import Requirements
+from servoelastic.verdict_trajectory import (
+    TrajectoryChannelVerdict,
+    trajectory_channel_verdict,
+    trajectory_reasons,
+)
 
 
 @dataclass(frozen=True)
@@ -67,6 +77,8 @@ class ChannelVerdict:
         none found), with their Mach number in ``envelope_flutter_mach`` etc.
     reasons : tuple of str
         Why the channel fails, one plain sentence each (empty when it passes).
+    trajectory : TrajectoryChannelVerdict or None
+        The channel along the case's trajectory (``None``: no trajectory).
     """
 
     channel: str
@@ -87,6 +99,7 @@ class ChannelVerdict:
     envelope_flutter_mach: float | None = None
     envelope_divergence: MatchedCrossing | None = None
     envelope_divergence_mach: float | None = None
+    trajectory: TrajectoryChannelVerdict | None = None
 
     def ratio(self, dynamic_pressure: float | None) -> float | None:
         """``dynamic_pressure / limit`` (``None`` when either is unknown)."""
@@ -130,6 +143,7 @@ class ChannelVerdict:
             "envelope_divergence": _matched(
                 self.envelope_divergence, self.envelope_divergence_mach
             ),
+            "trajectory": None if self.trajectory is None else self.trajectory.to_dict(),
         }
 
 
@@ -173,7 +187,8 @@ def verdict(result: RunResult) -> Verdict:
     """Judge a run against its vehicle's ``[requirements]`` (see the module docstring)."""
     requirements = result.vehicle.requirements
     channels = tuple(
-        channel_verdict(run, requirements, result.envelope) for run in result.channels.values()
+        channel_verdict(run, requirements, result.envelope, result.trajectory)
+        for run in result.channels.values()
     )
     if requirements is None:
         passed = None
@@ -183,7 +198,10 @@ def verdict(result: RunResult) -> Verdict:
 
 
 def channel_verdict(
-    run: ChannelRun, requirements: Requirements | None, envelope: Envelope | None = None
+    run: ChannelRun,
+    requirements: Requirements | None,
+    envelope: Envelope | None = None,
+    trajectory: TrajectoryResult | None = None,
 ) -> ChannelVerdict:
     """One channel's verdict (``passed`` is ``None`` when ``requirements`` is ``None``)."""
     stability = run.stability
@@ -195,6 +213,7 @@ def channel_verdict(
         restrained = None
     failing = tuple(row for row in run.margins.clearance if not row.passed) if run.margins else ()
     lowest = _envelope_lowest(envelope, run.channel)
+    along = None if trajectory is None else trajectory_channel_verdict(trajectory, run.channel)
     limit = factor = None
     reasons: list[str] = []
     passed: bool | None = None
@@ -241,6 +260,8 @@ def channel_verdict(
                 f"margin row {row.condition} {row.requirement} at "
                 f"{row.dynamic_pressure / 1e3:.4g} kPa fails"
             )
+        if along is not None and trajectory is not None:
+            reasons += trajectory_reasons(along, factor, stop, trajectory)
         passed = not reasons
     return ChannelVerdict(
         channel=run.channel,
@@ -261,6 +282,7 @@ def channel_verdict(
         envelope_flutter_mach=lowest["flutter"][0] if "flutter" in lowest else None,
         envelope_divergence=lowest["divergence"][1] if "divergence" in lowest else None,
         envelope_divergence_mach=lowest["divergence"][0] if "divergence" in lowest else None,
+        trajectory=along,
     )
 
 
@@ -287,4 +309,11 @@ def _unstable_at_start(run: ChannelRun) -> list[str]:
     return list(dict.fromkeys(n for n, grows in zip(names, growing, strict=True) if grows))
 
 
-__all__ = ["ChannelVerdict", "Verdict", "channel_verdict", "verdict"]
+__all__ = [
+    "ChannelVerdict",
+    "TrajectoryChannelVerdict",
+    "Verdict",
+    "channel_verdict",
+    "trajectory_channel_verdict",
+    "verdict",
+]
