@@ -40,12 +40,17 @@ def run(*args: str) -> subprocess.CompletedProcess[str]:
         (["-q", "5e4", "--frequency-range", "1", "1"], "--frequency-range"),
         (["-q", "5e4", "--frequency-range", "0", "100"], "--frequency-range"),
         (["-q", "5e4", "--set", "control.enabled=false"], "control"),
-        (["-q", "5e4", "--plot", "/nonexistent/dir/prefix"], "--plot"),
+        (["-q", "5e4", "--plot", "{file}/dir"], "--plot"),
+        (["-q", "60 furlongs"], "--dynamic-pressure"),
+        (["-q", "-5kPa"], "--dynamic-pressure"),
     ],
 )
 def test_bad_input_exits_cleanly(args, field, tmp_path):
     """Bad input: exit status 2, the message names the option or field, no traceback,
-    nothing on stdout (issue 6: a channel without a loop, an empty frequency range)."""
+    nothing on stdout (issue 6: a channel without a loop, an empty frequency range; a plot
+    folder under a regular file; a dynamic pressure with an unknown unit or below zero)."""
+    (tmp_path / "file").write_text("not a folder")
+    args = [a.replace("{file}", str(tmp_path / "file")) for a in args]
     result = run_in_process(CASE, *args)
     assert result.exit_code == 2, result.stderr
     assert field in result.stderr

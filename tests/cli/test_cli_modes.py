@@ -89,7 +89,14 @@ def test_bad_plot_target_is_refused_before_work(tmp_path: Path, name: str) -> No
     assert not any(tmp_path.rglob("*.png"))
 
 
-def test_case_argument_required() -> None:
-    result = run()
-    assert result.exit_code == 2
-    assert "Traceback" not in result.output
+def test_case_defaults_to_the_bundled_example() -> None:
+    """Like ``run``: no CASE is the bundled example (its name heads the tables)."""
+    from servoelastic.case import load_case
+
+    result = run("--json")
+    assert result.exit_code == 0, result.output
+    bundled = json.loads(result.stdout)
+    assert bundled["mass"] > 0.0
+    direct = json.loads(run(str(UNIFORM), "--json").stdout)
+    assert bundled["mass"] != direct["mass"]
+    assert load_case(None).name in run().stdout

@@ -108,7 +108,9 @@ def test_pole_labels_follow_the_states() -> None:
     for i, w in enumerate(modes.bending_frequency, start=1):
         pair = [p for p in poles if abs(abs(p.imag) - w * np.sqrt(1 - 0.02**2)) < 1e-6 * w]
         assert len(pair) == 2 and {p.label for p in pair} == {f"bending-{i}"}
-        assert pair[0].frequency_hz == pytest.approx(w / (2 * np.pi))
+        # the damped frequency |Im lambda| / 2 pi, as in roots.csv and results.json
+        assert pair[0].frequency_hz == pytest.approx(w * np.sqrt(1 - 0.02**2) / (2 * np.pi))
+        assert pair[0].frequency_hz < w / (2 * np.pi) * (1 - 1e-5)
         assert pair[0].damping_ratio == pytest.approx(0.02)
     (act,) = [p for p in poles if abs(p.real + 500.0) < 1e-6]
     assert act.label == "actuator"

@@ -1,8 +1,10 @@
 """Aerodynamic model of a case: slender-body lift, fin sets with body interference,
 control and roll effectiveness, all per unit dynamic pressure about the CG.
 
---json prints the same data as JSON on stdout; --plot FILE.png draws l(s) and the point
-lifts over the body outline. Warnings about a method's range go to stderr.
+Without CASE the bundled example is used. --json prints the same data as JSON on stdout;
+--plot FILE.png draws l(s) and the point lifts over the body outline. Warnings about a
+method's range go to stderr. A quantity that comes out infinite or NaN (an input near the
+floating-point limit) is an error naming the inputs, never a null.
 """
 
 from __future__ import annotations
@@ -20,7 +22,9 @@ from servoelastic.cli.common import (
     console,
     err_console,
     fail,
+    holding,
     load_vehicle,
+    output_errors,
     print_json,
     save_figure_atomically,
 )
@@ -46,7 +50,12 @@ def structure_cg_station(structure: Structure) -> float:
 
 
 def command(
-    case: Path = typer.Argument(..., help="Case file (TOML).", show_default=False),
+    case: Path | None = typer.Argument(
+        None,
+        help="Case file (TOML); the bundled example when omitted.",
+        show_default=False,
+        metavar="CASE.toml",
+    ),
     json_output: bool = typer.Option(False, "--json", help="Print JSON on stdout only."),
     plot: Path | None = typer.Option(
         None,
@@ -64,23 +73,39 @@ def command(
     """Aerodynamic model of a case: slender-body lift, fin sets with body interference,
     control and roll effectiveness, all per unit dynamic pressure about the CG.
 
-    --json prints the same data as JSON on stdout; --plot FILE.png draws l(s) and the
-    point lifts over the body outline. Warnings about a method's range go to stderr.
+    Without CASE the bundled example is used. --json prints the same data as JSON on
+    stdout; --plot FILE.png draws l(s) and the point lifts over the body outline.
+    Warnings about a method's range go to stderr. A quantity that comes out infinite or
+    NaN (an input near the floating-point limit) is an error naming the inputs.
     """
+    if plot is None:
+        _aero(case, json_output, None, overrides)
+        return
+    check_plot_target(plot)
+    with holding(plot, "--plot"):
+        _aero(case, json_output, plot, overrides)
+
+
+def _aero(case: Path | None, json_output: bool, plot: Path | None, overrides: list[str]) -> None:
     from servoelastic.aero.model import aerodynamics
     from servoelastic.aero.ranges import AeroRangeWarning
     from servoelastic.aero.summary import aero_summary
 
-    if plot is not None:
-        check_plot_target(plot)
     vehicle = load_vehicle(case, overrides)
     if vehicle.aerodynamics is None:
         fail("aerodynamics: the case has no [aerodynamics] section")
     if vehicle.flight is None:
         fail("flight: the aero command needs [flight] mach (and speed, m/s)")
-    cg = structure_cg_station(vehicle.structure)
-    with warnings.catch_warnings(record=True) as caught:
+    with warnings.catch_warnings(record=True) as caught, np.errstate(all="ignore"):
+        # overflow is caught below by name, not left to numpy's RuntimeWarning
         warnings.simplefilter("always", AeroRangeWarning)
+        cg = structure_cg_station(vehicle.structure)
+        if not math.isfinite(cg):
+            fail(
+                "structure: the centre of gravity is not finite (the mass_per_length, station "
+                "or point_masses values overflow double precision; use SI values of a "
+                "physical size)"
+            )
         try:
             result = aerodynamics(vehicle.aerodynamics, vehicle.flight, cg)
         except ValueError as exc:
@@ -90,16 +115,42 @@ def command(
         err_console.print(f"[bold yellow]warning:[/] {message}", markup=True, soft_wrap=True)
     summary = aero_summary(result)
     summary["warnings"] = messages
+    bad = non_finite_fields(summary)
+    if bad:
+        fail(
+            f"aerodynamics: {', '.join(bad[:6])}{' ...' if len(bad) > 6 else ''} "
+            "came out infinite or NaN: an input of [aerodynamics] or [structure] (a fin "
+            "dimension, a point-lift slope, a body station or a mass) is too large for "
+            "double precision; use SI values of a physical size"
+        )
     if plot is not None:
         from servoelastic.plot.aero import aero_figure
 
-        save_figure_atomically(aero_figure(result, vehicle.aerodynamics, title=vehicle.name), plot)
+        figure = aero_figure(result, vehicle.aerodynamics, title=vehicle.name)
+        with output_errors(plot, "--plot"):
+            save_figure_atomically(figure, plot)
     if json_output:
         print_json({"name": vehicle.name, **summary})
     else:
         print_tables(vehicle.name, summary)
         if plot is not None:
             console.print(f"aerodynamics drawn to {plot}")
+
+
+def non_finite_fields(data: Any, path: str = "") -> list[str]:
+    """The dotted names of every non-finite float in ``data`` (dicts and lists; a list
+    item with a ``name`` is shown by it, ``fin_sets[tail].roll_arm``)."""
+    found: list[str] = []
+    if isinstance(data, dict):
+        for key, value in data.items():
+            found += non_finite_fields(value, f"{path}.{key}" if path else str(key))
+    elif isinstance(data, list | tuple):
+        for k, value in enumerate(data):
+            name = value.get("name") if isinstance(value, dict) else None
+            found += non_finite_fields(value, f"{path}[{name if isinstance(name, str) else k}]")
+    elif isinstance(data, float) and not math.isfinite(data):
+        found.append(path)
+    return found
 
 
 def _fmt(value: float) -> str:
@@ -174,4 +225,4 @@ def print_tables(name: str, summary: dict[str, Any]) -> None:
         console.print(controls)
 
 
-__all__ = ["command", "print_tables", "structure_cg_station"]
+__all__ = ["command", "non_finite_fields", "print_tables", "structure_cg_station"]

@@ -5,9 +5,8 @@ from __future__ import annotations
 import json
 import os
 import sys
-import tempfile
 from collections.abc import Iterator, Sequence
-from contextlib import contextmanager
+from contextlib import ExitStack, contextmanager
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, NoReturn
 
@@ -82,27 +81,86 @@ def print_json(data: Any) -> None:
 #: Figure formats matplotlib writes without extra packages.
 PLOT_FORMATS = (".png", ".pdf", ".svg")
 
+#: Help text of every option that takes a dynamic pressure.
+PRESSURE_HELP = (
+    "Dynamic pressure: a number with an optional unit (60kPa, 0.06MPa, 8.7psi, 1250psf, "
+    "0.6bar); bare numbers are Pa. Must be >= 0."
+)
+
+
+def dynamic_pressure_option(text: str, option: str = "--dynamic-pressure") -> float:
+    """The dynamic pressure (Pa) typed after ``option``; exits cleanly on bad text."""
+    from servoelastic.cli.units import parse_pressure
+
+    try:
+        value = parse_pressure(text, option)
+    except ValueError as exc:
+        fail(str(exc))
+    if value < 0.0:
+        fail(f"{option} = {text!r}: must be >= 0 Pa")
+    return value
+
 
 def check_plot_target(plot: Path) -> None:
     """Exit cleanly (before any work) if ``--plot FILE`` cannot be written."""
     if plot.suffix.lower() not in PLOT_FORMATS:
         fail(f"--plot = {str(plot)!r}: the file name must end in {', '.join(PLOT_FORMATS)}")
-    parent = plot.parent if str(plot.parent) else Path(".")
-    if not parent.is_dir():
-        fail(f"--plot = {str(plot)!r}: the directory {str(parent)!r} does not exist")
+    check_output(plot, "--plot", "file")
 
 
-def save_figure_atomically(fig: Any, target: Path) -> None:
-    """Write to a temporary file beside ``target`` and rename: never a half-written plot."""
-    parent = target.parent if str(target.parent) else Path(".")
-    handle, temporary = tempfile.mkstemp(dir=parent, suffix=target.suffix, prefix=".plot-")
-    os.close(handle)
+def check_output(target: Path, option: str, kind: str = "file") -> None:
+    """Exit cleanly (before any work) unless ``target`` can be written (see
+    :func:`servoelastic.report.writer.check_path`)."""
+    from servoelastic.report.writer import check_path
+
+    with user_errors():
+        check_path(target, option, kind)
+
+
+@contextmanager
+def output_errors(target: Path, option: str) -> Iterator[None]:
+    """Turn a failed write (disk full, permission, another run's lock) into one line."""
+    from servoelastic.report.lock import OutputInUse, lock_path
+
     try:
-        fig.savefig(temporary, dpi=120)
-        os.replace(temporary, target)
-    except BaseException:
-        Path(temporary).unlink(missing_ok=True)
-        raise
+        yield
+    except OutputInUse:
+        fail(
+            f"{option} = {str(target)!r}: in use by another servoelastic run (lock "
+            f"{str(lock_path(target))!r}); wait for it or choose another path"
+        )
+    except OSError as exc:
+        where = f" ({exc.filename})" if exc.filename else ""
+        fail(f"{option} = {str(target)!r}: cannot write: {exc.strerror or exc}{where}")
+
+
+@contextmanager
+def holding(target: Path, option: str) -> Iterator[None]:
+    """Hold ``target``'s lock for the block (from the checks to the last write), so a
+    second run into the same place stops at once with "in use" instead of computing.
+
+    Where ``target``'s directory does not exist yet (it is created at write time) the
+    lock is taken only by the writer.
+    """
+    from servoelastic.report.lock import output_lock
+    from servoelastic.report.writer import recover
+
+    parent = Path(os.path.abspath(target)).parent
+    if not parent.is_dir():
+        yield
+        return
+    with ExitStack() as stack:
+        with output_errors(target, option):
+            stack.enter_context(output_lock(target))
+            recover(target)
+        yield
+
+
+def save_figure_atomically(fig: Any, target: Path, dpi: int = 120) -> None:
+    """Write ``fig`` to ``target`` through a staging file: never a half-written plot."""
+    from servoelastic.report.writer import write_file_atomically
+
+    write_file_atomically(target, lambda path: fig.savefig(path, dpi=dpi))
 
 
 def build_channel_models(vehicle: Vehicle, purpose: str) -> dict[str, ChannelModel]:

@@ -4,7 +4,6 @@ Nyquist encirclement count and the closed-loop verdict (checked against the eige
 
 from __future__ import annotations
 
-import math
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -14,11 +13,16 @@ from rich.table import Table
 
 from servoelastic.case.errors import field_error
 from servoelastic.cli.common import (
+    PRESSURE_HELP,
     build_channel_models,
+    check_output,
     console,
+    dynamic_pressure_option,
     fail,
     load_vehicle,
+    output_errors,
     print_json,
+    save_figure_atomically,
     user_errors,
 )
 from servoelastic.model.channel import ChannelModel
@@ -34,21 +38,11 @@ def build_loop_models(vehicle: Vehicle) -> dict[str, ChannelModel]:
     return {name: m for name, m in models.items() if m.loop is not None}
 
 
-def _plot_paths(target: Path, channel: str) -> dict[str, Path]:
-    if target.is_dir() or str(target).endswith(("/", "\\")):
-        return {kind: target / f"margins_{channel}_{kind}.png" for kind in _PLOTS}
-    return {kind: Path(f"{target}_{channel}_{kind}.png") for kind in _PLOTS}
+def _plot_paths(directory: Path, channel: str) -> dict[str, Path]:
+    return {kind: directory / f"margins_{channel}_{kind}.png" for kind in _PLOTS}
 
 
 _PLOTS = ("bode", "nichols", "nyquist")
-
-
-def _check_plot_target(target: Path) -> None:
-    parent = target if str(target).endswith(("/", "\\")) or target.is_dir() else target.parent
-    if not parent.is_dir():
-        fail(
-            str(field_error("--plot", str(target), f"the directory {str(parent)!r} does not exist"))
-        )
 
 
 def _margin_tables(name: str, analysis: LoopAnalysis) -> list[Table]:
@@ -86,15 +80,21 @@ def _margin_tables(name: str, analysis: LoopAnalysis) -> list[Table]:
 
 
 def command(
-    case: Path = typer.Argument(..., help="Case file (TOML)."),
-    dynamic_pressure: float = typer.Option(
-        ..., "--dynamic-pressure", "-q", help="Dynamic pressure, Pa (>= 0)."
+    case: Path | None = typer.Argument(
+        None,
+        help="Case file (TOML); the bundled example when omitted.",
+        show_default=False,
+        metavar="CASE.toml",
+    ),
+    dynamic_pressure: str = typer.Option(
+        ..., "--dynamic-pressure", "-q", help=PRESSURE_HELP, metavar="QBAR"
     ),
     json_output: bool = typer.Option(False, "--json", help="Write JSON on stdout only."),
     plot: Path | None = typer.Option(
         None,
         "--plot",
-        help="Write Bode, Nichols and Nyquist PNGs: a directory, or a file-name prefix.",
+        help="Write Bode, Nichols and Nyquist PNGs into this directory (created if missing).",
+        metavar="DIR",
     ),
     frequency_range: tuple[float, float] | None = typer.Option(
         None,
@@ -108,12 +108,10 @@ def command(
     """Gain and phase margins of every control loop at one dynamic pressure: each crossing
     with its frequency and branch (rigid or bending-i), how each structural mode is
     stabilised, the Nyquist encirclement count and the closed-loop verdict (checked against
-    the eigenvalues)."""
+    the eigenvalues). Without CASE the bundled example is used."""
     from servoelastic.margins.frequency_response import check_frequency_range
-    from servoelastic.margins.study import analyse_loop, clearance_rows
 
-    if not math.isfinite(dynamic_pressure) or dynamic_pressure < 0.0:
-        fail(str(field_error("--dynamic-pressure", dynamic_pressure, "must be finite and >= 0 Pa")))
+    qbar = dynamic_pressure_option(dynamic_pressure)
     omega_min = omega_max = None
     if frequency_range is not None:
         omega_min, omega_max = (float(w) for w in frequency_range)
@@ -121,8 +119,24 @@ def command(
             check_frequency_range(omega_min, omega_max)
         except ValueError as exc:
             fail(str(field_error("--frequency-range", list(frequency_range), str(exc))))
-    if plot is not None:
-        _check_plot_target(plot)
+    if plot is None:
+        _margins(case, qbar, json_output, None, omega_min, omega_max, overrides)
+        return
+    check_output(plot, "--plot", "directory")
+    _margins(case, qbar, json_output, plot, omega_min, omega_max, overrides)
+
+
+def _margins(
+    case: Path | None,
+    dynamic_pressure: float,
+    json_output: bool,
+    plot: Path | None,
+    omega_min: float | None,
+    omega_max: float | None,
+    overrides: list[str],
+) -> None:
+    from servoelastic.margins.study import analyse_loop, clearance_rows
+
     vehicle = load_vehicle(case, overrides)
     if not vehicle.control:
         fail(
@@ -183,17 +197,7 @@ def command(
             document["channels"][name] = entry
     written: list[Path] = []
     if plot is not None:
-        from servoelastic.plot import margins as figures
-
-        for name, analysis in analyses.items():
-            makers = {
-                "bode": figures.bode_figure,
-                "nichols": figures.nichols_figure,
-                "nyquist": figures.nyquist_figure,
-            }
-            for kind, path in _plot_paths(plot, name).items():
-                makers[kind](analysis).savefig(path, dpi=110)
-                written.append(path)
+        written = _write_plots(plot, analyses)
         document["plots"] = [str(p) for p in written]
     if json_output:
         print_json(document)
@@ -208,6 +212,27 @@ def command(
             console.print(_clearance_table(name, clearance))
     for path in written:
         console.print(f"wrote {path}")
+
+
+def _write_plots(directory: Path, analyses: dict[str, LoopAnalysis]) -> list[Path]:
+    """Every figure into ``directory`` (created if missing), each file atomically."""
+    from servoelastic.plot import margins as figures
+
+    makers = {
+        "bode": figures.bode_figure,
+        "nichols": figures.nichols_figure,
+        "nyquist": figures.nyquist_figure,
+    }
+    written: list[Path] = []
+    with output_errors(directory, "--plot"):
+        directory.mkdir(parents=True, exist_ok=True)
+    for name, analysis in analyses.items():
+        for kind, path in _plot_paths(directory, name).items():
+            figure = makers[kind](analysis)
+            with output_errors(path, "--plot"):
+                save_figure_atomically(figure, path, dpi=110)
+            written.append(path)
+    return written
 
 
 def _clearance_table(name: str, rows: list[dict[str, Any]]) -> Table:

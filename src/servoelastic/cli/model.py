@@ -11,10 +11,15 @@ import typer
 from rich.table import Table
 
 from servoelastic.cli.common import (
+    PRESSURE_HELP,
     build_channel_models,
+    check_output,
     console,
+    dynamic_pressure_option,
     fail,
+    holding,
     load_vehicle,
+    output_errors,
     print_json,
     user_errors,
 )
@@ -67,7 +72,10 @@ def _table(name: str, channel: dict[str, Any], dynamic_pressure: float) -> Table
     title += f", loop gain {loop['gain']:g}" if loop else ", open airframe (no loop)"
     if mirrored:
         title += f" (the {mirrored} plane by symmetry)"
-    table = Table(title=title)
+    table = Table(
+        title=title,
+        caption="frequency = |imag| / 2 pi (the damped frequency; 0 for a real root)",
+    )
     for header in ("#", "real (1/s)", "imag (rad/s)", "frequency (Hz)", "damping ratio"):
         table.add_column(header, justify="right")
     table.add_column("mode", justify="left", no_wrap=True, min_width=14)
@@ -85,26 +93,44 @@ def _table(name: str, channel: dict[str, Any], dynamic_pressure: float) -> Table
 
 
 def command(
-    case: Path = typer.Argument(..., help="Case file (TOML)."),
-    dynamic_pressure: float = typer.Option(
-        ..., "--dynamic-pressure", "-q", help="Dynamic pressure, Pa (>= 0)."
+    case: Path | None = typer.Argument(
+        None,
+        help="Case file (TOML); the bundled example when omitted.",
+        show_default=False,
+        metavar="CASE.toml",
+    ),
+    dynamic_pressure: str = typer.Option(
+        ..., "--dynamic-pressure", "-q", help=PRESSURE_HELP, metavar="QBAR"
     ),
     json_output: bool = typer.Option(False, "--json", help="Write JSON on stdout only."),
     export: Path | None = typer.Option(
-        None, "--export", help="Write the channel models to this .npz file."
+        None, "--export", help="Write the channel models to this .npz file.", metavar="FILE.npz"
     ),
     overrides: list[str] = typer.Option(
         [], "--set", help="Override a case value: dotted.key=value (repeatable)."
     ),
 ) -> None:
     """Build the linear aeroservoelastic model and list each channel's poles at one dynamic
-    pressure (frequency in Hz, damping ratio, mode label); optionally export it as .npz."""
-    if not math.isfinite(dynamic_pressure) or dynamic_pressure < 0.0:
-        fail(f"--dynamic-pressure = {dynamic_pressure!r}: must be a finite value >= 0 Pa")
-    if export is not None and export.suffix != ".npz":
+    pressure (frequency in Hz, damping ratio, mode label); optionally export it as .npz.
+    Without CASE the bundled example is used."""
+    qbar = dynamic_pressure_option(dynamic_pressure)
+    if export is None:
+        _model(case, qbar, json_output, None, overrides)
+        return
+    if export.suffix != ".npz":
         fail(f"--export = {str(export)!r}: the file name must end in .npz")
-    if export is not None and not export.parent.is_dir():
-        fail(f"--export = {str(export)!r}: the directory {str(export.parent)!r} does not exist")
+    check_output(export, "--export", "file")
+    with holding(export, "--export"):
+        _model(case, qbar, json_output, export, overrides)
+
+
+def _model(
+    case: Path | None,
+    dynamic_pressure: float,
+    json_output: bool,
+    export: Path | None,
+    overrides: list[str],
+) -> None:
     vehicle = load_vehicle(case, overrides)
     with user_errors():
         try:
@@ -114,8 +140,10 @@ def command(
     summary = model_summary(models, dynamic_pressure)
     if export is not None:
         from servoelastic.model.export import save_npz
+        from servoelastic.report.writer import write_file_atomically
 
-        save_npz(export, models, dynamic_pressure)
+        with output_errors(export, "--export"):
+            write_file_atomically(export, lambda path: save_npz(path, models, dynamic_pressure))
     if json_output:
         print_json(summary)
         return

@@ -1,7 +1,8 @@
 """Free-free bending and torsion modes of a case: mass properties and a table of modes.
 
-Mode counts come from analysis.bending_modes and analysis.torsion_modes;
---json prints the same data as JSON on stdout; --plot FILE.png draws the mode shapes.
+Without CASE the bundled example is used. Mode counts come from analysis.bending_modes
+and analysis.torsion_modes; --json prints the same data as JSON on stdout; --plot
+FILE.png draws the mode shapes.
 """
 
 from __future__ import annotations
@@ -15,7 +16,9 @@ from servoelastic.cli.common import (
     check_plot_target,
     console,
     fail,
+    holding,
     load_vehicle,
+    output_errors,
     print_json,
     save_figure_atomically,
     user_errors,
@@ -24,7 +27,12 @@ from servoelastic.structure.summary import modal_summary
 
 
 def command(
-    case: Path = typer.Argument(..., help="Case file (TOML).", show_default=False),
+    case: Path | None = typer.Argument(
+        None,
+        help="Case file (TOML); the bundled example when omitted.",
+        show_default=False,
+        metavar="CASE.toml",
+    ),
     json_output: bool = typer.Option(False, "--json", help="Print JSON on stdout only."),
     plot: Path | None = typer.Option(
         None, "--plot", help="Draw the mode shapes to FILE (.png, .pdf or .svg).", metavar="FILE"
@@ -38,13 +46,21 @@ def command(
 ) -> None:
     """Free-free bending and torsion modes of a case: mass properties and a table of modes.
 
-    Mode counts come from analysis.bending_modes and analysis.torsion_modes;
-    --json prints the same data as JSON on stdout; --plot FILE.png draws the mode shapes.
+    Without CASE the bundled example is used. Mode counts come from
+    analysis.bending_modes and analysis.torsion_modes; --json prints the same data as
+    JSON on stdout; --plot FILE.png draws the mode shapes.
     """
+    if plot is None:
+        _modes(case, json_output, None, overrides)
+        return
+    check_plot_target(plot)
+    with holding(plot, "--plot"):
+        _modes(case, json_output, plot, overrides)
+
+
+def _modes(case: Path | None, json_output: bool, plot: Path | None, overrides: list[str]) -> None:
     from servoelastic.structure.modes import free_free_modes
 
-    if plot is not None:
-        check_plot_target(plot)
     vehicle = load_vehicle(case, overrides)
     analysis = vehicle.analysis
     with user_errors():
@@ -60,7 +76,8 @@ def command(
     if plot is not None:
         from servoelastic.plot.modes import mode_shapes_figure
 
-        save_figure_atomically(mode_shapes_figure(result, title=vehicle.name), plot)
+        with output_errors(plot, "--plot"):
+            save_figure_atomically(mode_shapes_figure(result, title=vehicle.name), plot)
     if json_output:
         print_json(summary)
     else:

@@ -15,7 +15,14 @@ from typing import Any
 
 import typer
 
-from servoelastic.cli.common import console, err_console, load_vehicle, user_errors
+from servoelastic.cli.common import (
+    console,
+    err_console,
+    holding,
+    load_vehicle,
+    output_errors,
+    user_errors,
+)
 from servoelastic.pipeline import Progress
 
 
@@ -57,13 +64,15 @@ def command(
     target = out if out is not None else Path("servoelastic-out") / safe_name(vehicle.name)
     with user_errors():
         check_runnable(vehicle)
-        check_target(target)
+        check_target(target, "--out")
+    with holding(target, "--out"), user_errors():
         with _progress(quiet) as progress:
             result = run_pipeline(vehicle, progress)
         with (
             err_console.status("writing results, plots and report", spinner="dots")
             if not quiet
-            else _nothing()
+            else _nothing(),
+            output_errors(target, "--out"),
         ):
             results = write_run(
                 result, target, CaseSource(None if case is None else str(case), tuple(overrides))
@@ -73,10 +82,16 @@ def command(
         console.print(f"results in {target}/ (report.md, report.html, results.json)")
 
 
+#: Longest default folder name: far below the usual 255-byte limit, with room for the
+#: staging copy's ``.<name>.partial-XXXXXXXX``.
+SAFE_NAME_LENGTH = 100
+
+
 def safe_name(name: str) -> str:
-    """A case name usable as one directory name (other characters become ``_``)."""
+    """A case name usable as one directory name (other characters become ``_``, cut to
+    :data:`SAFE_NAME_LENGTH` characters)."""
     cleaned = re.sub(r"[^A-Za-z0-9._-]+", "_", name).strip("._")
-    return cleaned or "case"
+    return cleaned[:SAFE_NAME_LENGTH].rstrip("._") or "case"
 
 
 @contextmanager

@@ -32,8 +32,12 @@ class Pole:
 
     @property
     def frequency_hz(self) -> float:
-        """Undamped natural frequency ``|lambda| / 2 pi``, Hz."""
-        return float(np.hypot(self.real, self.imag) / (2.0 * np.pi))
+        """Damped frequency ``|Im lambda| / 2 pi``, Hz: 0 for a real root.
+
+        The one definition of a root's frequency in every output (``roots.csv``,
+        ``results.json``, the crossings, ``servoelastic model``): see docs/results.md.
+        """
+        return float(abs(self.imag) / (2.0 * np.pi))
 
     @property
     def damping_ratio(self) -> float:
@@ -63,7 +67,7 @@ def participation_factors(A: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 
 def channel_poles(model: ChannelModel, dynamic_pressure: float) -> list[Pole]:
-    """The poles of ``model`` at ``dynamic_pressure`` (Pa), ascending frequency.
+    """The poles of ``model`` at ``dynamic_pressure`` (Pa), ascending ``|lambda|``.
 
     Complex pairs are both listed (``imag`` positive first).
     """

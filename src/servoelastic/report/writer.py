@@ -1,53 +1,167 @@
-"""Atomic output: a run's files appear all together or not at all.
+"""Atomic output: a run's files appear all together or not at all, one writer at a time.
 
-Everything is written into a fresh temporary directory beside the target (same file
-system, so the final step is a rename), and only when every file is complete does the
-directory take the target's name. A previous output directory is moved aside first and
-deleted after the swap; a failure at any point removes the temporary directory and leaves
-the previous results untouched.
+A directory (``run --out``, ``margins --plot``) is written into a fresh staging directory
+``.<name>.partial-*`` beside the target (same file system, so the final step is a rename);
+only when every file is complete does it take the target's name. A previous output
+directory is first renamed to ``.<name>.previous``, the new one renamed into place, then
+the previous one deleted: a process killed between the two renames leaves the previous
+results under the backup name, and the next run into the same place restores them before
+it starts (and deletes any stale staging directory). Signals are held back during the two
+renames. A single file (a figure, an ``.npz``) is written to ``.<name>.partial-*`` and
+renamed over the target. Every write holds the target's lock (:mod:`.lock`).
+
+Written files get the usual permissions (``0666`` and directories ``0777``, less the
+umask), not the ``0600``/``0700`` of :mod:`tempfile`.
 """
 
 from __future__ import annotations
 
+import glob
 import os
 import shutil
+import signal
 import tempfile
-from collections.abc import Callable
+import threading
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from pathlib import Path
 
 from servoelastic.case.errors import CaseError
+from servoelastic.report.lock import output_lock
 
 #: The file whose presence marks a directory as a servoelastic output we may replace.
 MARKER = "results.json"
 
-
-def check_target(target: Path) -> None:
-    """Raise :class:`CaseError` if ``target`` cannot receive a run's output.
-
-    An existing target is replaced only when it is empty or a previous output directory
-    (it holds ``results.json``): ``--out .`` must never wipe a user's work.
-    """
-    if target.exists() and not target.is_dir():
-        raise CaseError(f"--out = {str(target)!r}: exists and is not a directory")
-    if target.is_dir() and any(target.iterdir()) and not (target / MARKER).is_file():
-        raise CaseError(
-            f"--out = {str(target)!r}: the directory is not empty and holds no {MARKER}; "
-            "refusing to replace it (choose a new or previous output directory)"
-        )
-    parent = target.absolute().parent
-    if parent.exists() and not os.access(parent, os.W_OK):
-        raise CaseError(f"--out = {str(target)!r}: the directory {str(parent)!r} is not writable")
+#: Characters the staging name adds to the target's name (``.`` + ``.partial-`` + 8 random).
+_STAGING_EXTRA = len("..partial-") + 8
 
 
-def write_atomically(target: Path, fill: Callable[[Path], None]) -> Path:
-    """Call ``fill(directory)`` on a temporary directory, then move it to ``target``.
+def _absolute(target: Path) -> Path:
+    # abspath, not resolve: a symlink in the path is the user's choice and stays one
+    return Path(os.path.abspath(target))
+
+
+def staging_prefix(target: Path) -> str:
+    """The name prefix of ``target``'s staging files or directories."""
+    return f".{_absolute(target).name}.partial-"
+
+
+def backup_path(target: Path) -> Path:
+    """Where the previous output directory waits during a swap."""
+    target = _absolute(target)
+    return target.parent / f".{target.name}.previous"
+
+
+def check_path(target: Path, option: str, kind: str = "directory") -> None:
+    """Raise :class:`CaseError` unless ``target`` can be written, before any work.
 
     Parameters
     ----------
     target : Path
-        The output directory to create or replace.
+        The output directory (``kind="directory"``: missing parents will be created) or
+        file (``kind="file"``: its directory must exist).
+    option : str
+        The option named in the message (``--out``, ``--plot``, ``--export``).
+    kind : {"directory", "file"}
+
+    Raises
+    ------
+    CaseError
+        ``option = 'target': reason``: a dangling symbolic link, a file where a directory
+        is needed (or the reverse), a name too long for the file system, or a directory
+        in which a file cannot be created (tried, so a read-only file system or a
+        permission denied shows even to root).
+    """
+    shown = str(target)
+
+    def problem(reason: str) -> CaseError:
+        return CaseError(f"{option} = {shown!r}: {reason}")
+
+    path = _absolute(target)
+    if os.path.islink(path) and not path.exists():
+        raise problem(f"a dangling symbolic link (to {os.readlink(path)!r})")
+    if kind == "directory" and path.exists() and not path.is_dir():
+        raise problem("exists and is not a directory")
+    if kind == "file" and path.is_dir():
+        raise problem("is a directory (a file name is needed)")
+    if kind == "file" and not os.path.lexists(path.parent):
+        raise problem(f"the directory {str(path.parent)!r} does not exist")
+    missing = [path.name]
+    ancestor = path.parent
+    while not os.path.lexists(ancestor):
+        missing.append(ancestor.name)
+        ancestor = ancestor.parent
+    if not ancestor.is_dir():
+        what = "a dangling symbolic link" if os.path.islink(ancestor) else "not a directory"
+        raise problem(f"{str(ancestor)!r} is {what}")
+    try:
+        longest = os.pathconf(ancestor, "PC_NAME_MAX")
+    except (OSError, ValueError):
+        longest = 255
+    for name in missing:
+        extra = _STAGING_EXTRA if name == path.name else 0
+        if len(os.fsencode(name)) + extra > longest:
+            raise problem(
+                f"the name {name[:40]!r}... is {len(os.fsencode(name))} bytes; this file system "
+                f"allows {longest} and the staging copy adds {extra}"
+            )
+    try:
+        handle, probe = tempfile.mkstemp(prefix=".servoelastic-probe-", dir=ancestor)
+    except OSError as exc:
+        raise problem(f"cannot create files in {str(ancestor)!r}: {exc.strerror}") from None
+    os.close(handle)
+    os.unlink(probe)
+
+
+def check_target(target: Path, option: str = "--out") -> None:
+    """Raise :class:`CaseError` if ``target`` cannot receive a run's output directory.
+
+    Beyond :func:`check_path`: an existing target is replaced only when it is empty or a
+    previous output directory (it holds ``results.json``): ``--out .`` must never wipe a
+    user's work.
+    """
+    check_path(target, option, "directory")
+    if target.is_dir() and any(target.iterdir()) and not (target / MARKER).is_file():
+        raise CaseError(
+            f"{option} = {str(target)!r}: the directory is not empty and holds no {MARKER}; "
+            "refusing to replace it (choose a new or previous output directory)"
+        )
+
+
+def recover(target: Path) -> None:
+    """Undo what a killed earlier write left beside ``target`` (call with its lock held).
+
+    A backup without a target is the previous results of a swap cut between its renames:
+    restored. A backup beside a target is a finished swap's leftover: deleted. Staging
+    copies (``.<name>.partial-*``) are deleted.
+    """
+    path = _absolute(target)
+    backup = backup_path(path)
+    if backup.is_dir():
+        if os.path.lexists(path):
+            shutil.rmtree(backup, ignore_errors=True)
+        else:
+            backup.rename(path)
+    if path.parent.is_dir():
+        pattern = str(path.parent / (glob.escape(staging_prefix(path)) + "*"))
+        for stale in glob.glob(pattern):
+            if os.path.isdir(stale) and not os.path.islink(stale):
+                shutil.rmtree(stale, ignore_errors=True)
+            else:
+                Path(stale).unlink(missing_ok=True)
+
+
+def write_atomically(target: Path, fill: Callable[[Path], None], option: str = "--out") -> Path:
+    """Call ``fill(directory)`` on a staging directory, then move it to ``target``.
+
+    Parameters
+    ----------
+    target : Path
+        The output directory to create (with missing parents) or replace.
     fill : callable
         Writes every output file into the directory it is given.
+    option : str
+        The option named in error messages.
 
     Returns
     -------
@@ -58,37 +172,82 @@ def write_atomically(target: Path, fill: Callable[[Path], None]) -> Path:
     ------
     CaseError
         If ``target`` is not a replaceable directory (see :func:`check_target`).
-    Exception
-        Whatever ``fill`` raises; the temporary directory is removed first.
+    OutputInUse
+        If another process is writing ``target``.
+    BaseException
+        Whatever ``fill`` raises (an interruption too); the staging directory is removed
+        first and a previous ``target`` is left as it was.
     """
-    check_target(target)
-    parent = target.absolute().parent
-    parent.mkdir(parents=True, exist_ok=True)
-    staging = Path(tempfile.mkdtemp(prefix=f".{target.name}.partial-", dir=parent))
-    try:
-        fill(staging)
-        # mkdtemp creates 0700; an output directory should have the usual permissions
-        staging.chmod(0o777 & ~_umask())
-        _swap_into_place(staging, target.absolute())
-    except BaseException:
-        shutil.rmtree(staging, ignore_errors=True)
-        raise
+    path = _absolute(target)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with output_lock(path):
+        recover(path)
+        check_target(target, option)
+        staging = Path(tempfile.mkdtemp(prefix=staging_prefix(path), dir=path.parent))
+        try:
+            fill(staging)
+            staging.chmod(0o777 & ~_umask())
+            _swap_into_place(staging, path)
+        except BaseException:
+            shutil.rmtree(staging, ignore_errors=True)
+            raise
+    return target
+
+
+def write_file_atomically(target: Path, write: Callable[[Path], object]) -> Path:
+    """Call ``write(path)`` on a staging file beside ``target``, then rename it over ``target``.
+
+    The staging file keeps ``target``'s suffix (matplotlib chooses the format from it).
+    Raises whatever ``write`` raises, after removing the staging file.
+    """
+    path = _absolute(target)
+    with output_lock(path):
+        recover(path)
+        handle, name = tempfile.mkstemp(
+            prefix=staging_prefix(path), suffix=path.suffix, dir=path.parent
+        )
+        os.close(handle)
+        staging = Path(name)
+        try:
+            write(staging)
+            staging.chmod(0o666 & ~_umask())
+            os.replace(staging, path)
+        except BaseException:
+            staging.unlink(missing_ok=True)
+            raise
     return target
 
 
 def _swap_into_place(staging: Path, target: Path) -> None:
-    if not target.exists():
-        staging.rename(target)
+    # the backup is deleted inside the held section too: a signal is acted on only once
+    # the new results are in place and nothing of the old ones is left beside them
+    with _signals_held():
+        if not os.path.lexists(target):
+            staging.rename(target)
+            return
+        backup = backup_path(target)
+        target.rename(backup)
+        try:
+            staging.rename(target)
+        except BaseException:
+            backup.rename(target)  # put the previous results back
+            raise
+        shutil.rmtree(backup, ignore_errors=True)
+
+
+@contextmanager
+def _signals_held() -> Iterator[None]:
+    # SIGINT/SIGTERM wait until both renames are done; only the main thread can run the
+    # handlers, so elsewhere there is nothing to hold back
+    if threading.current_thread() is not threading.main_thread():
+        yield
         return
-    old = Path(tempfile.mkdtemp(prefix=f".{target.name}.old-", dir=target.parent))
-    old.rmdir()  # only the unique name is wanted
-    target.rename(old)
+    held = {signal.SIGINT, signal.SIGTERM}
+    previous = signal.pthread_sigmask(signal.SIG_BLOCK, held)
     try:
-        staging.rename(target)
-    except BaseException:
-        old.rename(target)  # put the previous results back
-        raise
-    shutil.rmtree(old, ignore_errors=True)
+        yield
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, previous)
 
 
 def _umask() -> int:
@@ -97,4 +256,13 @@ def _umask() -> int:
     return mask
 
 
-__all__ = ["MARKER", "check_target", "write_atomically"]
+__all__ = [
+    "MARKER",
+    "backup_path",
+    "check_path",
+    "check_target",
+    "recover",
+    "staging_prefix",
+    "write_atomically",
+    "write_file_atomically",
+]

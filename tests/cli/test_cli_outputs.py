@@ -1,0 +1,223 @@
+"""Output paths through the real commands: checked before any work, one line and exit 2 on
+a problem, every file written atomically with normal permissions, a lock per target.
+
+Tests run as root, whom permission bits do not stop, so a read-only folder is simulated by
+making the creation of files in it fail with EACCES/EROFS (the probe and the writers use
+:func:`tempfile.mkstemp`); a full disk by making ``savefig`` raise ENOSPC. The other cases
+(a path under a regular file, a dangling symbolic link, a name too long) are real.
+"""
+
+from __future__ import annotations
+
+import errno
+import fcntl
+import json
+import os
+import stat
+import tempfile
+from pathlib import Path
+
+import pytest
+from typer.testing import CliRunner
+
+from servoelastic.cli import app as cli
+from servoelastic.report.lock import lock_path
+
+DATA = Path(__file__).parents[1] / "data"
+UNIFORM = DATA / "structure_uniform.toml"
+MODEL = DATA / "model_basic.toml"
+
+cli._register()
+
+
+def invoke(*args: str):
+    return CliRunner().invoke(cli.app, list(args))
+
+
+def hidden(folder: Path) -> list[str]:
+    """Dot files and folders (staging copies, backups, lock files) left in ``folder``."""
+    return sorted(p.name for p in folder.iterdir() if p.name.startswith("."))
+
+
+def one_error_line(result, *words: str) -> None:
+    assert result.exit_code == 2, result.output
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("error: "), result.stderr
+    for word in words:
+        assert word in lines[0], lines[0]
+    assert "Traceback" not in result.output
+
+
+@pytest.fixture()
+def no_pipeline(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Fail loudly if a command starts computing: output checks must come first."""
+    import servoelastic.pipeline
+
+    def refuse(*args: object, **kwargs: object) -> None:
+        raise AssertionError("the pipeline ran before the output path was checked")
+
+    monkeypatch.setattr(servoelastic.pipeline, "run_pipeline", refuse)
+
+
+def read_only(monkeypatch: pytest.MonkeyPatch, folder: Path, code: int = errno.EROFS) -> None:
+    """Creating any file in ``folder`` fails as on a read-only file system."""
+    original = tempfile.mkstemp
+
+    def mkstemp(*args: object, **kwargs: object):
+        if Path(str(kwargs.get("dir", ""))).absolute() == folder.absolute():
+            raise OSError(code, os.strerror(code), str(folder))
+        return original(*args, **kwargs)  # type: ignore[call-overload]
+
+    monkeypatch.setattr(tempfile, "mkstemp", mkstemp)
+
+
+@pytest.mark.parametrize(
+    ("command", "option"),
+    [
+        (["run", "--quiet", "--out"], "--out"),
+        (["modes", str(UNIFORM), "--plot"], "--plot"),
+        (["aero", "--plot"], "--plot"),
+        (["model", str(MODEL), "-q", "1e4", "--export"], "--export"),
+        (["margins", "-q", "1e4", "--plot"], "--plot"),
+    ],
+)
+def test_read_only_folder_refused_before_work(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, no_pipeline: None, command, option
+) -> None:
+    """Every output option: a folder where files cannot be created is one line, exit 2,
+    before any computation (the pipeline is booby-trapped), and nothing is left."""
+    read_only(monkeypatch, tmp_path)
+    name = {"--export": "m.npz", "--out": "out"}.get(option, "p.png")
+    if command[0] == "margins":
+        name = "figures"
+    result = invoke(*command, str(tmp_path / name))
+    one_error_line(result, option, str(tmp_path / name), "Read-only file system")
+    assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize(
+    ("command", "option"),
+    [
+        (["run", "--quiet", "--out"], "--out"),
+        (["modes", str(UNIFORM), "--plot"], "--plot"),
+        (["model", str(MODEL), "-q", "1e4", "--export"], "--export"),
+        (["margins", "-q", "1e4", "--plot"], "--plot"),
+    ],
+)
+def test_path_under_a_regular_file(tmp_path: Path, no_pipeline: None, command, option) -> None:
+    """``--out afile/sub`` and the like: named, exit 2, at once (not a FileExistsError
+    traceback after the computation)."""
+    (tmp_path / "afile").write_text("a file")
+    leaf = {"--export": "m.npz", "--out": "sub"}.get(option, "p.png")
+    if command[0] == "margins":
+        leaf = "figures"
+    result = invoke(*command, str(tmp_path / "afile" / leaf))
+    one_error_line(result, option, "not a directory")
+
+
+def test_dangling_symlink_and_long_name(tmp_path: Path, no_pipeline: None) -> None:
+    (tmp_path / "link").symlink_to(tmp_path / "gone")
+    one_error_line(invoke("run", "--quiet", "--out", str(tmp_path / "link")), "dangling")
+    long = tmp_path / ("x" * 250)
+    one_error_line(invoke("run", "--quiet", "--out", str(long)), "--out", "bytes")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["link"]
+
+
+def test_long_case_name_gets_a_short_default_folder() -> None:
+    """A 300-character case name (``File name too long`` before): the default folder name
+    is cut to 100 characters, no trailing separator."""
+    from servoelastic.cli.run import SAFE_NAME_LENGTH, safe_name
+
+    assert SAFE_NAME_LENGTH == 100
+    assert safe_name("a" * 300) == "a" * 100
+    assert safe_name("a/b" * 200) == ("a_b" * 200)[:100]
+    assert safe_name("x" * 99 + "/y") == "x" * 99
+
+
+def test_full_disk_leaves_nothing_and_keeps_previous_results(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """ENOSPC while the figures are written: one line naming the folder and the reason,
+    exit 2, no staging folder, the previous results byte for byte."""
+    from matplotlib.figure import Figure
+
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "results.json").write_text('{"previous": true}')
+
+    def full(self: Figure, *args: object, **kwargs: object) -> None:
+        raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
+
+    monkeypatch.setattr(Figure, "savefig", full)
+    result = invoke("run", "--quiet", "--out", str(out))
+    one_error_line(result, "--out", str(out), "No space left on device")
+    assert (out / "results.json").read_text() == '{"previous": true}'
+    assert hidden(tmp_path) == []
+    result = invoke("modes", str(UNIFORM), "--plot", str(tmp_path / "m.png"))
+    one_error_line(result, "--plot", "No space left on device")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["out"]
+
+
+def test_plot_files_have_normal_permissions(tmp_path: Path) -> None:
+    """``modes --plot`` and ``model --export``: 0666 less the umask, not mkstemp's 0600."""
+    mask = os.umask(0o022)
+    try:
+        assert invoke("modes", str(UNIFORM), "--plot", str(tmp_path / "m.png")).exit_code == 0
+        result = invoke("model", str(MODEL), "-q", "1e4", "--export", str(tmp_path / "m.npz"))
+        assert result.exit_code == 0, result.output
+    finally:
+        os.umask(mask)
+    for name in ("m.png", "m.npz"):
+        assert stat.S_IMODE((tmp_path / name).stat().st_mode) == 0o644
+    assert hidden(tmp_path) == []
+
+
+def test_margins_plot_is_a_folder_created_if_missing(tmp_path: Path) -> None:
+    """``margins --plot DIR/`` with DIR missing: the figures go inside it (never beside it
+    as ``DIR_<channel>_bode.png``); the dynamic pressure is given with a unit."""
+    folder = tmp_path / "new" / "figures"
+    result = invoke("margins", "-q", "50kPa", "--json", "--plot", f"{folder}/")
+    assert result.exit_code == 0, result.output
+    doc = json.loads(result.stdout)
+    assert doc["dynamic_pressure"] == 50000.0
+    names = sorted(p.name for p in folder.iterdir())
+    assert len(names) == 3 * len(doc["channels"]) and "margins_pitch_bode.png" in names
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["new"]
+    assert sorted(p.name for p in (tmp_path / "new").iterdir()) == ["figures"]
+
+
+def test_a_locked_target_is_in_use(tmp_path: Path) -> None:
+    """Another process holding the lock (here: a second open file description, which
+    flock treats the same way): one line "in use", exit 2, nothing written."""
+    target = tmp_path / "m.png"
+    with open(lock_path(target), "w") as other:
+        fcntl.flock(other, fcntl.LOCK_EX)
+        result = invoke("modes", str(UNIFORM), "--plot", str(target))
+    one_error_line(result, "--plot", "in use by another servoelastic run")
+    assert not target.exists()
+
+
+@pytest.mark.parametrize(
+    ("override", "words"),
+    [
+        (
+            "structure.mass_per_length=[1.7e308, 1.7e308, 20, 23.5, 36.5, 36.5, 36.5, 29.5, 17.5]",
+            ("structure", "centre of gravity is not finite"),
+        ),
+        ("aerodynamics.fin_set.0.span=1e200", ("fin_sets[tail].roll_arm", "infinite or NaN")),
+    ],
+)
+def test_aero_non_finite_is_an_error_naming_inputs(override: str, words: tuple[str, ...]) -> None:
+    """Entries near 1e308 made ``aero --json`` print null with exit 0 (issue 18); now one
+    line naming the quantities and the inputs to look at, exit 2, nothing on stdout."""
+    result = invoke("aero", "--json", "--set", override)
+    one_error_line(result, *words)
+    assert result.stdout == ""
+
+
+def test_non_finite_fields_names_every_bad_value() -> None:
+    from servoelastic.cli.aero import non_finite_fields
+
+    data = {"a": 1.0, "b": float("inf"), "fins": [{"name": "tail", "x": float("nan")}, {"y": 2.0}]}
+    assert non_finite_fields(data) == ["b", "fins[tail].x"]
+    assert non_finite_fields({"fins": [{"y": float("-inf")}]}) == ["fins[0].y"]
