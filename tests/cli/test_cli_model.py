@@ -59,6 +59,24 @@ needs_aero = pytest.mark.skipif(not aero_available(), reason="servoelastic.aero.
             "off the body",
         ),
         ("control.yaw.enabled=false", "", ""),
+        # documented maximum orders (issue 18: 20,000 coefficients ran out of memory)
+        (
+            f"control.pitch.sensor.denominator=[{', '.join(['1.0'] * 21)}]",
+            "denominator",
+            "at most 20",
+        ),
+        (
+            f"control.pitch.sensor.denominator=[{', '.join(['1.0'] * 20000)}]",
+            "sensor.denominator",
+            "20000 coefficients",
+        ),
+        (
+            "control.pitch.compensator=["
+            + ", ".join(["{numerator=[1.0], denominator=[1.0]}"] * 21)
+            + "]",
+            "control.pitch.compensator",
+            "at most 20 compensators",
+        ),
     ],
 )
 def test_bad_input_names_the_field(override: str, field: str, reason: str) -> None:

@@ -67,7 +67,10 @@ def test_gain_and_convergence_figures_leave_gaps_for_none() -> None:
     assert np.isnan(flutter[0]) and flutter[1] == 100.0
     rows = (ModeConvergenceRow(1, 2e5, None, None), ModeConvergenceRow(2, 1.9e5, 1e5, 3.0))
     fig = mode_convergence_figure(ModeConvergence("pitch", rows))
-    assert len(fig.axes[0].get_lines()) == 2  # divergence and flutter; no restrained data
+    # divergence and flutter (relative to 2 modes); no restrained data; the unnamed
+    # line is the converged reference at 1
+    named = [ln for ln in fig.axes[0].get_lines() if not ln.get_label().startswith("_")]
+    assert len(named) == 2
 
 
 def test_a_split_pair_shows_both_members() -> None:

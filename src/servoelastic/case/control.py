@@ -15,6 +15,14 @@ from servoelastic.case.base import CaseModel, Finite
 from servoelastic.case.errors import format_value
 from servoelastic.vehicle import ControlLoop, TransferFunction
 
+#: Most coefficients of a numerator or denominator (order 19): far above any actuator,
+#: sensor or filter model, far below the size at which the loop's state matrix and its
+#: frequency responses exhaust memory (a 20,000-coefficient denominator took 24 GB).
+MAX_COEFFICIENTS = 20
+
+#: Most compensators in one loop's chain.
+MAX_COMPENSATORS = 20
+
 
 class TransferFunctionSection(CaseModel):
     """``{ numerator = [...], denominator = [...] }``, coefficients of s, highest power first."""
@@ -31,6 +39,13 @@ def transfer_function_problem(
     path: str, tf: TransferFunctionSection, strictly_proper: bool = False
 ) -> str | None:
     """The ``path = value: reason`` message for a bad transfer function, or None."""
+    for side in ("numerator", "denominator"):
+        coefficients = getattr(tf, side)
+        if len(coefficients) > MAX_COEFFICIENTS:
+            return (
+                f"{path}.{side} = {format_value(coefficients)}: {len(coefficients)} "
+                f"coefficients; at most {MAX_COEFFICIENTS} (order {MAX_COEFFICIENTS - 1})"
+            )
     if tf.denominator[0] == 0.0:
         return (
             f"{path}.denominator = {format_value(tf.denominator)}: the leading coefficient "
@@ -82,6 +97,11 @@ class LoopSection(CaseModel):
             for key in ("gain", "actuator", "sensor", "sensor_station")
             if getattr(self, key) is None
         ]
+        if len(self.compensator) > MAX_COMPENSATORS:
+            out.append(
+                f"{path}.compensator = [{len(self.compensator)} transfer functions]: at most "
+                f"{MAX_COMPENSATORS} compensators in one loop"
+            )
         blocks: list[tuple[str, TransferFunctionSection | None, bool]] = [
             (f"{path}.actuator", self.actuator, True),
             (f"{path}.sensor", self.sensor, False),

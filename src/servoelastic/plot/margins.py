@@ -123,35 +123,54 @@ def nyquist_figure(analysis: LoopAnalysis, radius: float = 3.0) -> Figure:
     return fig
 
 
-def margin_study_figure(study: MarginStudy, requirements: Requirements | None = None) -> Figure:
-    """Smallest ``|gain margin|`` (dB) and ``|phase margin|`` (deg) versus dynamic pressure
-    (kPa), rigid and structural crossings apart; closed-loop unstable points shaded, and the
-    operating and limit dynamic pressures and their requirements drawn when given."""
+def nearest_margins(
+    study: MarginStudy, kind: str, low_frequency_hz: float = 0.06
+) -> tuple[np.ndarray, np.ndarray]:
+    """Per dynamic pressure, the signed gain margin (dB) and phase margin (deg) of ``kind``
+    (``"rigid"`` or ``"aeroelastic"`` crossings) nearest zero; NaN where there is none.
+
+    The sign is kept: a downward gain margin (the gain may only fall) and a phase margin
+    of lead are negative, so the figure shows them below zero, not folded up as ``|GM|``.
+    """
     from servoelastic.margins.clearance import requirement_classes
 
+    def nearest(values: list[float]) -> float:
+        return min(values, key=abs) if values else np.nan
+
+    gm = [
+        nearest(
+            [
+                g.db
+                for g in a.margins.gain_margins
+                if kind in requirement_classes(g, low_frequency_hz)
+            ]
+        )
+        for a in study.analyses
+    ]
+    pm = [
+        nearest(
+            [
+                p.deg
+                for p in a.margins.phase_margins
+                if kind in requirement_classes(p, low_frequency_hz)
+            ]
+        )
+        for a in study.analyses
+    ]
+    return np.array(gm, dtype=float), np.array(pm, dtype=float)
+
+
+def margin_study_figure(study: MarginStudy, requirements: Requirements | None = None) -> Figure:
+    """Signed gain margin (dB) and phase margin (deg) nearest zero versus dynamic pressure
+    (kPa), rigid and structural crossings apart (:func:`nearest_margins`); closed-loop
+    unstable points shaded, and the operating and limit dynamic pressures and the required
+    margins (+ and -, the requirement bounds ``|GM|`` and ``|PM|``) drawn when given."""
     fig, (gm_ax, pm_ax) = _figure(rows=2, height=3.0)
     pm_ax.sharex(gm_ax)
     q = np.asarray(study.dynamic_pressures) * KPA
     low = 0.06 if requirements is None else requirements.low_frequency_hz
     for kind, style in (("rigid", "o-"), ("aeroelastic", "s--")):
-        gm = [
-            min(
-                (abs(g.db) for g in a.margins.gain_margins if kind in requirement_classes(g, low)),
-                default=np.nan,
-            )
-            for a in study.analyses
-        ]
-        pm = [
-            min(
-                (
-                    abs(p.deg)
-                    for p in a.margins.phase_margins
-                    if kind in requirement_classes(p, low)
-                ),
-                default=np.nan,
-            )
-            for a in study.analyses
-        ]
+        gm, pm = nearest_margins(study, kind, low)
         gm_ax.plot(q, gm, style, ms=3, label=f"{kind} crossings")
         pm_ax.plot(q, pm, style, ms=3, label=f"{kind} crossings")
         if kind == "aeroelastic":
@@ -173,6 +192,7 @@ def margin_study_figure(study: MarginStudy, requirements: Requirements | None = 
             )
     stable = study.closed_loop_stable()
     for ax in (gm_ax, pm_ax):
+        ax.axhline(0.0, color="0.2", lw=0.8)
         for i in (int(j) for j in np.flatnonzero(~stable)):
             left = q[max(i - 1, 0)]
             right = q[min(i + 1, q.size - 1)]
@@ -183,25 +203,30 @@ def margin_study_figure(study: MarginStudy, requirements: Requirements | None = 
         ax.grid(True, lw=0.3)
     if requirements is not None:
         rigid, aeroelastic = requirements.operating_rigid, requirements.operating_aeroelastic
-        gm_ax.axhline(rigid.gain_margin_db, color="C0", lw=0.8, ls=":", label="required, rigid")
-        gm_ax.axhline(
-            aeroelastic.gain_margin_db, color="C1", lw=0.8, ls=":", label="required, aeroelastic"
-        )
-        pm_ax.axhline(rigid.phase_margin_deg, color="C0", lw=0.8, ls=":", label="required, rigid")
-        pm_ax.axhline(
-            aeroelastic.phase_margin_deg, color="C1", lw=0.8, ls=":", label="required, aeroelastic"
-        )
+        for ax, attr in ((gm_ax, "gain_margin_db"), (pm_ax, "phase_margin_deg")):
+            for color, name, need in (
+                ("C0", "rigid", getattr(rigid, attr)),
+                ("C1", "aeroelastic", getattr(aeroelastic, attr)),
+            ):
+                ax.axhline(need, color=color, lw=0.8, ls=":", label=f"required, {name} (+/-)")
+                ax.axhline(-need, color=color, lw=0.8, ls=":")
     for ax in (gm_ax, pm_ax):
         ax.legend(fontsize=7)
-    gm_ax.set_ylabel("smallest |GM| (dB)")
-    pm_ax.set_ylabel("smallest |PM| (deg)")
+    gm_ax.set_ylabel("gain margin nearest 0 (dB)")
+    pm_ax.set_ylabel("phase margin nearest 0 (deg)")
     pm_ax.set_xlabel("dynamic pressure (kPa)")
     gm_ax.set_title(
-        f"{study.channel} loop margins (shaded: closed loop unstable; vertical lines: "
-        "operating and limit qbar)",
+        f"{study.channel} loop margins, signed (shaded: closed loop unstable; vertical "
+        "lines: operating and limit qbar)",
         fontsize=9,
     )
     return fig
 
 
-__all__ = ["bode_figure", "margin_study_figure", "nichols_figure", "nyquist_figure"]
+__all__ = [
+    "bode_figure",
+    "margin_study_figure",
+    "nearest_margins",
+    "nichols_figure",
+    "nyquist_figure",
+]

@@ -269,10 +269,14 @@ def _zoom_limits(roots: np.ndarray) -> tuple[float, float]:
     return -width, right + 0.25 * width
 
 
-def gain_study_figure(study: GainStudy, title: str = "") -> Figure:
+def gain_study_figure(
+    study: GainStudy, title: str = "", nominal_gain: float | None = None
+) -> Figure:
     """Critical dynamic pressures (kPa) and flutter frequency (Hz) versus loop gain.
 
-    Gains without an instability of a kind in the range leave a gap in that curve.
+    Gains without an instability of a kind in the range leave a gap in that curve; the
+    gains without flutter are also marked (open triangles at the top edge of both panels,
+    label ``no flutter in the range``), and ``nominal_gain`` (the case's) is a vertical line.
     """
     fig, (top, bottom) = _figure(rows=2, height=3.2)
     gains = study.gains
@@ -282,21 +286,42 @@ def gain_study_figure(study: GainStudy, title: str = "") -> Figure:
     top.plot(gains, flutter, "o-", color="tab:red", label="flutter onset")
     top.plot(gains, divergence, "s-", color="tab:purple", label="divergence onset")
     top.set_ylabel("critical dynamic pressure (kPa)")
-    top.legend(fontsize="small", loc="best")
     bottom.plot(gains, frequency, "o-", color="tab:red")
     if np.any(np.isfinite(frequency)):
         # from zero: a flat line should look flat (seed Fig. 4)
         bottom.set_ylim(0.0, 1.15 * float(np.nanmax(frequency)))
+    calm = gains[np.isnan(flutter)]
+    for ax in (top, bottom):
+        if calm.size:
+            # x in data, y in axes units: at the top edge whatever the y range
+            ax.plot(
+                calm,
+                np.full(calm.size, 0.97),
+                "v",
+                mfc="none",
+                color="tab:green",
+                transform=ax.get_xaxis_transform(),
+                label="no flutter in the range",
+            )
+        if nominal_gain is not None:
+            ax.axvline(
+                nominal_gain, color="0.3", lw=1.0, ls="--", label=f"nominal gain {nominal_gain:g}"
+            )
+        ax.grid(True, alpha=0.3)
+    top.legend(fontsize="small", loc="best")
     bottom.set_ylabel("flutter frequency (Hz)")
     bottom.set_xlabel("loop gain (-)")
-    for ax in (top, bottom):
-        ax.grid(True, alpha=0.3)
     top.set_title(title or f"{study.channel}: instabilities versus loop gain")
     return fig
 
 
 def mode_convergence_figure(convergence: ModeConvergence, title: str = "") -> Figure:
-    """Critical dynamic pressures (kPa) versus the number of elastic modes kept."""
+    """Each critical dynamic pressure relative to its converged value (the one with the
+    largest mode count), versus the number of elastic modes kept; 1 is converged.
+
+    The legend gives each converged value in kPa. A series with no instability at the
+    largest count has no reference and is left out (the legend says so).
+    """
     fig, (ax,) = _figure(rows=1, height=4.0)
     rows = convergence.rows
     counts = np.array([r.modes for r in rows], dtype=float)
@@ -309,14 +334,29 @@ def mode_convergence_figure(convergence: ModeConvergence, title: str = "") -> Fi
             "^--",
         ),
     )
+    converged_at = int(np.argmax(counts)) if counts.size else 0
+    unreferenced = []
     for label, values, style in series:
-        data = _values(values) * KPA
-        if np.any(np.isfinite(data)):
-            ax.plot(counts, data, style, label=label)
+        data = _values(values)
+        if not np.any(np.isfinite(data)):
+            continue
+        reference = data[converged_at]
+        if not np.isfinite(reference) or reference == 0.0:
+            unreferenced.append(label)
+            continue
+        ax.plot(
+            counts,
+            data / reference,
+            style,
+            label=f"{label}: {reference * KPA:.4g} kPa at {int(counts[converged_at])} modes",
+        )
+    ax.axhline(1.0, color="0.3", lw=0.8)
     ax.set_xlabel(f"{convergence.mode_kind} modes kept")
-    ax.set_ylabel("critical dynamic pressure (kPa)")
+    ax.set_ylabel("critical dynamic pressure / converged value (-)")
     ax.set_xticks(counts)
     ax.grid(True, alpha=0.3)
+    if unreferenced:
+        ax.plot([], [], " ", label=f"not at the largest count: {', '.join(unreferenced)}")
     if ax.get_legend_handles_labels()[0]:
         ax.legend(fontsize="small", loc="best")
     else:

@@ -97,7 +97,11 @@ def write_plots(result: RunResult, directory: Path) -> list[str]:
         )
         save(plots.root_locus_figure(st.sweep), f"root_locus_{name}.png")
         if st.gain_study is not None:
-            save(plots.gain_study_figure(st.gain_study), f"gain_study_{name}.png")
+            nominal = None if run.model.loop is None else run.model.loop.gain
+            save(
+                plots.gain_study_figure(st.gain_study, nominal_gain=nominal),
+                f"gain_study_{name}.png",
+            )
         if st.mode_convergence is not None and st.mode_convergence.rows:
             save(plots.mode_convergence_figure(st.mode_convergence), f"mode_convergence_{name}.png")
         if run.margins is not None:
