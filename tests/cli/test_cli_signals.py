@@ -83,9 +83,13 @@ def previous_results(parent: Path) -> Path:
     return out
 
 
-@pytest.mark.parametrize("signum", [signal.SIGINT, signal.SIGTERM])
-@pytest.mark.parametrize("stage", ["computing", "writing"])
-def test_signal_while_running(tmp_path: Path, signum: int, stage: str) -> None:
+@pytest.mark.parametrize(
+    ("stage", "signum"),
+    # writing needs the whole computation first (the slow case): one signal there; both
+    # signals take the same path through the handler
+    [("computing", signal.SIGINT), ("computing", signal.SIGTERM), ("writing", signal.SIGTERM)],
+)
+def test_signal_while_running(tmp_path: Path, stage: str, signum: int) -> None:
     """At the moment named: one line (``interrupted``/``terminated``), exit 130/143, the
     previous results byte for byte, no staging folder, backup or lock file left."""
     parent = tmp_path / "results"
