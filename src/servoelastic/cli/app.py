@@ -43,6 +43,13 @@ def _register() -> None:
 
 
 def main() -> None:
-    """Console-script entry point."""
+    """Console-script entry point (with the signal handlers of :mod:`.entry`)."""
+    from servoelastic.cli.entry import main as entry_main
+
+    entry_main()
+
+
+def run_app() -> None:
+    """Register the subcommands and run the command table (no signal handling)."""
     _register()
     app()

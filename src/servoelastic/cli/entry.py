@@ -15,7 +15,7 @@ def main() -> None:
     """Run the ``servoelastic`` command; a SIGINT/SIGTERM at any moment exits 130/143."""
     signals.install()
     try:
-        from servoelastic.cli.app import main as run_app
+        from servoelastic.cli.app import run_app
 
         run_app()
     except SystemExit:
