@@ -71,16 +71,18 @@ def test_mode_convergence_is_relative_to_the_largest_count() -> None:
 
 
 def test_margins_plot_is_signed() -> None:
-    """The synthetic loop goes unstable above 175 kPa: its bending gain margin turns
-    negative (the gain would have to fall). The figure's aeroelastic curve holds those
-    negative values, equal to the signed margin nearest zero, not |GM|."""
+    """The synthetic loop goes unstable above 175 kPa (the sweep names the root that
+    goes unstable ``actuator #2``, so its margin rows are held to the rigid requirement):
+    that gain margin turns negative (the gain would have to fall). The figure's rigid
+    curve holds those negative values, equal to the signed margin nearest zero, not
+    |GM|; a phase lead is drawn below zero too."""
     study = margin_study(synthetic_pitch_channel(), np.linspace(0.0, 4e5, 9))
-    gm, _ = nearest_margins(study, "aeroelastic")
+    gm, _ = nearest_margins(study, "rigid")
     unstable = ~study.closed_loop_stable()
     assert unstable.any() and np.all(gm[unstable] < 0.0)
     fig = margin_study_figure(study)
     gm_ax, pm_ax = fig.axes
-    (curve,) = lines(gm_ax, "aeroelastic crossings")
+    (curve,) = lines(gm_ax, "rigid crossings")
     shown = np.asarray(curve.get_ydata(), dtype=float)
     assert np.array_equal(np.isnan(shown), np.isnan(gm))
     assert shown[~np.isnan(gm)] == pytest.approx(gm[~np.isnan(gm)])
