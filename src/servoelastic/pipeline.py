@@ -22,6 +22,7 @@ if TYPE_CHECKING:
     from servoelastic.aero.result import AeroResult
     from servoelastic.margins.study import MarginStudy
     from servoelastic.model.channel import ChannelModel
+    from servoelastic.spin import SpinVerdict
     from servoelastic.stability.analysis import ChannelStability
     from servoelastic.stability.crossings import Instability
     from servoelastic.stability.sweep import RootSweep
@@ -53,6 +54,9 @@ class ChannelRun:
     mirrored_from : str or None
         ``"pitch"`` when the channel's results are reused from the pitch plane (same
         matrices by symmetry), ``None`` when computed for this channel.
+    loop_margins : mapping of str to MarginStudy or None
+        ``pitch_yaw`` only: the margins of each loop (``"pitch"``, ``"yaw"``) broken with
+        the other closed (``margins`` is the one ``model.loop`` breaks).
     """
 
     channel: str
@@ -60,6 +64,7 @@ class ChannelRun:
     stability: ChannelStability
     margins: MarginStudy | None
     mirrored_from: str | None = None
+    loop_margins: Mapping[str, MarginStudy] | None = None
 
     @property
     def has_loop(self) -> bool:
@@ -115,7 +120,10 @@ class RunResult:
         of ``warnings`` prefixed ``"aerodynamic validity: "``).
     warnings : tuple of str
         The aerodynamic-validity warnings raised while computing ``aero`` (a method used
-        outside its range, :class:`~servoelastic.aero.ranges.AeroRangeWarning`), each once.
+        outside its range, :class:`~servoelastic.aero.ranges.AeroRangeWarning`), each once,
+        then the spin warnings (:meth:`servoelastic.spin.SpinVerdict.warnings`).
+    spin : SpinVerdict or None
+        Gyroscopic stability, roll resonance, whirl onsets (non-zero ``flight.roll_rate``).
     """
 
     vehicle: Vehicle
@@ -126,6 +134,7 @@ class RunResult:
     gain_study_channel: str | None
     notes: tuple[str, ...] = ()
     warnings: tuple[str, ...] = ()
+    spin: SpinVerdict | None = None
 
 
 def check_runnable(vehicle: Vehicle) -> None:
@@ -214,6 +223,8 @@ def run_pipeline(vehicle: Vehicle, progress: Progress | None = None) -> RunResul
         elif sweep is None:
             notes.append("gain study skipped: the case has no analysis.gain_sweep")
         study_channel = sweep.channel if sweep is not None and vehicle.control else None
+        if study_channel in ("pitch", "yaw") and "pitch_yaw" in models:
+            study_channel = "pitch_yaw"  # spin couples the planes: that loop's break is swept
 
         channels: dict[str, ChannelRun] = {}
         for name, model in models.items():
@@ -231,6 +242,12 @@ def run_pipeline(vehicle: Vehicle, progress: Progress | None = None) -> RunResul
                 gains=sweep.values if sweep is not None and name == study_channel else None,
                 progress=progress,
             )
+        spin = None
+        if "pitch_yaw" in models:
+            from servoelastic.spin import vehicle_spin_verdict
+
+            spin = vehicle_spin_verdict(vehicle, modes, models["pitch_yaw"])
+            notes.extend(f"spin: {message}" for message in spin.warnings())
     return RunResult(
         vehicle=vehicle,
         modes=modes,
@@ -239,7 +256,8 @@ def run_pipeline(vehicle: Vehicle, progress: Progress | None = None) -> RunResul
         channels=MappingProxyType(channels),  # read-only: the result is frozen data
         gain_study_channel=study_channel,
         notes=tuple(notes),
-        warnings=aero_warnings,
+        warnings=aero_warnings + (() if spin is None else spin.warnings()),
+        spin=spin,
     )
 
 
@@ -321,7 +339,39 @@ def _run_channel(
         margins = margin_study(model, margin_dynamic_pressures(grid), vehicle.requirements)
         if progress is not None:
             progress(task, 1, 1)
-    return ChannelRun(channel=channel, model=model, stability=stability, margins=margins)
+    loop_margins = None
+    if channel == "pitch_yaw" and margins is not None:
+        loop_margins = _each_loop_margins(vehicle, modes, aero, model, margins, grid)
+    return ChannelRun(
+        channel=channel,
+        model=model,
+        stability=stability,
+        margins=margins,
+        loop_margins=loop_margins,
+    )
+
+
+def _each_loop_margins(
+    vehicle: Vehicle,
+    modes: ModalResult,
+    aero: AeroResult,
+    model: ChannelModel,
+    margins: MarginStudy,
+    grid: FloatArray,
+) -> dict[str, MarginStudy]:
+    # pitch_yaw: the margins of each loop broken with the other closed (docs/spin.md)
+    from servoelastic.margins.study import margin_study
+    from servoelastic.model.pitch_yaw import build_pitch_yaw_model
+
+    assert vehicle.flight is not None
+    loops = {k: v for k, v in vehicle.control.items() if k in ("pitch", "yaw")}
+    broken = model.state_names[-1].split("_", 1)[0]  # the broken loop's states come last
+    out = {broken: margins}
+    for other in loops:
+        if other != broken:
+            rebuilt = build_pitch_yaw_model(modes, aero, vehicle.flight, loops, broken=other)
+            out[other] = margin_study(rebuilt, margin_dynamic_pressures(grid), vehicle.requirements)
+    return dict(sorted(out.items()))
 
 
 def _mode_counts(vehicle: Vehicle, channel: str) -> tuple[int, ...]:

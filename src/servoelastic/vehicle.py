@@ -168,10 +168,14 @@ class Aerodynamics:
 
 @dataclass(frozen=True)
 class Flight:
-    """Flight condition: Mach number and speed (m/s)."""
+    """Flight condition: Mach number, speed (m/s) and roll rate (rad/s, body axis).
+
+    A non-zero ``roll_rate`` couples pitch and yaw into one channel (docs/spin.md).
+    """
 
     mach: float
     speed: float
+    roll_rate: float = 0.0
 
 
 @dataclass(frozen=True)

@@ -30,14 +30,15 @@ Channel = Literal["pitch", "yaw", "roll"]
 
 
 class FlightSection(CaseModel):
-    """``[flight]``: Mach number and airspeed (m/s)."""
+    """``[flight]``: Mach number, airspeed (m/s), roll rate (rad/s; docs/spin.md)."""
 
     mach: Positive
     speed: Positive
+    roll_rate: Finite = 0.0
 
     def to_flight(self) -> Flight:
         """The core's :class:`~servoelastic.vehicle.Flight`."""
-        return Flight(mach=self.mach, speed=self.speed)
+        return Flight(mach=self.mach, speed=self.speed, roll_rate=self.roll_rate)
 
 
 class BodySection(CaseModel):

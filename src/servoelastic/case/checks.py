@@ -42,10 +42,10 @@ def check_on_body(path: str, station: float, case: CaseFile) -> None:
 def _section_checks() -> list[Callable[[CaseFile], None]]:
     # Each section module owns the checks of its own fields that need other sections
     # (a fin root on the body, a sensor station on the body); they are listed here.
-    from servoelastic.case import aerodynamics, analysis, control, requirements, structure
+    from servoelastic.case import aerodynamics, analysis, control, requirements, spin, structure
 
     checks: list[Callable[[CaseFile], None]] = [check_torsion_data]
-    for module in (structure, analysis, aerodynamics, control, requirements):
+    for module in (structure, analysis, aerodynamics, control, requirements, spin):
         checks.extend(module.CROSS_CHECKS)
     return checks
 

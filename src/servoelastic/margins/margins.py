@@ -249,7 +249,13 @@ def _brent(function: object, lo: float, hi: float) -> float:
     def f(log_w: float) -> float:
         return float(function(np.exp(log_w)))  # type: ignore[operator]
 
-    return float(np.exp(scipy.optimize.brentq(f, np.log(lo), np.log(hi), xtol=1e-13)))
+    a, b = np.log(lo), np.log(hi)
+    fa, fb = f(a), f(b)
+    if not fa * fb < 0.0:
+        # the grid bracketed a sign change that exp(log(omega)) rounding lost (a crossing
+        # within an ulp of a grid point, where the function is ill-conditioned): keep it
+        return float(np.exp(a if abs(fa) <= abs(fb) else b))
+    return float(np.exp(scipy.optimize.brentq(f, a, b, xtol=1e-13)))
 
 
 def loop_margins(

@@ -72,17 +72,31 @@ def channel_models(
     Returns
     -------
     dict
-        ``{"pitch": ..., "yaw": ..., "roll": ...}`` (only the applicable ones, in that order).
+        ``{"pitch": ..., "yaw": ..., "roll": ...}`` (only the applicable ones, in that order);
+        with a non-zero ``flight.roll_rate`` one coupled ``"pitch_yaw"`` replaces pitch and yaw.
 
     Raises
     ------
     ValueError
         No flight condition, a roll channel without roll inertia, a biproper actuator.
     """
-    channels = ["pitch", "yaw"]
+    spinning = vehicle.flight is not None and vehicle.flight.roll_rate != 0.0
+    channels = ["pitch_yaw"] if spinning else ["pitch", "yaw"]
     if roll_applicable(vehicle, modes):
         channels.append("roll")
     return {name: channel_model(vehicle, modes, aero, name) for name in channels}
+
+
+def _build_pitch_yaw(
+    modes: ModalResult,
+    aero: AeroResult | None,
+    flight: Flight,
+    loops: dict[str, ControlLoop],
+    broken: str,
+) -> ChannelModel:
+    from servoelastic.model.pitch_yaw import build_pitch_yaw_model  # imports this module
+
+    return build_pitch_yaw_model(modes, aero, flight, loops, broken)
 
 
 _BUILDERS = {"pitch": build_pitch_model, "yaw": build_yaw_model, "roll": build_roll_model}
@@ -91,7 +105,9 @@ _BUILDERS = {"pitch": build_pitch_model, "yaw": build_yaw_model, "roll": build_r
 def channel_model(
     vehicle: Vehicle, modes: ModalResult, aero: AeroResult | None, channel: str
 ) -> ChannelModel:
-    """One channel's model (``"pitch"``, ``"yaw"`` or ``"roll"``) with the case's loop.
+    """One channel's model (``"pitch"``, ``"yaw"``, ``"roll"`` or ``"pitch_yaw"``, whose
+    model carries the break of the ``analysis.gain_sweep`` loop, else of the pitch loop,
+    with the other loop closed) with the case's loop.
 
     Raises
     ------
@@ -100,6 +116,10 @@ def channel_model(
     """
     if vehicle.flight is None:
         raise ValueError("flight: the linear model needs a flight condition ([flight] speed)")
+    if channel == "pitch_yaw":
+        sweep = vehicle.analysis.gain_sweep
+        broken = sweep.channel if sweep is not None and sweep.channel == "yaw" else "pitch"
+        return _build_pitch_yaw(modes, aero, vehicle.flight, dict(vehicle.control), broken)
     return _BUILDERS[channel](modes, aero, vehicle.flight, vehicle.control.get(channel))
 
 

@@ -81,6 +81,7 @@ def results_dict(
         "aerodynamics": aero_summary(result.aero),
         "channels": {name: channel_dict(run) for name, run in result.channels.items()},
         "gain_study_channel": result.gain_study_channel,
+        "spin": None if result.spin is None else result.spin.to_dict(),
         "notes": list(result.notes),
         "files": sorted(files),
     }
@@ -98,7 +99,8 @@ def _case(vehicle: Vehicle, source: CaseSource) -> dict[str, Any]:
 
 def _flight(vehicle: Vehicle) -> dict[str, Any]:
     assert vehicle.flight is not None  # run_pipeline checked it
-    return {"mach": vehicle.flight.mach, "speed": vehicle.flight.speed}
+    flight = vehicle.flight
+    return {"mach": flight.mach, "speed": flight.speed, "roll_rate": flight.roll_rate}
 
 
 def _analysis(vehicle: Vehicle) -> dict[str, Any]:
@@ -149,6 +151,11 @@ def channel_dict(run: ChannelRun) -> dict[str, Any]:
         "gain_study": None if gain_study is None else gain_study.to_dict(),
         "mode_convergence": None if convergence is None else convergence.to_dict(),
         "margins": None if run.margins is None else run.margins.to_dict(),
+        **(
+            {}
+            if run.loop_margins is None
+            else {"loop_margins": {k: m.to_dict() for k, m in run.loop_margins.items()}}
+        ),
     }
 
 
