@@ -33,7 +33,16 @@ def _root(
 def _register() -> None:
     # Each subcommand module defines ``command``; importing them here (not at package
     # import) keeps ``import servoelastic`` free of CLI and plotting imports.
-    from servoelastic.cli import aero, margins, model, modes, run, stability
+    from servoelastic.cli import (
+        aero,
+        atmosphere,
+        import_ork,
+        margins,
+        model,
+        modes,
+        run,
+        stability,
+    )
 
     app.command("run", help=run.__doc__)(run.command)
     app.command("modes", help=modes.__doc__)(modes.command)
@@ -41,6 +50,8 @@ def _register() -> None:
     app.command("model", help=model.__doc__)(model.command)
     app.command("margins", help=margins.__doc__)(margins.command)
     app.command("stability", help=stability.__doc__)(stability.command)
+    app.command("atmosphere", help=atmosphere.__doc__)(atmosphere.command)
+    app.command("import-ork", help=import_ork.__doc__)(import_ork.command)
 
 
 def main() -> None:

@@ -83,6 +83,9 @@ def report_blocks(results: Mapping[str, Any], plots: Iterable[str] = ()) -> list
     swept = results.get("gain_study_channel")
     for name, channel in results["channels"].items():
         blocks += _channel(name, channel, available, swept)
+    from servoelastic.report.envelope_content import envelope_blocks
+
+    blocks += envelope_blocks(results, available)
     if "mode_shapes.png" in available:
         blocks += [
             Heading(2, "Mode shapes"),
@@ -127,6 +130,7 @@ def _case_summary(results: Mapping[str, Any]) -> list[Block]:
     rows: list[tuple[str, str]] = [
         ("Mach number", num(flight["mach"])),
         ("speed (m/s)", num(flight["speed"])),
+        *_flight_altitude_rows(flight),
         (
             "dynamic pressure sweep (kPa)",
             f"{kpa(dp['start'])} to {kpa(dp['stop'])}, {dp['points']} points",
@@ -155,6 +159,18 @@ def _case_summary(results: Mapping[str, Any]) -> list[Block]:
         Heading(3, "Aerodynamics (per unit dynamic pressure, about the CG)"),
         Table(("quantity", "value"), tuple(aero)),
     ]
+
+
+def _flight_altitude_rows(flight: Mapping[str, Any]) -> list[tuple[str, str]]:
+    if flight.get("altitude") is None:
+        return []
+    rows = [
+        ("altitude (m)", num(flight["altitude"])),
+        ("flight dynamic pressure (kPa)", kpa(flight.get("dynamic_pressure"))),
+    ]
+    if flight.get("temperature_offset"):
+        rows.append(("temperature offset (K)", num(flight["temperature_offset"])))
+    return rows
 
 
 def _scalar_rows(section: Mapping[str, Any], skip: set[str] | None = None) -> list[tuple[str, str]]:
@@ -194,8 +210,8 @@ def _summary(results: Mapping[str, Any]) -> list[Block]:
     blocks += [
         Paragraph(
             "Restrained elastic divergence (elastic modes alone at fixed angle of attack, "
-            "no rates; PHYSICS.md Trap 2) is a different, usually higher, limit than the "
-            "free-flight divergence above:"
+            'no rates; docs/theory.md, "The two divergences") is a different, usually higher, '
+            "limit than the free-flight divergence above:"
         ),
         Table(("channel", "restrained divergence (kPa)"), tuple(restrained)),
     ]
@@ -243,7 +259,9 @@ def _channel(
         blocks.append(
             Paragraph(
                 "Roots fixed at zero for every dynamic pressure (not instabilities; "
-                "PHYSICS.md Trap 1): " + ", ".join(channel["structural_zero_branches"]) + "."
+                'docs/theory.md, "Structural zero roots"): '
+                + ", ".join(channel["structural_zero_branches"])
+                + "."
             )
         )
     blocks += _figure(

@@ -84,6 +84,7 @@ def results_dict(
         "spin": None if result.spin is None else result.spin.to_dict(),
         "notes": list(result.notes),
         "files": sorted(files),
+        "envelope": None if result.envelope is None else result.envelope.to_list(),
     }
 
 
@@ -98,9 +99,16 @@ def _case(vehicle: Vehicle, source: CaseSource) -> dict[str, Any]:
 
 
 def _flight(vehicle: Vehicle) -> dict[str, Any]:
-    assert vehicle.flight is not None  # run_pipeline checked it
     flight = vehicle.flight
-    return {"mach": flight.mach, "speed": flight.speed, "roll_rate": flight.roll_rate}
+    assert flight is not None  # run_pipeline checked it
+    return {
+        "mach": flight.mach,
+        "speed": flight.speed,
+        "altitude": flight.altitude,
+        "dynamic_pressure": flight.dynamic_pressure,
+        "temperature_offset": vehicle.temperature_offset,
+        "roll_rate": flight.roll_rate,
+    }
 
 
 def _analysis(vehicle: Vehicle) -> dict[str, Any]:
