@@ -273,7 +273,9 @@ def _matched_channels(
 
     offset = vehicle.temperature_offset
     start_speed = matched_point(mach, float(np.median(grid)), offset).speed
-    start = replace(vehicle, flight=Flight(mach=mach, speed=start_speed))
+    # the roll rate (spin couples pitch and yaw) is the case's at every Mach
+    roll_rate = 0.0 if vehicle.flight is None else vehicle.flight.roll_rate
+    start = replace(vehicle, flight=Flight(mach=mach, speed=start_speed, roll_rate=roll_rate))
     models = channel_models(start, modes, aero)
     out: dict[str, tuple[MatchedCrossing, ...]] = {}
     for name, model in models.items():
@@ -283,7 +285,7 @@ def _matched_channels(
             continue
 
         def build(speed: float, channel: str = name) -> ChannelModel:
-            flight = Flight(mach=mach, speed=speed)
+            flight = Flight(mach=mach, speed=speed, roll_rate=roll_rate)
             return channel_model(replace(vehicle, flight=flight), modes, aero, channel)
 
         out[name] = matched_crossings(build, model, mach, grid, offset)

@@ -42,6 +42,7 @@ class FlightSection(CaseModel):
     altitude: NonNegative | None = None
     # remaining propellant at this condition (0 burnt out .. 1 loaded; case/propellant.py)
     propellant_fraction: Annotated[float, Field(ge=0.0, le=1.0, allow_inf_nan=False)] = 1.0
+    roll_rate: Finite = 0.0  # rad/s about the body axis (docs/spin.md)
 
     @model_validator(mode="after")
     def _two_of_three(self) -> FlightSection:
@@ -83,7 +84,7 @@ class FlightSection(CaseModel):
         """
         if self.altitude is None:
             assert self.mach is not None and self.speed is not None  # _two_of_three
-            return Flight(mach=self.mach, speed=self.speed)
+            return Flight(mach=self.mach, speed=self.speed, roll_rate=self.roll_rate)
         from servoelastic.atmosphere import standard_atmosphere
 
         state = standard_atmosphere(self.altitude, temperature_offset)
@@ -95,6 +96,7 @@ class FlightSection(CaseModel):
             speed=speed,
             altitude=self.altitude,
             dynamic_pressure=0.5 * float(state.density) * speed**2,
+            roll_rate=self.roll_rate,
         )
 
 
