@@ -18,6 +18,18 @@ Laub 1981, IEEE Trans. AC-26, 407-408) is backward stable for every ``A``; ``(sI
 Hessenberg for every ``s``, so each frequency is an O(n^2) elimination with a pivot choice
 between two rows only. The elimination below is vectorised over frequencies, one Python
 step per state.
+
+Which solver per block of frequencies
+-------------------------------------
+The elimination's cost is ``n`` Python steps whatever the number of frequencies, so at the
+single frequencies of the root finder (most calls of a margin study) it costs 100-900 us
+where a LAPACK ``getrf/getrs`` of the same ``(sI - H)`` (a stacked ``np.linalg.solve``,
+O(n^3) but compiled) costs 20-50 us. Over large blocks at large ``n`` the O(n^2)
+elimination wins again. :func:`_solve_block` chooses by the crossover measured on the
+project's machine (``python benchmarks/bench_margins_kernel.py``): LAPACK below
+:data:`_LAPACK_MAX_BLOCK` frequencies or up to :data:`_LAPACK_MAX_STATES` states. Both
+are backward stable (partial pivoting); their margins agree to round-off
+(``tests/unit/test_frequency_response_kernel.py``).
 """
 
 from __future__ import annotations
@@ -34,6 +46,12 @@ ComplexArray = np.ndarray
 
 #: frequencies per block of the vectorised elimination (bounds memory to ~ block * n^2)
 _BLOCK = 256
+
+#: below this many frequencies per block the stacked LAPACK solve is faster (any ``n``)
+_LAPACK_MAX_BLOCK = 128
+
+#: up to this many states the stacked LAPACK solve is faster for any block size
+_LAPACK_MAX_STATES = 20
 
 
 @dataclass(frozen=True)
@@ -124,9 +142,32 @@ class HessenbergLoop:
         out = np.empty(flat.shape, dtype=complex)
         for start in range(0, flat.size, _BLOCK):
             block = flat[start : start + _BLOCK]
-            x = _hessenberg_solve(self.H, self.b, block)
+            x = _solve_block(self.H, self.b, block)
             out[start : start + _BLOCK] = -self.gain * (x @ self.c)
         return out.reshape(s_arr.shape)
+
+
+def _solve_block(H: FloatArray, b: FloatArray, s: ComplexArray) -> ComplexArray:
+    """Solve ``(s_k I - H) x_k = b`` for every ``s_k`` by the faster of the two solvers."""
+    n = H.shape[0]
+    if s.size < _LAPACK_MAX_BLOCK or n <= _LAPACK_MAX_STATES:
+        return _lapack_solve(H, b, s)
+    return _hessenberg_solve(H, b, s)
+
+
+def _lapack_solve(H: FloatArray, b: FloatArray, s: ComplexArray) -> ComplexArray:
+    """``(s_k I - H) x_k = b`` by one stacked LAPACK LU solve (``np.linalg.solve``)."""
+    n = H.shape[0]
+    M = np.broadcast_to(-H.astype(complex), (s.size, n, n)).copy()
+    idx = np.arange(n)
+    M[:, idx, idx] += s[:, None]
+    rhs = np.broadcast_to(b.astype(complex), (s.size, n))[..., None]
+    try:
+        return np.asarray(np.linalg.solve(M, rhs)[..., 0])
+    except np.linalg.LinAlgError:
+        # an exactly singular (s I - H) (s on a pole): the elimination returns inf/nan
+        # there, as the callers expect, instead of raising
+        return _hessenberg_solve(H, b, s)
 
 
 def _hessenberg_solve(H: FloatArray, b: FloatArray, s: ComplexArray) -> ComplexArray:
