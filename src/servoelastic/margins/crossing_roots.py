@@ -42,6 +42,7 @@ from servoelastic.vehicle import FloatArray
 
 if TYPE_CHECKING:
     from servoelastic.margins.margins import LoopMargins
+    from servoelastic.margins.nominal_naming import NominalRoots
     from servoelastic.stability.sweep import RootSweep
 
 #: Largest step of the phase continuation, deg. A 2 deg step changes the loop term
@@ -179,6 +180,7 @@ def name_crossings(
     loop: OpenLoop,
     margins: LoopMargins,
     grid: FloatArray | None = None,
+    nominal: NominalRoots | None = None,
 ) -> LoopMargins:
     """``margins`` with every gain and phase row named by the root it puts on the axis.
 
@@ -193,6 +195,9 @@ def name_crossings(
     grid : ndarray, optional
         The sweep grid (Pa) whose first point the names are taken at; see
         :func:`naming_path`.
+    nominal : NominalRoots, optional
+        ``model``'s eigenpairs on ``grid``, shared by the rows of a study so that each
+        phase row's nominal sweep reuses them (the same names, without re-solving the grid).
     """
     from servoelastic.stability.sweep import sweep_roots
 
@@ -204,11 +209,11 @@ def name_crossings(
     )
     phase_rows = margins.phase_margins
     if phase_rows:
-        nominal = sweep_roots(model, path)
+        sweep = sweep_roots(model, path) if nominal is None else nominal.sweep_to(path)
         phase_rows = tuple(
             replace(
                 p,
-                branch=_name_at(nominal, index, phase_continued_root(loop, p.deg, p.frequency)),
+                branch=_name_at(sweep, index, phase_continued_root(loop, p.deg, p.frequency)),
             )
             for p in margins.phase_margins
         )

@@ -10,6 +10,7 @@ operating and limit dynamic pressures and checks stability at ``1.3225 * limit``
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 from threadpoolctl import threadpool_limits
@@ -21,6 +22,9 @@ from servoelastic.margins.margins import LoopMargins, loop_margins
 from servoelastic.margins.nyquist import NyquistResult, nyquist
 from servoelastic.model.channel import ChannelModel
 from servoelastic.vehicle import FloatArray, Requirements
+
+if TYPE_CHECKING:
+    from servoelastic.margins.nominal_naming import NominalRoots
 
 
 @dataclass(frozen=True)
@@ -52,6 +56,7 @@ def analyse_loop(
     omega_min: float | None = None,
     omega_max: float | None = None,
     naming_grid: FloatArray | None = None,
+    nominal: NominalRoots | None = None,
 ) -> LoopAnalysis:
     """Break ``model``'s loop at ``dynamic_pressure`` (Pa) and analyse it.
 
@@ -65,6 +70,9 @@ def analyse_loop(
         root it puts on the imaginary axis, as a sweep on this grid names that root
         (:func:`~servoelastic.margins.crossing_roots.name_crossings`); default 0 Pa to
         ``dynamic_pressure``.
+    nominal : NominalRoots, optional
+        ``model``'s eigenpairs on ``naming_grid``, computed once by a study for all its
+        loops (:mod:`~servoelastic.margins.nominal_naming`); the names are the same.
 
     Raises
     ------
@@ -74,7 +82,9 @@ def analyse_loop(
     """
     check_dynamic_pressure(dynamic_pressure)
     loop = open_loop(model, dynamic_pressure)
-    margins = name_crossings(model, loop, loop_margins(loop, omega_min, omega_max), naming_grid)
+    margins = name_crossings(
+        model, loop, loop_margins(loop, omega_min, omega_max), naming_grid, nominal
+    )
     return LoopAnalysis(
         channel=model.channel,
         dynamic_pressure=float(dynamic_pressure),
@@ -167,6 +177,7 @@ def _clearance(
     omega_min: float | None,
     omega_max: float | None,
     naming_grid: FloatArray | None = None,
+    nominal: NominalRoots | None = None,
 ) -> tuple[tuple[ClearanceRow, ...], tuple[tuple[str, LoopAnalysis], ...]]:
     rows: list[ClearanceRow] = []
     conditions: list[tuple[str, LoopAnalysis]] = []
@@ -174,7 +185,7 @@ def _clearance(
         ("operating", requirements.operating_dynamic_pressure),
         ("limit", requirements.limit_dynamic_pressure),
     ):
-        a = analyse_loop(model, qbar, omega_min, omega_max, naming_grid)
+        a = analyse_loop(model, qbar, omega_min, omega_max, naming_grid, nominal)
         conditions.append((condition, a))
         rows += clear_condition(
             model.channel, condition, qbar, a.margins, a.closed_loop_stable, requirements
@@ -216,12 +227,18 @@ def margin_study(
     -------
     MarginStudy
     """
+    from servoelastic.margins.nominal_naming import NominalRoots
+
     qbars = np.atleast_1d(np.asarray(dynamic_pressures, dtype=float))
     # one BLAS thread: many small dense problems, cores shared with other sweeps
     with threadpool_limits(1):
-        analyses = tuple(analyse_loop(model, q, omega_min, omega_max, naming_grid) for q in qbars)
+        # the phase rows' nominal sweeps share the grid's eigenproblems: solved once
+        nominal = None if naming_grid is None else NominalRoots.on_grid(model, naming_grid)
+        analyses = tuple(
+            analyse_loop(model, q, omega_min, omega_max, naming_grid, nominal) for q in qbars
+        )
         rows, conditions = (
-            _clearance(model, requirements, omega_min, omega_max, naming_grid)
+            _clearance(model, requirements, omega_min, omega_max, naming_grid, nominal)
             if requirements is not None
             else ((), ())
         )

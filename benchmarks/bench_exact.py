@@ -1,0 +1,107 @@
+"""Benchmark: exact crossings against the sweep they replace, and cost against state count.
+
+Prints (no assertions, not a test), for ``stability.synthetic.vehicle_like_model(k)`` with
+``k`` bending modes, BLAS on one thread, CPU time (best of ``--repeats``):
+
+- ``sweep``: the bare eigenvalues of the deflated pencil on a 500-point grid (one batched
+  ``np.linalg.eigvals``: the floor of any sweep, before tracking and refinement);
+- ``exact``: every flutter and divergence crossing by the bialternate and determinant
+  pencils (:func:`servoelastic.stability.exact.exact_crossings`), and its ratio to
+  ``sweep`` (target <= 0.5);
+- ``L(jw)``: the margins kernel per frequency point at a single frequency (the root
+  finder's call) and its ratio to one LAPACK ``np.linalg.solve`` of the same system;
+- the growth exponent of each column with the state count (log-log slope, last points).
+
+Run: ``python benchmarks/bench_exact.py [--modes 2 4 6 ...] [--repeats N]``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+from collections.abc import Callable
+
+import numpy as np
+from threadpoolctl import threadpool_limits
+
+from servoelastic.margins.frequency_response import HessenbergLoop, OpenLoop
+from servoelastic.stability.exact import EXACT_MAX_STATES, exact_crossings
+from servoelastic.stability.structural import deflate_structural
+from servoelastic.stability.synthetic import vehicle_like_model
+
+POINTS = 500
+Q_MAX = 4e5  # Pa
+
+
+def cpu(fn: Callable[[], object], repeats: int, min_time: float = 0.05) -> float:
+    """Best CPU time (s) of ``fn`` over ``repeats`` batches of at least ``min_time``."""
+    best = np.inf
+    for _ in range(repeats):
+        count, start = 0, time.process_time()
+        while True:
+            fn()
+            count += 1
+            elapsed = time.process_time() - start
+            if elapsed >= min_time:
+                break
+        best = min(best, elapsed / count)
+    return best
+
+
+def slope(x: list[float], y: list[float]) -> float:
+    """Log-log slope through the last three points."""
+    lx, ly = np.log(x[-3:]), np.log(y[-3:])
+    return float(np.polyfit(lx, ly, 1)[0])
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--modes", type=int, nargs="+", default=[2, 4, 6, 8, 10, 15, 20, 30])
+    parser.add_argument("--repeats", type=int, default=2)
+    args = parser.parse_args()
+    q = np.linspace(0.0, Q_MAX, POINTS)
+    rows = []
+    print(
+        f"{'modes':>5} {'states':>6} {'sweep ms':>9} {'exact ms':>9} {'ratio':>6}"
+        f" {'L(jw) us':>9} {'solve us':>9} {'ratio':>6}"
+    )
+    with threadpool_limits(1):
+        for k in args.modes:
+            model = vehicle_like_model(k)
+            d = deflate_structural(model.A0, model.A1)
+            m = d.A0.shape[0]
+            stack = d.A0[None] + q[:, None, None] * d.A1[None]
+            t_sweep = cpu(lambda s=stack: np.linalg.eigvals(s), args.repeats)
+            t_exact = np.nan
+            if m <= EXACT_MAX_STATES + 6:
+                t_exact = cpu(lambda d=d: exact_crossings(d, 0.0, Q_MAX), args.repeats)
+            rng = np.random.default_rng(k)
+            A = d.A0 + 1e5 * d.A1
+            b, c = rng.standard_normal(m), rng.standard_normal(m)
+            evaluate = HessenbergLoop.from_loop(OpenLoop(A=A, B=b, C=c, gain=1.0))
+            s = np.array([10.0j])
+            t_kernel = cpu(lambda e=evaluate, s=s: e(s), args.repeats)
+            M = 10.0j * np.eye(m) - A
+            t_solve = cpu(lambda M=M, b=b: np.linalg.solve(M, b), args.repeats)
+            rows.append((k, m, t_sweep, t_exact, t_kernel, t_solve))
+            print(
+                f"{k:>5} {m:>6} {t_sweep * 1e3:>9.2f} {t_exact * 1e3:>9.2f}"
+                f" {t_exact / t_sweep:>6.2f} {t_kernel * 1e6:>9.1f} {t_solve * 1e6:>9.1f}"
+                f" {t_kernel / t_solve:>6.2f}"
+            )
+    states = [float(r[1]) for r in rows]
+    exact_rows = [r for r in rows if np.isfinite(r[3])]
+    print(f"growth with states: sweep n^{slope(states, [r[2] for r in rows]):.1f}", end="")
+    if len(exact_rows) >= 3:
+        ex = slope([float(r[1]) for r in exact_rows], [r[3] for r in exact_rows])
+        print(f", exact n^{ex:.1f}", end="")
+    print(f", L(jw) n^{slope(states, [r[4] for r in rows]):.1f}")
+    cheaper = [r[1] for r in exact_rows if r[3] <= 0.5 * r[2]]
+    print(
+        f"exact at most 0.5 x sweep up to {max(cheaper) if cheaper else 0} states"
+        f" (EXACT_MAX_STATES = {EXACT_MAX_STATES})"
+    )
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,111 @@
+"""The nominal sweep that names a margin study's phase rows, computed once per channel.
+
+A phase row at ``qbar`` is named by the nominal closed loop's sweep along the naming path
+``grid[grid < qbar]`` then ``qbar`` (:func:`~servoelastic.margins.crossing_roots.naming_path`).
+The paths of a study's rows share the grid's points: their eigenproblems are the same, only
+the last point differs. :class:`NominalRoots` solves the grid's deflated eigenproblems once
+(one batched ``np.linalg.eig``); :meth:`NominalRoots.sweep_to` then adds the row's own point
+and tracks and labels the path as :func:`~servoelastic.stability.sweep.sweep_roots` does.
+
+Why not one sweep of the whole grid read at the row: the tracker's corrector passes look at
+the branch's last two points, so the branch order at ``qbar`` depends on the path ending
+there; and ``sweep_roots`` orders coincident roots at the first point by the path's second
+point. Rebuilding the path from the shared eigenpairs keeps every name exactly as
+``sweep_roots(model, path)`` gives it (``tests/unit/test_margins_nominal_naming.py``) and
+removes the row's batched eigenproblem, the sweep's largest cost.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from servoelastic.model.channel import ChannelModel
+from servoelastic.stability.structural import Deflation, deflate_structural
+from servoelastic.stability.sweep import (
+    RootSweep,
+    _labels,
+    sweep_roots,
+    with_structural,
+)
+from servoelastic.stability.tracking import track
+from servoelastic.vehicle import FloatArray
+
+
+@dataclass(frozen=True)
+class NominalRoots:
+    """Eigenpairs of the nominal closed loop's deflated pencil on the naming grid.
+
+    Attributes
+    ----------
+    model : ChannelModel
+        The channel at its nominal gain.
+    grid : ndarray, shape (nq,)
+        Naming grid, Pa, ascending.
+    deflation : Deflation
+        The structural deflation of ``model``'s pencil.
+    values : ndarray, shape (nq, m), complex
+        Eigenvalues (1/s) of ``deflation.A0 + qbar*deflation.A1`` at each grid point, in
+        LAPACK's order.
+    vectors : ndarray, shape (nq, m, m), complex
+        The matching unit eigenvectors (columns).
+    """
+
+    model: ChannelModel
+    grid: FloatArray
+    deflation: Deflation
+    values: np.ndarray
+    vectors: np.ndarray
+
+    @classmethod
+    def on_grid(cls, model: ChannelModel, grid: FloatArray) -> NominalRoots:
+        """Solve the deflated eigenproblems of ``model`` on ``grid`` (Pa) once."""
+        q = np.unique(np.asarray(grid, dtype=float))
+        deflation = deflate_structural(model.A0, model.A1)
+        values, vectors = _eig(deflation, q)
+        return cls(model, q, deflation, values, vectors)
+
+    def sweep_to(self, path: FloatArray) -> RootSweep:
+        """``sweep_roots(self.model, path)`` for a naming path: grid points then one more.
+
+        Paths that are not the grid's first points followed by one point (a path of two
+        points, or one off the grid) are swept directly.
+        """
+        path = np.asarray(path, dtype=float)
+        below = path[:-1]
+        k = below.size
+        m = self.deflation.A0.shape[0]
+        if k < 2 or m == 0 or k > self.grid.size or not np.array_equal(below, self.grid[:k]):
+            return sweep_roots(self.model, path)
+        last_values, last_vectors = _eig(self.deflation, path[-1:])
+        values = np.concatenate([self.values[:k], last_values])
+        vectors = np.concatenate([self.vectors[:k], last_vectors])
+        order = track(values, vectors)
+        moving = np.take_along_axis(values, order, axis=-1)
+        first = vectors[0][:, order[0]]
+        roots, structural, tol = with_structural(moving, self.deflation.n_structural)
+        labels = _labels(self.deflation, path, roots, first, structural, self.model.state_labels)
+        loop = self.model.loop
+        return RootSweep(
+            channel=self.model.channel,
+            gain=None if loop is None else float(loop.gain),
+            dynamic_pressure=path,
+            roots=roots,
+            branch_labels=labels,
+            structural=structural,
+            zero_tolerance=tol,
+        )
+
+
+def _eig(deflation: Deflation, q: FloatArray) -> tuple[np.ndarray, np.ndarray]:
+    # as servoelastic.stability.sweep.tracked_roots computes them, so the names agree
+    m = deflation.A0.shape[0]
+    if m == 0:
+        return np.zeros((q.size, 0), dtype=complex), np.zeros((q.size, 0, 0), dtype=complex)
+    stack = deflation.A0[None] + q[:, None, None] * deflation.A1[None]
+    raw_values, raw_vectors = np.linalg.eig(stack)
+    return raw_values.astype(complex), raw_vectors.astype(complex)
+
+
+__all__ = ["NominalRoots"]

@@ -1,0 +1,234 @@
+"""Every flutter and divergence crossing of ``A0 + qbar A1`` at once, without a sweep.
+
+Divergence: a real root passes through zero exactly where ``det(A0 + qbar A1) = 0``, the
+real finite generalised eigenvalues of ``(A0, -A1)``
+(:func:`servoelastic.stability.real_crossings.pencil_roots`).
+
+Flutter: a pair ``+-j omega`` sits on the imaginary axis exactly where two roots sum to
+zero, ``lambda_i + lambda_j = 0``. The roots of the bialternate sum ``2A (.) I`` (size
+``n(n-1)/2``) are every ``lambda_i + lambda_j`` with ``i < j`` (Govaerts, *Numerical Methods
+for Bifurcations of Dynamical Equilibria*, SIAM 2000, sec. 2.7; Guckenheimer, Myers and
+Sturmfels, "Computing Hopf bifurcations I", SIAM J. Numer. Anal. 34, 1997, 1-21), and
+``2A (.) I`` is linear in the matrix, so for ``A = A0 + qbar A1``
+
+    2A (.) I = (2A0 (.) I) + qbar (2A1 (.) I),
+
+a pencil whose real finite generalised eigenvalues are every ``qbar`` at which some pair of
+roots sums to zero: candidates. Besides a pair on the axis, a real pair ``+-sigma`` and a
+double root at the origin also sum to zero; each candidate is therefore checked on the
+eigenvalues of ``A(qbar)`` (a pair with ``|Re| <= ZERO_RTOL rho`` and ``|Im|`` above the same
+band), polished by Newton's method on ``Re lambda(qbar)`` with the first-order slope
+``d lambda/d qbar = (w^H A1 v) / (w^H v)``, and classified by the sign of that slope (onset
+when the pair moves into the right half plane as ``qbar`` rises). See ``docs/theory.md``,
+the two divergences and the loop.
+
+The pencil is dense of size ``n(n-1)/2``: its QZ costs O(n^6), against O(nq n^3) for a sweep
+of ``nq`` points, so it is the cheaper way only up to :data:`EXACT_MAX_STATES` states
+(measured by ``python benchmarks/bench_exact.py``). Structural zero roots must be deflated
+first (:func:`servoelastic.stability.structural.deflate_structural`): a root that is zero
+for every ``qbar`` makes ``det(A0 + qbar A1)`` vanish identically.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Literal
+
+import numpy as np
+import scipy.linalg
+
+from servoelastic.stability.real_crossings import pencil_roots
+from servoelastic.stability.structural import ZERO_RTOL, Deflation
+from servoelastic.vehicle import FloatArray
+
+#: Largest deflated state count for which the exact pencils beat a 500-point sweep's bare
+#: eigenvalues (``benchmarks/bench_exact.py``, one run on the shared 2-core machine: 0.41
+#: of the sweep at 17 states, 0.71 at 21, 1.36 at 25; the cost grows as n^5).
+EXACT_MAX_STATES = 20
+
+#: Relative imaginary part below which a generalised eigenvalue counts as real.
+REAL_RTOL = 1e-7
+
+#: Newton steps polishing a flutter candidate (each one eigenproblem of size n).
+NEWTON_STEPS = 3
+
+
+@dataclass(frozen=True)
+class ExactCrossing:
+    """A dynamic pressure at which a root (or pair) of ``A0 + qbar A1`` is on the axis.
+
+    Attributes
+    ----------
+    kind : {"flutter", "divergence"}
+    dynamic_pressure : float
+        Pa.
+    frequency : float
+        rad/s, of the root on the axis (0 for divergence).
+    onset : bool or None
+        True when the root moves into the right half plane as ``qbar`` rises, False for the
+        reverse, None where the first-order slope is undefined (a defective root).
+    """
+
+    kind: Literal["flutter", "divergence"]
+    dynamic_pressure: float
+    frequency: float
+    onset: bool | None
+
+
+def bialternate_sum(A: FloatArray) -> FloatArray:
+    """``2A (.) I``, shape ``(n(n-1)/2,) * 2``: its eigenvalues are ``lambda_i + lambda_j``,
+    ``i < j``.
+
+    Built as the Kronecker sum ``A (x) I + I (x) A`` restricted to the antisymmetric
+    matrices, on the orthonormal basis ``(E_pq - E_qp)/sqrt 2`` (``p > q``): the Kronecker
+    sum maps ``X`` to ``A X + X A^T``, which keeps ``X`` antisymmetric. Entry by entry
+    (``p > q``, ``r > s``) this is Govaerts' formula ``a_pr d_qs + a_qs d_pr - a_ps d_qr -
+    a_qr d_ps``, evaluated here all at once.
+    """
+    n = A.shape[0]
+    p, q = np.tril_indices(n, -1)
+    eye = np.eye(n)
+    # (A X + X A^T)_{pq} for X = E_rs - E_sr, the four Kronecker-delta terms of the formula
+    out = (
+        A[p][:, p] * eye[q][:, q]
+        + A[q][:, q] * eye[p][:, p]
+        - A[p][:, q] * eye[q][:, p]
+        - A[q][:, p] * eye[p][:, q]
+    )
+    return np.asarray(out)
+
+
+def divergence_crossings(
+    A0: FloatArray, A1: FloatArray, q_min: float, q_max: float
+) -> list[ExactCrossing]:
+    """Every real root through zero for ``q_min <= qbar <= q_max`` (Pa), ascending.
+
+    ``A0``, ``A1`` must be deflated of their structural zeros.
+    """
+    mu, slope = pencil_roots(A0, A1)
+    inside = (mu >= q_min) & (mu <= q_max)
+    out = [
+        ExactCrossing("divergence", float(m), 0.0, None if np.isnan(s) else bool(s > 0.0))
+        for m, s in zip(mu[inside], slope[inside], strict=True)
+    ]
+    return sorted(out, key=lambda c: c.dynamic_pressure)
+
+
+def flutter_crossings(
+    A0: FloatArray, A1: FloatArray, q_min: float, q_max: float
+) -> list[ExactCrossing]:
+    """Every pair on the imaginary axis for ``q_min <= qbar <= q_max`` (Pa), ascending.
+
+    ``A0``, ``A1`` must be deflated of their structural zeros. Pairs at the origin and real
+    pairs ``+-sigma`` (also roots of the bialternate pencil) are not flutter and are left out.
+    """
+    n = A0.shape[0]
+    if n < 2:
+        return []
+    B0, B1 = bialternate_sum(A0), bialternate_sum(A1)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        candidates = scipy.linalg.eigvals(B0, -B1)
+    finite = np.isfinite(candidates)
+    real = finite & (
+        np.abs(candidates.imag) <= REAL_RTOL * np.maximum(np.abs(candidates.real), 1.0)
+    )
+    span = max(abs(q_max - q_min), 1.0)
+    margin = 1e-6 * span
+    mu = np.unique(candidates.real[real & (candidates.real >= q_min - margin)])
+    mu = mu[mu <= q_max + margin]
+    out: list[ExactCrossing] = []
+    for q0 in mu:
+        out.extend(_axis_pairs(A0, A1, float(q0)))
+    out = [c for c in out if q_min <= c.dynamic_pressure <= q_max]
+    return _unique(sorted(out, key=lambda c: c.dynamic_pressure))
+
+
+def _axis_pairs(A0: FloatArray, A1: FloatArray, q0: float) -> list[ExactCrossing]:
+    """The pairs of ``A0 + q0 A1`` on the axis at a candidate ``q0``, each polished."""
+    values = np.linalg.eigvals(A0 + q0 * A1)
+    rho = float(np.max(np.abs(values)))
+    # a candidate is rounded at ~eps * cond; the pair's real part then is ~ slope * error:
+    # accept loosely here, Newton makes it exact below
+    band = max(1e-5 * rho, np.finfo(float).tiny)
+    upper = values[(values.imag > ZERO_RTOL * rho) & (np.abs(values.real) <= band)]
+    out = []
+    for root in upper:
+        q, lam, slope = _newton(A0, A1, q0, complex(root))
+        if q is None or abs(lam.real) > ZERO_RTOL * rho or lam.imag <= ZERO_RTOL * rho:
+            continue
+        onset = None if slope is None else bool(slope.real > 0.0)
+        out.append(ExactCrossing("flutter", q, float(lam.imag), onset))
+    return out
+
+
+def _newton(
+    A0: FloatArray, A1: FloatArray, q: float, root: complex
+) -> tuple[float | None, complex, complex | None]:
+    """``Re lambda(qbar) = 0`` by Newton's method from ``(q, root)``: the crossing (Pa), the
+    root there (1/s) and its slope ``d lambda/d qbar`` (None where defective)."""
+    lam, slope = root, None
+    for _ in range(NEWTON_STEPS + 1):
+        values, left, right = scipy.linalg.eig(A0 + q * A1, left=True, right=True)
+        k = int(np.argmin(np.abs(values - lam)))
+        lam = complex(values[k])
+        w, v = left[:, k], right[:, k]
+        overlap = complex(np.vdot(w, v))
+        if abs(overlap) <= 1e-8 * np.linalg.norm(w) * np.linalg.norm(v):
+            return q, lam, None
+        slope = complex(np.vdot(w, A1 @ v)) / overlap
+        if slope.real == 0.0:
+            return None, lam, None
+        step = lam.real / slope.real
+        q -= step
+        if abs(step) <= 1e-15 * max(abs(q), 1.0):
+            break
+    values, left, right = scipy.linalg.eig(A0 + q * A1, left=True, right=True)
+    k = int(np.argmin(np.abs(values - lam)))
+    return float(q), complex(values[k]), slope
+
+
+def _unique(crossings: list[ExactCrossing]) -> list[ExactCrossing]:
+    """Drop repeats of one crossing (a pair found from two close candidates)."""
+    out: list[ExactCrossing] = []
+    for c in crossings:
+        if (
+            out
+            and abs(c.dynamic_pressure - out[-1].dynamic_pressure)
+            <= 1e-9 * max(abs(c.dynamic_pressure), 1.0)
+            and abs(c.frequency - out[-1].frequency) <= 1e-6 * max(c.frequency, 1e-12)
+        ):
+            continue
+        out.append(c)
+    return out
+
+
+def exact_crossings(
+    deflation: Deflation, q_min: float, q_max: float
+) -> tuple[list[ExactCrossing], list[ExactCrossing]]:
+    """Every flutter and every divergence crossing of a deflated pencil on
+    ``[q_min, q_max]`` (Pa), each list ascending in dynamic pressure."""
+    return (
+        flutter_crossings(deflation.A0, deflation.A1, q_min, q_max),
+        divergence_crossings(deflation.A0, deflation.A1, q_min, q_max),
+    )
+
+
+def lowest_onsets(
+    deflation: Deflation, q_min: float, q_max: float
+) -> tuple[ExactCrossing | None, ExactCrossing | None]:
+    """The lowest flutter onset and the lowest divergence onset on ``[q_min, q_max]`` (Pa)."""
+    flutter, divergence = exact_crossings(deflation, q_min, q_max)
+    first_flutter = next((c for c in flutter if c.onset), None)
+    first_divergence = next((c for c in divergence if c.onset), None)
+    return first_flutter, first_divergence
+
+
+__all__ = [
+    "EXACT_MAX_STATES",
+    "ExactCrossing",
+    "bialternate_sum",
+    "divergence_crossings",
+    "exact_crossings",
+    "flutter_crossings",
+    "lowest_onsets",
+]
