@@ -15,6 +15,8 @@ BENCHMARKS = (
     ["bench_exact.py", "--repeats", "1"],
     ["bench_sweep.py", "--repeats", "1"],
     ["bench_margin_names.py", "--repeats", "1"],
+    ["bench_envelope.py"],
+    ["bench_trajectory.py", "--points", "100"],
 )
 
 

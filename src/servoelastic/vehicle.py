@@ -8,11 +8,15 @@ takes them as plain data. Stations ``s`` are metres aft of the nose tip.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import NDArray
 
 FloatArray = NDArray[np.float64]
+
+if TYPE_CHECKING:
+    from servoelastic.propulsion.data import Propulsion
 
 #: Channels a control loop can close; yaw is the pitch plane by symmetry.
 CHANNELS: tuple[str, ...] = ("pitch", "yaw", "roll")
@@ -41,6 +45,29 @@ class PointMass:
 
 
 @dataclass(frozen=True)
+class Propellant:
+    """A propellant grain spread uniformly between two stations.
+
+    Attributes
+    ----------
+    start, end : float
+        Stations of the grain's ends, m aft of the nose tip (``start < end``).
+    mass : float
+        Loaded mass, kg.
+    roll_inertia_per_length : float
+        Polar mass moment of inertia per length of the loaded grain, kg m (scaled with
+        the remaining mass like the mass per length).
+    name : str
+    """
+
+    start: float
+    end: float
+    mass: float
+    roll_inertia_per_length: float = 0.0
+    name: str = ""
+
+
+@dataclass(frozen=True)
 class Structure:
     """Beam properties along the body, linear between stations.
 
@@ -61,6 +88,11 @@ class Structure:
         Structural damping ratios of every bending / torsion mode (the paper's mu_i, nu_i).
     elements : int or None
         Number of beam elements; ``None`` lets the solver choose its converged default.
+    propellant : tuple of Propellant
+        Grains added to the tables (which describe the dry vehicle).
+    propellant_fraction : float
+        Remaining fraction of every grain's loaded mass, 0 (burnt out) .. 1 (loaded); what
+        remains stays spread uniformly over the grain (see ``structure/grain.py``).
     """
 
     station: FloatArray
@@ -72,6 +104,8 @@ class Structure:
     bending_damping_ratio: float = 0.0
     torsion_damping_ratio: float = 0.0
     elements: int | None = None
+    propellant: tuple[Propellant, ...] = ()
+    propellant_fraction: float = 1.0
 
     @property
     def length(self) -> float:
@@ -168,10 +202,47 @@ class Aerodynamics:
 
 @dataclass(frozen=True)
 class Flight:
-    """Flight condition: Mach number and speed (m/s)."""
+    """Flight condition: Mach number and speed (m/s).
+
+    ``altitude`` (geometric, m) and ``dynamic_pressure`` (``rho u^2 / 2`` there, Pa) are
+    data for reports and the default operating point when the case gives the flight by
+    altitude; the core uses ``mach`` and ``speed`` only.
+    """
 
     mach: float
     speed: float
+    altitude: float | None = None
+    dynamic_pressure: float | None = None
+
+
+@dataclass(frozen=True)
+class Trajectory:
+    """A flight history: time (s), altitude (m) and Mach number and/or speed (m/s).
+
+    Attributes
+    ----------
+    time, altitude : ndarray
+        Strictly increasing time, s; altitude above sea level, m.
+    mach, speed : ndarray or None
+        At least one is given; the other comes from the standard atmosphere.
+    mass : ndarray or None
+        Total vehicle mass, kg; the remaining propellant is ``mass - dry mass``.
+    burn_time : float or None
+        Without ``mass``: the propellant burns linearly from t = 0 to ``burn_time`` (s).
+    every : int
+        Analyse every ``every``-th point (the first and last are always kept).
+    source : str
+        Where the data came from (a file name or ``"[trajectory]"``), for messages.
+    """
+
+    time: FloatArray
+    altitude: FloatArray
+    mach: FloatArray | None = None
+    speed: FloatArray | None = None
+    mass: FloatArray | None = None
+    burn_time: float | None = None
+    every: int = 1
+    source: str = "[trajectory]"
 
 
 @dataclass(frozen=True)
@@ -220,14 +291,34 @@ class GainSweep:
 
 
 @dataclass(frozen=True)
+class EnvelopeSpec:
+    """A matched-point flight envelope: Mach numbers and an optional altitude band.
+
+    Attributes
+    ----------
+    mach : tuple of float
+        Mach numbers, ascending.
+    altitude : tuple of float or None
+        ``(lowest, highest)`` geometric altitude, m: at each Mach the dynamic-pressure sweep
+        covers ``0.7 p(h) M^2`` between them. ``None``: the sweep is
+        ``analysis.dynamic_pressure``, crossings beyond sea level reported as such.
+    """
+
+    mach: tuple[float, ...]
+    altitude: tuple[float, float] | None = None
+
+
+@dataclass(frozen=True)
 class Analysis:
-    """What to compute: mode counts, the dynamic-pressure range (Pa), the gain study."""
+    """What to compute: mode counts, the dynamic-pressure range (Pa), the gain study,
+    the matched-point envelope."""
 
     bending_modes: int = 4
     torsion_modes: int = 0
     dynamic_pressure: SweepRange | None = None
     gain_sweep: GainSweep | None = None
     save_roots: str = "nominal"
+    envelope: EnvelopeSpec | None = None
 
 
 @dataclass(frozen=True)
@@ -264,3 +355,7 @@ class Vehicle:
     control: dict[str, ControlLoop] = field(default_factory=dict)
     analysis: Analysis = Analysis()
     requirements: Requirements | None = None
+    temperature_offset: float = 0.0  # K, [atmosphere] hot (+) or cold (-) day
+    trajectory: Trajectory | None = None
+    #: Thrust, nozzle and gimbals (``None``: unpowered flight).
+    propulsion: Propulsion | None = None
