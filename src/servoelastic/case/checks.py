@@ -51,6 +51,7 @@ def _section_checks() -> list[Callable[[CaseFile], None]]:
         propellant,
         propulsion,
         requirements,
+        spin,
         structure,
     )
 
@@ -65,6 +66,7 @@ def _section_checks() -> list[Callable[[CaseFile], None]]:
         requirements,
         propellant,
         propulsion,
+        spin,
     ):
         checks.extend(module.CROSS_CHECKS)
     return checks
