@@ -29,9 +29,9 @@ def propulsion_blocks(results: Mapping[str, Any]) -> list[Block]:
         else f" (the thrust curve at t = {num(propulsion['time'])} s)"
     )
     text = (
-        f"Thrust {num(propulsion['thrust'])} N{when} at station "
+        f"Thrust {num(propulsion['thrust'], 6)} N{when} at station "
         f"{num(propulsion['nozzle_station'])} m, {direction}; axial drag "
-        f"{num(propulsion['drag'])} N ({propulsion['drag_distribution']}); the axial load is "
+        f"{num(propulsion['drag'], 6)} N ({propulsion['drag_distribution']}); the axial load is "
         "balanced by the rigid acceleration (inertia relief)."
     )
     gimbals = propulsion.get("gimbals") or []
