@@ -179,7 +179,14 @@ def verdict(result: RunResult) -> Verdict:
         passed = None
     else:
         passed = all(item.passed for item in channels)
-    return Verdict(passed, channels, result.warnings)
+    # the envelope's own remarks (a Mach outside a method's range, an unconverged fixed
+    # point) need the same engineer's look as the nominal condition's
+    envelope_notes = tuple(
+        f"envelope at Mach {point.mach:g}: {note}"
+        for point in (() if result.envelope is None else result.envelope.points)
+        for note in point.warnings
+    )
+    return Verdict(passed, channels, result.warnings + envelope_notes)
 
 
 def channel_verdict(

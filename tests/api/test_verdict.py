@@ -105,6 +105,7 @@ def test_an_envelope_onset_below_the_required_ratio_fails(baseline) -> None:
                 aero=run.aero,
                 dynamic_pressure=run.dynamic_pressure,
                 channels={"pitch": (low,)},
+                warnings=("fin panels outside their range",),
             ),
             EnvelopeMach(
                 mach=4.0,
@@ -122,4 +123,6 @@ def test_an_envelope_onset_below_the_required_ratio_fails(baseline) -> None:
     clean = verdict(replace(run, envelope=replace(envelope, points=envelope.points[1:])))["pitch"]
     assert clean.envelope_flutter == high
     assert not any(r.startswith("envelope:") for r in clean.reasons)
-    assert verdict(replace(run, envelope=envelope))["roll"].envelope_flutter is None
+    whole = verdict(replace(run, envelope=envelope))
+    assert whole["roll"].envelope_flutter is None
+    assert "envelope at Mach 3: fin panels outside their range" in whole.warnings
