@@ -70,7 +70,9 @@ def test_validity_warning_in_notes_verdict_and_stderr_once(cli_run, api_result) 
     (message,) = api_result.warnings
     assert "Mach 6 is above the range of supersonic linear theory" in message
     assert f"aerodynamic validity: {message}" in written["notes"]
-    assert written["verdict"]["warnings"] == [message]
+    # then the envelope's own remarks (servoelastic.verdict), each naming its Mach number
+    assert written["verdict"]["warnings"][0] == message
+    assert all(w.startswith("envelope at Mach ") for w in written["verdict"]["warnings"][1:])
     lines = [line for line in stderr.splitlines() if "supersonic linear theory" in line]
     assert len(lines) == 1 and lines[0].startswith("warning: Mach 6")
     assert "AeroRangeWarning" not in stderr and "Traceback" not in stderr
