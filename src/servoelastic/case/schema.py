@@ -10,6 +10,7 @@ from servoelastic.case.base import CaseModel
 from servoelastic.case.control import ControlSection
 from servoelastic.case.requirements import RequirementsSection
 from servoelastic.case.structure import StructureSection
+from servoelastic.case.study import StudySection
 
 
 class CaseFile(CaseModel):
@@ -23,3 +24,4 @@ class CaseFile(CaseModel):
     aerodynamics: AerodynamicsSection | None = None
     control: ControlSection | None = None
     requirements: RequirementsSection | None = None
+    study: StudySection | None = None  # read by `servoelastic study` only

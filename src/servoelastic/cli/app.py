@@ -33,7 +33,7 @@ def _root(
 def _register() -> None:
     # Each subcommand module defines ``command``; importing them here (not at package
     # import) keeps ``import servoelastic`` free of CLI and plotting imports.
-    from servoelastic.cli import aero, margins, model, modes, run, stability
+    from servoelastic.cli import aero, margins, model, modes, run, stability, study
 
     app.command("run", help=run.__doc__)(run.command)
     app.command("modes", help=modes.__doc__)(modes.command)
@@ -41,6 +41,7 @@ def _register() -> None:
     app.command("model", help=model.__doc__)(model.command)
     app.command("margins", help=margins.__doc__)(margins.command)
     app.command("stability", help=stability.__doc__)(stability.command)
+    app.command("study", help=study.__doc__)(study.command)
 
 
 def main() -> None:

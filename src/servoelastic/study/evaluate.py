@@ -1,0 +1,216 @@
+"""The quantities of interest of one sample, and of one chunk of samples.
+
+Per channel: the lowest flutter and free-flight divergence dynamic pressures of the sweep
+(:func:`servoelastic.stability.analysis.analyse_channel`, the same call ``servoelastic run``
+makes, without its gain study and mode convergence) and the smallest ``|GM|`` at the
+operating dynamic pressure (:func:`servoelastic.margins.study.analyse_loop`, the loop
+``results.json`` reports under ``margins.conditions``). Modes and aerodynamics are reused
+within a chunk when a sample does not change their inputs.
+"""
+
+from __future__ import annotations
+
+import math
+import pickle
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any
+
+from servoelastic.case.errors import CaseError
+from servoelastic.study.parameters import sample_overrides
+from servoelastic.study.sampling import Design, sample_values
+from servoelastic.vehicle import Vehicle
+
+if TYPE_CHECKING:
+    from servoelastic.aero.result import AeroResult
+    from servoelastic.structure.modes import ModalResult
+
+#: Per-channel result columns, after ``<channel>.``.
+QUANTITIES = ("flutter_dynamic_pressure", "divergence_dynamic_pressure", "min_gain_margin_db")
+
+
+@dataclass(frozen=True)
+class StudySpec:
+    """Everything a worker needs to compute any sample (picklable, no open files).
+
+    Attributes
+    ----------
+    document : mapping
+        The parsed case file (its ``[study]`` included; the schema validates it again).
+    name : str
+        The case name for the vehicle.
+    design : Design
+    threshold_dynamic_pressure : float
+        Pa; a sample is unstable when a flutter or divergence onset lies below it.
+    channels : tuple of str
+        The nominal case's channels: the result columns.
+    chunk_size : int
+        Samples per chunk (the unit of work and of storage).
+    """
+
+    document: Mapping[str, Any]
+    name: str
+    design: Design
+    threshold_dynamic_pressure: float
+    channels: tuple[str, ...]
+    chunk_size: int
+
+    @property
+    def chunks(self) -> int:
+        """Number of chunks."""
+        return -(-self.design.samples // self.chunk_size)
+
+    def chunk_samples(self, chunk: int) -> range:
+        """The sample indices of ``chunk``."""
+        start = chunk * self.chunk_size
+        return range(start, min(start + self.chunk_size, self.design.samples))
+
+    def columns(self) -> tuple[str, ...]:
+        """The result table's columns, in order."""
+        per_channel = tuple(f"{c}.{q}" for c in self.channels for q in QUANTITIES)
+        return ("sample", *self.design.keys, *per_channel, "unstable", "error")
+
+
+@dataclass
+class Reuse:
+    """The last modes and aerodynamics computed, keyed by their pickled inputs.
+
+    Mutable on purpose and local to one chunk: a Monte Carlo on the control gains, or on
+    the aerodynamics only, recomputes neither the modes nor (with unchanged CG) the
+    aerodynamics.
+    """
+
+    modes_key: bytes = b""
+    modes: Any = None
+    aero_key: bytes = b""
+    aero: Any = None
+    hits: dict[str, int] = field(default_factory=lambda: {"modes": 0, "aero": 0})
+
+    def get_modes(self, key: bytes, compute: Callable[[], ModalResult]) -> ModalResult:
+        if key != self.modes_key or self.modes is None:
+            self.modes, self.modes_key = compute(), key
+        else:
+            self.hits["modes"] += 1
+        return self.modes
+
+    def get_aero(self, key: bytes, compute: Callable[[], AeroResult]) -> AeroResult:
+        if key != self.aero_key or self.aero is None:
+            self.aero, self.aero_key = compute(), key
+        else:
+            self.hits["aero"] += 1
+        return self.aero
+
+
+def channel_quantities(
+    vehicle: Vehicle, reuse: Reuse | None = None
+) -> dict[str, dict[str, float | None]]:
+    """Per channel, the lowest flutter and divergence dynamic pressures (Pa, ``None`` when
+    none in the sweep range) and the smallest ``|GM|`` (dB) at the operating dynamic
+    pressure (``None`` without a loop, without ``[requirements]`` or without a phase
+    crossover).
+
+    Raises
+    ------
+    CaseError
+        When the case cannot be run (missing section, a stage rejecting the input).
+    """
+    from servoelastic.aero.model import aerodynamics
+    from servoelastic.margins.study import analyse_loop
+    from servoelastic.model.build import channel_models
+    from servoelastic.pipeline import _aerodynamics_with_warnings, _same_model, check_runnable
+    from servoelastic.stability.analysis import analyse_channel
+    from servoelastic.structure.modes import free_free_modes
+
+    check_runnable(vehicle)
+    reuse = Reuse() if reuse is None else reuse
+    flight, aero_input, analysis = vehicle.flight, vehicle.aerodynamics, vehicle.analysis
+    assert flight is not None and aero_input is not None and analysis.dynamic_pressure
+    grid = analysis.dynamic_pressure.values()
+    try:
+        modes_inputs = (vehicle.structure, analysis.bending_modes, analysis.torsion_modes)
+        modes = reuse.get_modes(pickle.dumps(modes_inputs), lambda: free_free_modes(*modes_inputs))
+        aero = reuse.get_aero(
+            pickle.dumps((aero_input, flight, modes.cg_station)),
+            # the range warnings are the run's notes, not results of a study: dropped
+            lambda: _aerodynamics_with_warnings(
+                lambda: aerodynamics(aero_input, flight, modes.cg_station)
+            )[0],
+        )
+        models = channel_models(vehicle, modes, aero)
+    except ValueError as exc:
+        raise CaseError(str(exc)) from None
+    out: dict[str, dict[str, float | None]] = {}
+    for name, model in models.items():
+        source = model.mirrored_from
+        if source in out and _same_model(models[source], model):
+            out[name] = dict(out[source])  # the mirrored plane has the same roots
+            continue
+        stability = analyse_channel(model, grid)
+        flutter, divergence = stability.flutter_onset, stability.divergence_onset
+        margin: float | None = None
+        if model.loop is not None and vehicle.requirements is not None:
+            loop = analyse_loop(model, vehicle.requirements.operating_dynamic_pressure)
+            margin = min((abs(g.db) for g in loop.margins.gain_margins), default=None)
+        out[name] = {
+            "flutter_dynamic_pressure": None if flutter is None else flutter.dynamic_pressure,
+            "divergence_dynamic_pressure": None
+            if divergence is None
+            else divergence.dynamic_pressure,
+            "min_gain_margin_db": margin,
+        }
+    return out
+
+
+def evaluate_sample(spec: StudySpec, index: int, reuse: Reuse | None = None) -> dict[str, Any]:
+    """One row of the result table: the sample's values, quantities, verdict and error.
+
+    Never raises for a bad sample: a case the schema rejects after perturbation, or a
+    stage that fails, gives a row with empty quantities and the reason in ``error``.
+    """
+    from servoelastic.case.load import load_case_document
+
+    values = sample_values(spec.design, index)
+    row: dict[str, Any] = {"sample": index, **dict(zip(spec.design.keys, values, strict=True))}
+    empty = {f"{c}.{q}": None for c in spec.channels for q in QUANTITIES}
+    try:
+        overrides = sample_overrides(spec.design, spec.document, values)
+        vehicle = load_case_document(dict(spec.document), spec.name, overrides)
+        quantities = channel_quantities(vehicle, reuse)
+    except CaseError as exc:
+        return {**row, **empty, "unstable": None, "error": str(exc).replace("\n", "; ")}
+    except (ValueError, ArithmeticError, RuntimeError) as exc:
+        # a solver failure on a perturbed case (numpy's LinAlgError is a ValueError) is a
+        # result of the study, not its end
+        reason = f"{type(exc).__name__}: {exc}".replace("\n", "; ")
+        return {**row, **empty, "unstable": None, "error": reason}
+    onsets = []
+    for channel in spec.channels:
+        got = quantities.get(channel, {})
+        for q in QUANTITIES:
+            value = got.get(q)
+            row[f"{channel}.{q}"] = None if value is None or not math.isfinite(value) else value
+        onsets += [got.get("flutter_dynamic_pressure"), got.get("divergence_dynamic_pressure")]
+    critical = [q for q in onsets if q is not None]
+    row["unstable"] = bool(critical) and min(critical) < spec.threshold_dynamic_pressure
+    row["error"] = ""
+    return row
+
+
+def evaluate_chunk(spec: StudySpec, chunk: int) -> tuple[int, list[dict[str, Any]]]:
+    """``(chunk, rows)`` for every sample of ``chunk``, with one BLAS thread."""
+    from threadpoolctl import threadpool_limits
+
+    reuse = Reuse()
+    with threadpool_limits(1):
+        rows = [evaluate_sample(spec, i, reuse) for i in spec.chunk_samples(chunk)]
+    return chunk, rows
+
+
+__all__ = [
+    "QUANTITIES",
+    "Reuse",
+    "StudySpec",
+    "channel_quantities",
+    "evaluate_chunk",
+    "evaluate_sample",
+]

@@ -1,0 +1,86 @@
+"""Running chunks: in this process, on a local process pool, or on a Dask cluster.
+
+Each engine yields ``(chunk, rows)`` as chunks finish, in whatever order; the caller
+stores them. The engines are the standard library's
+:class:`concurrent.futures.ProcessPoolExecutor` (one BLAS thread per worker, set by
+threadpoolctl in the initializer) and ``dask.distributed`` (optional extra
+``servoelastic[dask]``): no scheduler of our own. Results do not depend on the engine
+because each sample is a pure function of the seed and its index.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator, Sequence
+from typing import Any
+
+from servoelastic.case.errors import CaseError
+from servoelastic.study.evaluate import StudySpec, evaluate_chunk
+
+ChunkResult = tuple[int, list[dict[str, Any]]]
+
+
+def _limit_blas() -> None:
+    # a worker runs many small eigenvalue problems: one BLAS thread per process, and
+    # parallelism from the processes (the limit holds until restored: the worker's life)
+    from threadpoolctl import threadpool_limits
+
+    threadpool_limits(1)
+
+
+def run_serial(spec: StudySpec, chunks: Sequence[int]) -> Iterator[ChunkResult]:
+    """Every chunk in this process, in order."""
+    for chunk in chunks:
+        yield evaluate_chunk(spec, chunk)
+
+
+def run_pool(spec: StudySpec, chunks: Sequence[int], workers: int) -> Iterator[ChunkResult]:
+    """Chunks on a local process pool of ``workers`` processes, as they finish."""
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor, as_completed
+
+    # "spawn": a fresh interpreter per worker, safe with threads in the parent (rich's
+    # progress refresh) and the same on Linux, macOS and Windows
+    context = multiprocessing.get_context("spawn")
+    with ProcessPoolExecutor(workers, mp_context=context, initializer=_limit_blas) as pool:
+        futures = [pool.submit(evaluate_chunk, spec, chunk) for chunk in chunks]
+        try:
+            for future in as_completed(futures):
+                yield future.result()
+        finally:
+            for future in futures:
+                future.cancel()
+
+
+def run_dask(spec: StudySpec, chunks: Sequence[int], address: str) -> Iterator[ChunkResult]:
+    """Chunks on the Dask distributed cluster at ``address`` (``tcp://host:port``)."""
+    try:
+        from dask.distributed import Client, as_completed
+    except ImportError:
+        raise CaseError(
+            f"--scheduler = {address!r}: Dask is not installed; pip install 'servoelastic[dask]'"
+        ) from None
+    try:
+        client = Client(address, timeout=30)
+    except (OSError, TimeoutError) as exc:
+        raise CaseError(f"--scheduler = {address!r}: cannot connect ({exc})") from None
+    try:
+        shared = client.scatter(spec, broadcast=True)
+        futures = [client.submit(evaluate_chunk, shared, chunk, pure=False) for chunk in chunks]
+        for future in as_completed(futures):
+            yield future.result()
+    finally:
+        client.close()
+
+
+def run_chunks(
+    spec: StudySpec, chunks: Sequence[int], workers: int, scheduler: str | None
+) -> Iterator[ChunkResult]:
+    """The engine for the options: Dask with ``scheduler``, else a pool, else serial."""
+    if scheduler is not None:
+        return run_dask(spec, chunks, scheduler)
+    if workers <= 1 or len(chunks) <= 1:
+        return run_serial(spec, chunks)
+    return run_pool(spec, chunks, min(workers, len(chunks)))
+
+
+__all__ = ["ChunkResult", "run_chunks", "run_dask", "run_pool", "run_serial"]

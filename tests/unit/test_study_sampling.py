@@ -1,0 +1,127 @@
+"""Study sampling: sample i is a pure function of (seed, i); each distribution's draws."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from scipy import stats
+
+from servoelastic.case.errors import CaseError
+from servoelastic.case.study import StudySection
+from servoelastic.study.parameters import design_from_section, nominal_value, sample_overrides
+from servoelastic.study.sampling import Design, GridAxis, Parameter, sample_values
+
+
+def _design(samples: int = 50, seed: int = 7) -> Design:
+    return Design(
+        samples=samples,
+        seed=seed,
+        parameters=(
+            Parameter("a", "uniform", (("low", 2.0), ("high", 3.0))),
+            Parameter("b", "normal", (("mean", 1.0), ("std", 0.1)), "factor"),
+            Parameter("c", "lognormal", (("median", 4.0), ("sigma", 0.2))),
+            Parameter(
+                "d", "truncnormal", (("mean", 0.0), ("std", 1.0), ("low", -0.5), ("high", 2.0))
+            ),
+        ),
+    )
+
+
+def test_sample_is_the_spawned_child_of_the_seed() -> None:
+    """Sample i's uniforms are those of SeedSequence(seed).spawn(n)[i], mapped by the ppf."""
+    design = _design()
+    children = np.random.SeedSequence(7).spawn(design.samples)
+    for i in (0, 13, 49):
+        u = np.random.default_rng(children[i]).random(4)
+        expected = (
+            2.0 + u[0],
+            stats.norm.ppf(u[1], 1.0, 0.1),
+            4.0 * np.exp(0.2 * stats.norm.ppf(u[2])),
+            stats.truncnorm.ppf(u[3], -0.5, 2.0),
+        )
+        assert sample_values(design, i) == pytest.approx(expected, rel=1e-12)
+
+
+def test_sample_does_not_depend_on_order_or_count() -> None:
+    forward = [sample_values(_design(), i) for i in range(50)]
+    backward = [sample_values(_design(), i) for i in reversed(range(50))][::-1]
+    assert forward == backward
+    # more samples in the study do not change the first ones; another seed does
+    assert [sample_values(_design(samples=500), i) for i in range(50)] == forward
+    assert sample_values(_design(seed=8), 0) != forward[0]
+
+
+def test_distributions_respect_their_support_and_centre() -> None:
+    values = np.array([sample_values(_design(samples=2000), i) for i in range(2000)])
+    assert values[:, 0].min() >= 2.0 and values[:, 0].max() <= 3.0
+    assert values[:, 3].min() >= -0.5 and values[:, 3].max() <= 2.0
+    # sampling error of the mean of 2000 normal draws: 0.1 / sqrt(2000) = 0.0022
+    assert values[:, 1].mean() == pytest.approx(1.0, abs=0.01)
+    assert np.median(values[:, 2]) == pytest.approx(4.0, rel=0.03)
+    # the uniforms of different parameters are not the same stream
+    assert abs(np.corrcoef(values[:, 0], values[:, 1])[0, 1]) < 0.1
+
+
+def test_grid_is_c_order_last_key_fastest() -> None:
+    design = Design(
+        4 * 3, 0, grid=(GridAxis("x", (1.0, 2.0, 3.0, 4.0)), GridAxis("y", (5.0, 6.0, 7.0)))
+    )
+    assert sample_values(design, 0) == (1.0, 5.0)
+    assert sample_values(design, 1) == (1.0, 6.0)
+    assert sample_values(design, 3) == (2.0, 5.0)
+    with pytest.raises(IndexError):
+        sample_values(design, 12)
+
+
+def test_factor_scales_a_whole_table_and_values_are_exact() -> None:
+    document = {
+        "structure": {"bending_stiffness": [1.0, 2.0, 4.0]},
+        "control": {"pitch": {"gain": 0.1}},
+    }
+    design = Design(
+        1,
+        0,
+        parameters=(
+            Parameter(
+                "structure.bending_stiffness", "normal", (("mean", 1.0), ("std", 0.1)), "factor"
+            ),
+            Parameter("control.pitch.gain", "uniform", (("low", 0.0), ("high", 1.0))),
+        ),
+    )
+    strings = sample_overrides(design, document, (1.5, 0.1234567890123))
+    assert strings == (
+        "structure.bending_stiffness=[1.5, 3.0, 6.0]",
+        "control.pitch.gain=0.1234567890123",
+    )
+    with pytest.raises(CaseError, match="does not exist"):
+        nominal_value(document, "structure.torsional_stiffness")
+
+
+def test_section_checks_name_the_field() -> None:
+    with pytest.raises(ValueError, match=r"study.parameter\[0\].std: required"):
+        StudySection.model_validate(
+            {"parameter": [{"key": "a", "distribution": "normal", "mean": 1.0}]}
+        )
+    with pytest.raises(ValueError, match=r"study.parameter\[0\].high"):
+        StudySection.model_validate(
+            {"parameter": [{"key": "a", "distribution": "uniform", "low": 1.0, "high": 1.0}]}
+        )
+    with pytest.raises(ValueError, match="not a parameter of distribution"):
+        StudySection.model_validate(
+            {
+                "parameter": [
+                    {"key": "a", "distribution": "uniform", "low": 0.0, "high": 1.0, "std": 1.0}
+                ]
+            }
+        )
+    grid = StudySection.model_validate(
+        {
+            "grid": [
+                {"key": "a", "start": 0.0, "stop": 1.0, "points": 3},
+                {"key": "b", "values": [1.0, 2.0]},
+            ]
+        }
+    )
+    assert design_from_section(grid).samples == 6
+    with pytest.raises(CaseError, match="one sample per grid point"):
+        design_from_section(grid, samples=5)
