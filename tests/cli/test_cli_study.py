@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import json
 import os
+import shlex
 import signal
 import subprocess
 import sys
@@ -183,11 +184,19 @@ def test_sigkill_then_resume_equals_an_uninterrupted_study(
 
 
 def test_a_sample_equals_a_plain_run(case_file: Path, reference: Path, tmp_path: Path) -> None:
-    spec = prepare_study(case_file, FAST)
     rows = pq.read_table(reference / "samples.parquet").to_pylist()
     row = next(r for r in rows if not r["error"] and r["pitch.flutter_dynamic_pressure"])
     index = row["sample"]
-    sets = sample_overrides(spec.design, spec.document, sample_values(spec.design, index))
+    shown = RUNNER.invoke(
+        cli_app.app, ["study", str(case_file), "--out", "unused", *SET, "--show-sample", str(index)]
+    )
+    assert shown.exit_code == 0, shown.output
+    sets = [shlex.split(line)[1] for line in shown.output.splitlines()]
+    spec = prepare_study(case_file, FAST)
+    assert tuple(sets) == sample_overrides(
+        spec.design, spec.document, sample_values(spec.design, index)
+    )
+    assert sets[0] == f"control.pitch.gain={row['control.pitch.gain']!r}"
     out = tmp_path / "run"
     args = ["run", str(case_file), "--out", str(out), "--quiet", *SET]
     args += ["--set", "analysis.gain_sweep.points=1"]
@@ -272,3 +281,33 @@ def test_bad_study_input_is_one_line(case_file: Path, tmp_path: Path) -> None:
     assert code == 2 and "no [study] section" in output
     code, output = _study(case_file, tmp_path / "out", "--samples", "0")
     assert code == 2 and output.startswith("error: --samples = 0")
+
+
+GRID = """
+[study]
+[[study.grid]]
+key = "control.pitch.gain"
+values = [0.01, 0.04]
+[[study.grid]]
+key = "structure.bending_stiffness"
+applies = "factor"
+values = [0.9, 1.0, 1.1]
+"""
+
+
+def test_two_key_grid_is_a_map_in_c_order(tmp_path: Path) -> None:
+    case = tmp_path / "grid.toml"
+    case.write_text(bundled_case_path().read_text() + GRID)
+    code, output = _study(case, tmp_path / "out", "--workers", "1")
+    assert code == 0, output
+    table = pq.read_table(tmp_path / "out" / "samples.parquet")
+    assert table.column("control.pitch.gain").to_pylist() == [0.01] * 3 + [0.04] * 3
+    assert table.column("structure.bending_stiffness").to_pylist() == [0.9, 1.0, 1.1] * 2
+    divergence = table.column("pitch.divergence_dynamic_pressure").to_pylist()
+    # a stiffer airframe diverges later (docs/theory.md, "The two divergences")
+    assert divergence[0] < divergence[1] < divergence[2]
+    assert (tmp_path / "out" / "plots" / "map.png").stat().st_size > 0
+    study = json.loads((tmp_path / "out" / "study.json").read_text())
+    assert study["grid"] == [[0.01, 0.04], [0.9, 1.0, 1.1]] and study["seed"] is None
+    code, output = _study(case, tmp_path / "other", "--samples", "5")
+    assert code == 2 and "one sample per grid point (6)" in output

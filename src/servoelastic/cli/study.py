@@ -57,6 +57,13 @@ def command(
         metavar="KEY=VALUE",
     ),
     quiet: bool = typer.Option(False, "--quiet", help="No progress bar and no summary."),
+    show_sample: int | None = typer.Option(
+        None,
+        "--show-sample",
+        help="Print sample I's --set arguments (to reproduce it with `run`) and exit.",
+        show_default=False,
+        metavar="I",
+    ),
 ) -> None:
     """Monte Carlo or parameter map of a case's [study]: probability of instability,
     quantiles, sensitivities.
@@ -82,6 +89,9 @@ def command(
     count = workers if workers is not None else (os.cpu_count() or 1)
     with user_errors():
         spec = prepare_study(case, overrides, samples, seed)
+        if show_sample is not None:
+            print_sample(spec, show_sample)
+            return
         with _progress(quiet, spec.design.samples) as progress:
             try:
                 outcome = run_study(spec, out, count, scheduler, resume, progress)
@@ -108,6 +118,20 @@ def command(
             f"results in {out}/ (samples.parquet, study.json, report.md, {len(figures)} plots)",
             soft_wrap=True,
         )
+
+
+def print_sample(spec: Any, index: int) -> None:
+    """Print sample ``index``'s ``--set`` arguments, one per line, shell-quoted."""
+    import shlex
+
+    from servoelastic.study.parameters import sample_overrides
+    from servoelastic.study.sampling import sample_values
+
+    if not 0 <= index < spec.design.samples:
+        fail(f"--show-sample = {index}: the study has samples 0 to {spec.design.samples - 1}")
+    values = sample_values(spec.design, index)
+    for text in sample_overrides(spec.design, spec.document, values):
+        typer.echo(f"--set {shlex.quote(text)}")
 
 
 def write_products(out: Path, spec: Any, summary: Any) -> list[str]:

@@ -3,8 +3,9 @@
 Per channel: the lowest flutter and free-flight divergence dynamic pressures of the sweep
 (:func:`servoelastic.stability.analysis.analyse_channel`, the same call ``servoelastic run``
 makes, without its gain study and mode convergence) and the smallest ``|GM|`` at the
-operating dynamic pressure (:func:`servoelastic.margins.study.analyse_loop`, the loop
-``results.json`` reports under ``margins.conditions``). Modes and aerodynamics are reused
+operating dynamic pressure (the margins of
+:func:`servoelastic.margins.study.analyse_loop`, the loop ``results.json`` reports under
+``margins.conditions``). Modes and aerodynamics are reused
 within a chunk when a sample does not change their inputs.
 """
 
@@ -115,7 +116,9 @@ def channel_quantities(
         When the case cannot be run (missing section, a stage rejecting the input).
     """
     from servoelastic.aero.model import aerodynamics
-    from servoelastic.margins.study import analyse_loop
+    from servoelastic.margins.frequency_response import open_loop
+    from servoelastic.margins.margins import loop_margins
+    from servoelastic.margins.study import check_dynamic_pressure
     from servoelastic.model.build import channel_models
     from servoelastic.pipeline import _aerodynamics_with_warnings, _same_model, check_runnable
     from servoelastic.stability.analysis import analyse_channel
@@ -149,8 +152,12 @@ def channel_quantities(
         flutter, divergence = stability.flutter_onset, stability.divergence_onset
         margin: float | None = None
         if model.loop is not None and vehicle.requirements is not None:
-            loop = analyse_loop(model, vehicle.requirements.operating_dynamic_pressure)
-            margin = min((abs(g.db) for g in loop.margins.gain_margins), default=None)
+            # analyse_loop's margins without its Nyquist count (a fifth of its cost): the
+            # closed loop's stability is already in the sweep's onsets
+            q_operating = vehicle.requirements.operating_dynamic_pressure
+            check_dynamic_pressure(q_operating)
+            crossings = loop_margins(open_loop(model, q_operating)).gain_margins
+            margin = min((abs(g.db) for g in crossings), default=None)
         out[name] = {
             "flutter_dynamic_pressure": None if flutter is None else flutter.dynamic_pressure,
             "divergence_dynamic_pressure": None
@@ -178,9 +185,10 @@ def evaluate_sample(spec: StudySpec, index: int, reuse: Reuse | None = None) -> 
         quantities = channel_quantities(vehicle, reuse)
     except CaseError as exc:
         return {**row, **empty, "unstable": None, "error": str(exc).replace("\n", "; ")}
-    except (ValueError, ArithmeticError, RuntimeError) as exc:
-        # a solver failure on a perturbed case (numpy's LinAlgError is a ValueError) is a
-        # result of the study, not its end
+    except Exception as exc:
+        # a solver failure on a perturbed case (numpy's LinAlgError, a non-convergence, an
+        # unforeseen corner of the input space) is a result of the study, not its end: it
+        # is recorded with its type and message, never dropped
         reason = f"{type(exc).__name__}: {exc}".replace("\n", "; ")
         return {**row, **empty, "unstable": None, "error": reason}
     onsets = []

@@ -38,9 +38,7 @@ def run_pool(spec: StudySpec, chunks: Sequence[int], workers: int) -> Iterator[C
     import multiprocessing
     from concurrent.futures import ProcessPoolExecutor, as_completed
 
-    # "spawn": a fresh interpreter per worker, safe with threads in the parent (rich's
-    # progress refresh) and the same on Linux, macOS and Windows
-    context = multiprocessing.get_context("spawn")
+    context = _context(multiprocessing)
     with ProcessPoolExecutor(workers, mp_context=context, initializer=_limit_blas) as pool:
         futures = [pool.submit(evaluate_chunk, spec, chunk) for chunk in chunks]
         try:
@@ -49,6 +47,29 @@ def run_pool(spec: StudySpec, chunks: Sequence[int], workers: int) -> Iterator[C
         finally:
             for future in futures:
                 future.cancel()
+
+
+def _context(multiprocessing: Any) -> Any:
+    # never "fork": the parent has threads (rich's progress refresh). "forkserver" (POSIX)
+    # imports the numerical core once in the server and forks each worker from it, which
+    # saves every worker the seconds of importing scipy and pydantic that "spawn" (the
+    # fallback, and the only choice on Windows) pays per worker
+    if "forkserver" in multiprocessing.get_all_start_methods():
+        context = multiprocessing.get_context("forkserver")
+        context.set_forkserver_preload(_PRELOAD)
+        return context
+    return multiprocessing.get_context("spawn")
+
+
+_PRELOAD = [
+    "servoelastic.study.evaluate",
+    "servoelastic.case.load",
+    "servoelastic.aero.model",
+    "servoelastic.margins.margins",
+    "servoelastic.model.build",
+    "servoelastic.stability.analysis",
+    "servoelastic.structure.modes",
+]
 
 
 def run_dask(spec: StudySpec, chunks: Sequence[int], address: str) -> Iterator[ChunkResult]:

@@ -1,0 +1,173 @@
+"""Benchmark: the cost of one study sample, and a study's throughput on 1 and 2 workers.
+
+Prints (no assertions, not a test):
+
+- CPU time per stage of one sample of the bundled vehicle's pitch channel at six bending
+  modes (modes, aerodynamics, channel models, the sweep with its crossings, the loop
+  margins at the operating dynamic pressure), on the case's 401-point grid and on a
+  101-point grid, best of ``--repeats``;
+- the CPU per sample of ``channel_quantities`` when every input changes, and when only the
+  bending stiffness changes (modes recomputed, aerodynamics reused: the CG does not move);
+- the wall time and samples/s of a whole ``run_study`` (pitch and yaw, roll off) on 1 and
+  2 worker processes, and their ratio.
+
+Run: ``python benchmarks/bench_study.py`` (``--samples 48 --repeats 3`` by default).
+BLAS is limited to one thread, as in the study's workers.
+"""
+
+from __future__ import annotations
+
+import argparse
+import tempfile
+import time
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from threadpoolctl import threadpool_limits
+
+from servoelastic.case.load import bundled_case_path, load_case, load_case_document, read_toml
+from servoelastic.study.evaluate import Reuse, channel_quantities
+
+PITCH_ONLY = ["analysis.torsion_modes=0", "control.roll.enabled=false"]
+STUDY = """
+[study]
+seed = 1
+chunk_size = 4
+[[study.parameter]]
+key = "control.pitch.gain"
+distribution = "uniform"
+low = 0.0
+high = 0.05
+[[study.parameter]]
+key = "structure.bending_stiffness"
+distribution = "normal"
+mean = 1.0
+std = 0.05
+applies = "factor"
+"""
+
+
+def _cpu(fn: Callable[[], Any], repeats: int) -> tuple[float, Any]:
+    best, out = np.inf, None
+    for _ in range(repeats):
+        start = time.process_time()
+        out = fn()
+        best = min(best, time.process_time() - start)
+    return best, out
+
+
+def stages(points: int, repeats: int) -> None:
+    from servoelastic.aero.model import aerodynamics
+    from servoelastic.margins.frequency_response import open_loop
+    from servoelastic.margins.margins import loop_margins
+    from servoelastic.model.build import channel_model
+    from servoelastic.stability.analysis import analyse_channel
+    from servoelastic.structure.modes import free_free_modes
+
+    vehicle = load_case(
+        None, ["analysis.bending_modes=6", f"analysis.dynamic_pressure.points={points}"]
+    )
+    a = vehicle.analysis
+    assert vehicle.flight and vehicle.aerodynamics and a.dynamic_pressure and vehicle.requirements
+    grid = a.dynamic_pressure.values()
+    t_modes, modes = _cpu(
+        lambda: free_free_modes(vehicle.structure, a.bending_modes, a.torsion_modes), repeats
+    )
+    t_aero, aero = _cpu(
+        lambda: aerodynamics(vehicle.aerodynamics, vehicle.flight, modes.cg_station), repeats
+    )
+    t_model, model = _cpu(lambda: channel_model(vehicle, modes, aero, "pitch"), repeats)
+    t_sweep, _ = _cpu(lambda: analyse_channel(model, grid), repeats)
+    q_op = vehicle.requirements.operating_dynamic_pressure
+    t_margin, _ = _cpu(lambda: loop_margins(open_loop(model, q_op)), repeats)
+    total = t_modes + t_aero + t_model + t_sweep + t_margin
+    print(f"pitch channel, six bending modes, {points}-point grid (CPU, best of {repeats}):")
+    for name, t in (
+        ("modes", t_modes),
+        ("aerodynamics", t_aero),
+        ("channel model", t_model),
+        ("sweep + crossings", t_sweep),
+        ("margins at operating qbar", t_margin),
+        ("total", total),
+    ):
+        print(f"  {name:28s} {t * 1e3:8.1f} ms")
+    print(f"  total without the margins    {(total - t_margin) * 1e3:8.1f} ms  (goal <= 30 ms)")
+
+
+def reuse(repeats: int) -> None:
+    document = read_toml(bundled_case_path())
+    base = ["analysis.bending_modes=6", *PITCH_ONLY]
+    nominal = document["structure"]["bending_stiffness"]
+
+    def sample(k: int, structure_only: bool, shared: Reuse) -> None:
+        factor = 1.0 + 0.01 * k
+        sets = [*base, f"structure.bending_stiffness={[v * factor for v in nominal]!r}"]
+        if not structure_only:  # a fin moved: aerodynamics and modes both change
+            sets.append(f"aerodynamics.fin_set.0.span={0.36 * factor!r}")
+        channel_quantities(load_case_document(document, "example", sets), shared)
+
+    for label, structure_only in (("every input changes", False), ("structure only", True)):
+        shared = Reuse()
+        t, _ = _cpu(lambda s=structure_only, r=shared: [sample(k, s, r) for k in range(8)], 1)
+        print(
+            f"channel_quantities, pitch+yaw, {label}: {t / 8 * 1e3:.1f} ms CPU per sample "
+            f"(aerodynamics reused {shared.hits['aero']} of 8)"
+        )
+
+
+def _pool_start() -> float:
+    # what a pool costs before the first sample: spawning and importing the workers
+    from servoelastic.study.executors import run_pool
+    from servoelastic.study.run import prepare_study
+
+    with tempfile.TemporaryDirectory() as tmp:
+        case = Path(tmp) / "bench.toml"
+        case.write_text(bundled_case_path().read_text() + STUDY)
+        spec = prepare_study(case, [*PITCH_ONLY, "analysis.dynamic_pressure.points=2"], samples=2)
+        start = time.perf_counter()
+        list(run_pool(spec, [0, 0], 2))
+        return time.perf_counter() - start
+
+
+def throughput(samples: int) -> None:
+    import os
+
+    from servoelastic.study.run import prepare_study, run_study
+
+    print(f"load average before the runs: {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores")
+    print(f"2-worker pool start-up and one tiny chunk each: {_pool_start():.2f} s wall")
+
+    with tempfile.TemporaryDirectory() as tmp:
+        case = Path(tmp) / "bench.toml"
+        case.write_text(bundled_case_path().read_text() + STUDY)
+        spec = prepare_study(case, ["analysis.bending_modes=6", *PITCH_ONLY], samples=samples)
+        rates = {}
+        for workers in (1, 2):
+            start = time.perf_counter()
+            run_study(spec, Path(tmp) / f"w{workers}", workers=workers)
+            wall = time.perf_counter() - start
+            rates[workers] = samples / wall
+            print(
+                f"run_study, {samples} samples, {workers} worker(s): {wall:.2f} s wall, "
+                f"{rates[workers]:.2f} samples/s"
+            )
+        print(f"throughput ratio 2 workers / 1 worker: {rates[2] / rates[1]:.2f}")
+        print(f"load average after the runs: {os.getloadavg()[0]:.1f}")
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--samples", type=int, default=48)
+    parser.add_argument("--repeats", type=int, default=3)
+    args = parser.parse_args()
+    with threadpool_limits(1):
+        stages(401, args.repeats)
+        stages(101, args.repeats)
+        reuse(args.repeats)
+    throughput(args.samples)
+
+
+if __name__ == "__main__":
+    main()
