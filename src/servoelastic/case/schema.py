@@ -6,8 +6,11 @@ from pydantic import Field
 
 from servoelastic.case.aerodynamics import AerodynamicsSection, FlightSection
 from servoelastic.case.analysis import AnalysisSection
+from servoelastic.case.atmosphere import AtmosphereSection
 from servoelastic.case.base import CaseModel
 from servoelastic.case.control import ControlSection
+from servoelastic.case.propellant import TrajectorySection
+from servoelastic.case.propulsion import PropulsionSection
 from servoelastic.case.requirements import RequirementsSection
 from servoelastic.case.structure import StructureSection
 from servoelastic.case.study import StudySection
@@ -21,7 +24,10 @@ class CaseFile(CaseModel):
     structure: StructureSection
     analysis: AnalysisSection = Field(default_factory=AnalysisSection)
     flight: FlightSection | None = None
+    atmosphere: AtmosphereSection | None = None
     aerodynamics: AerodynamicsSection | None = None
     control: ControlSection | None = None
     requirements: RequirementsSection | None = None
+    trajectory: TrajectorySection | None = None
+    propulsion: PropulsionSection | None = None
     study: StudySection | None = None  # read by `servoelastic study` only

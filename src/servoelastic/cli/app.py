@@ -33,7 +33,17 @@ def _root(
 def _register() -> None:
     # Each subcommand module defines ``command``; importing them here (not at package
     # import) keeps ``import servoelastic`` free of CLI and plotting imports.
-    from servoelastic.cli import aero, margins, model, modes, run, stability, study
+    from servoelastic.cli import (
+        aero,
+        atmosphere,
+        import_ork,
+        margins,
+        model,
+        modes,
+        run,
+        stability,
+        study,
+    )
 
     app.command("run", help=run.__doc__)(run.command)
     app.command("modes", help=modes.__doc__)(modes.command)
@@ -41,10 +51,19 @@ def _register() -> None:
     app.command("model", help=model.__doc__)(model.command)
     app.command("margins", help=margins.__doc__)(margins.command)
     app.command("stability", help=stability.__doc__)(stability.command)
+    app.command("atmosphere", help=atmosphere.__doc__)(atmosphere.command)
+    app.command("import-ork", help=import_ork.__doc__)(import_ork.command)
     app.command("study", help=study.__doc__)(study.command)
 
 
 def main() -> None:
-    """Console-script entry point."""
+    """Console-script entry point (with the signal handlers of :mod:`.entry`)."""
+    from servoelastic.cli.entry import main as entry_main
+
+    entry_main()
+
+
+def run_app() -> None:
+    """Register the subcommands and run the command table (no signal handling)."""
     _register()
     app()

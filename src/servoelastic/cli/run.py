@@ -16,7 +16,14 @@ from typing import Any
 import typer
 from rich.markup import escape
 
-from servoelastic.cli.common import console, err_console, load_vehicle, user_errors
+from servoelastic.cli.common import (
+    console,
+    err_console,
+    holding,
+    load_vehicle,
+    output_errors,
+    user_errors,
+)
 from servoelastic.pipeline import Progress
 
 
@@ -42,6 +49,13 @@ def command(
         metavar="KEY=VALUE",
     ),
     quiet: bool = typer.Option(False, "--quiet", help="No progress bar and no summary table."),
+    example: str | None = typer.Option(
+        None,
+        "--example",
+        help="Run a bundled case instead of CASE: example, boost (with a trajectory).",
+        show_default=False,
+        metavar="NAME",
+    ),
 ) -> None:
     """Run the whole analysis of a case and write results, plots and a report.
 
@@ -54,11 +68,13 @@ def command(
     from servoelastic.report.results import CaseSource
     from servoelastic.report.writer import check_target
 
+    case = _bundled(case, example)
     vehicle = load_vehicle(case, overrides)
     target = out if out is not None else Path("servoelastic-out") / safe_name(vehicle.name)
     with user_errors():
         check_runnable(vehicle)
-        check_target(target)
+        check_target(target, "--out")
+    with holding(target, "--out"), user_errors():
         with _progress(quiet) as progress:
             result = run_pipeline(vehicle, progress)
         for message in result.warnings:  # recorded by the pipeline, shown once each
@@ -66,20 +82,43 @@ def command(
         with (
             err_console.status("writing results, plots and report", spinner="dots")
             if not quiet
-            else _nothing()
+            else _nothing(),
+            output_errors(target, "--out"),
         ):
             results = write_run(
                 result, target, CaseSource(None if case is None else str(case), tuple(overrides))
             )
     if not quiet:
         print_summary(results)
+        _print_trajectory(results)
         console.print(f"results in {target}/ (report.md, report.html, results.json)")
 
 
+def _bundled(case: Path | None, example: str | None) -> Path | None:
+    """The bundled case ``example`` names (``--example boost``), or ``case``."""
+    if example is None:
+        return case
+    from servoelastic.case.load import bundled_case_path
+    from servoelastic.cli.common import fail
+
+    if case is not None:
+        fail(f"--example = {example!r}: give either CASE.toml or --example, not both")
+    path = bundled_case_path(f"{example}.toml")
+    if not re.fullmatch(r"[a-z0-9_]+", example) or not path.is_file():
+        fail(f"--example = {example!r}: no such bundled case (bundled: example, boost)")
+    return path
+
+
+#: Longest default folder name: far below the usual 255-byte limit, with room for the
+#: staging copy's ``.<name>.partial-XXXXXXXX``.
+SAFE_NAME_LENGTH = 100
+
+
 def safe_name(name: str) -> str:
-    """A case name usable as one directory name (other characters become ``_``)."""
+    """A case name usable as one directory name (other characters become ``_``, cut to
+    :data:`SAFE_NAME_LENGTH` characters)."""
     cleaned = re.sub(r"[^A-Za-z0-9._-]+", "_", name).strip("._")
-    return cleaned or "case"
+    return cleaned[:SAFE_NAME_LENGTH].rstrip("._") or "case"
 
 
 @contextmanager
@@ -165,3 +204,11 @@ def print_summary(results: dict[str, Any]) -> None:
     console.print(limits)
     for note in results.get("notes", ()):
         console.print(f"note: {note}")
+
+
+def _print_trajectory(results: dict[str, Any]) -> None:
+    from servoelastic.report.trajectory import trajectory_verdict
+
+    sentence = trajectory_verdict(results)
+    if sentence is not None:
+        console.print(sentence)

@@ -1,4 +1,4 @@
-"""Monte Carlo or parameter map of a case's [study]: probability of instability, quantiles,
+"""Monte Carlo or parameter map of a case's study section: probability of instability, quantiles,
 sensitivities.
 
 Each sample is the case with its --set-style overrides, analysed per channel without
@@ -22,7 +22,7 @@ from servoelastic.cli.common import console, err_console, fail, user_errors
 def command(
     case: Path | None = typer.Argument(
         None,
-        help="Case file (TOML) with a [study] section; the bundled example when omitted.",
+        help="Case file (TOML) with a study section; the bundled example when omitted.",
         show_default=False,
         metavar="CASE.toml",
     ),
@@ -42,7 +42,7 @@ def command(
     scheduler: str | None = typer.Option(
         None,
         "--scheduler",
-        help="Dask distributed scheduler, tcp://host:port (needs servoelastic[dask]).",
+        help="Dask distributed scheduler, tcp://host:port (needs the dask extra).",
         show_default=False,
         metavar="ADDRESS",
     ),
@@ -65,7 +65,7 @@ def command(
         metavar="I",
     ),
 ) -> None:
-    """Monte Carlo or parameter map of a case's [study]: probability of instability,
+    """Monte Carlo or parameter map of a case's study section: probability of instability,
     quantiles, sensitivities.
 
     Each sample is the case with its --set-style overrides, analysed per channel without

@@ -62,8 +62,15 @@ def write_files(result: RunResult, directory: Path, source: CaseSource) -> dict[
         directory / "roots_all.npz", result
     ):
         files.append("roots_all.npz")
+    if result.envelope is not None:
+        from servoelastic.report.envelope_csv import write_envelope_csv
+
+        write_envelope_csv(directory / "envelope.csv", result.envelope)
+        files.append("envelope.csv")
     plots = write_plots(result, directory)
     files += plots
+    files += write_trajectory_files(result, directory)
+    plots = [f for f in files if f.endswith(".png")]
     files += ["results.json", "report.md", "report.html"]
     results = results_dict(result, source, files)
     # through JSON text and back: the report reads exactly what results.json holds
@@ -98,14 +105,40 @@ def write_plots(result: RunResult, directory: Path) -> list[str]:
         )
         save(plots.root_locus_figure(st.sweep), f"root_locus_{name}.png")
         if st.gain_study is not None:
-            save(plots.gain_study_figure(st.gain_study), f"gain_study_{name}.png")
+            nominal = None if run.model.loop is None else run.model.loop.gain
+            save(
+                plots.gain_study_figure(st.gain_study, nominal_gain=nominal),
+                f"gain_study_{name}.png",
+            )
         if st.mode_convergence is not None and st.mode_convergence.rows:
             save(plots.mode_convergence_figure(st.mode_convergence), f"mode_convergence_{name}.png")
         if run.margins is not None:
             figure = margin_study_figure(run.margins, result.vehicle.requirements)
             save(figure, f"margins_{name}.png")
     save(mode_shapes_figure(result.modes, title=result.vehicle.name), "mode_shapes.png")
+    if result.envelope is not None:
+        from servoelastic.plot.envelope import envelope_figure
+
+        save(envelope_figure(result.envelope, result.vehicle.requirements), "envelope.png")
     return names
 
 
-__all__ = ["DPI", "write_files", "write_plots", "write_run"]
+def write_trajectory_files(result: RunResult, directory: Path) -> list[str]:
+    """``trajectory.csv`` and the trajectory plots (nothing without a trajectory)."""
+    if result.trajectory is None:
+        return []
+    from servoelastic.plot.trajectory import critical_pressure_figure, damping_history_figure
+    from servoelastic.report.trajectory import (
+        DAMPING_PLOT,
+        PRESSURE_PLOT,
+        write_trajectory_csv,
+    )
+
+    data = result.trajectory.to_dict()
+    write_trajectory_csv(directory / "trajectory.csv", data)
+    critical_pressure_figure(data).savefig(directory / PRESSURE_PLOT, dpi=DPI)
+    damping_history_figure(data).savefig(directory / DAMPING_PLOT, dpi=DPI)
+    return ["trajectory.csv", PRESSURE_PLOT, DAMPING_PLOT]
+
+
+__all__ = ["DPI", "write_files", "write_plots", "write_run", "write_trajectory_files"]
