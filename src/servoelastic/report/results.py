@@ -81,6 +81,7 @@ def results_dict(
         "aerodynamics": aero_summary(result.aero),
         "channels": {name: channel_dict(run) for name, run in result.channels.items()},
         "gain_study_channel": result.gain_study_channel,
+        "spin": None if result.spin is None else result.spin.to_dict(),
         "notes": list(result.notes),
         "files": sorted(files),
         "envelope": None if result.envelope is None else result.envelope.to_list(),
@@ -107,6 +108,7 @@ def _flight(vehicle: Vehicle) -> dict[str, Any]:
         "altitude": flight.altitude,
         "dynamic_pressure": flight.dynamic_pressure,
         "temperature_offset": vehicle.temperature_offset,
+        "roll_rate": flight.roll_rate,
     }
 
 
@@ -158,6 +160,11 @@ def channel_dict(run: ChannelRun) -> dict[str, Any]:
         "gain_study": None if gain_study is None else gain_study.to_dict(),
         "mode_convergence": None if convergence is None else convergence.to_dict(),
         "margins": None if run.margins is None else run.margins.to_dict(),
+        **(
+            {}
+            if run.loop_margins is None
+            else {"loop_margins": {k: m.to_dict() for k, m in run.loop_margins.items()}}
+        ),
     }
 
 
