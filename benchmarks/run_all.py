@@ -17,6 +17,7 @@ BENCHMARKS = (
     ["bench_margin_names.py", "--repeats", "1"],
     ["bench_envelope.py"],
     ["bench_trajectory.py", "--points", "100"],
+    ["bench_study.py", "--repeats", "1", "--samples", "16"],
 )
 
 
