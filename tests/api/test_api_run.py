@@ -70,7 +70,11 @@ def test_validity_warning_in_notes_verdict_and_stderr_once(cli_run, api_result) 
     (message,) = api_result.warnings
     assert "Mach 6 is above the range of supersonic linear theory" in message
     assert f"aerodynamic validity: {message}" in written["notes"]
-    assert written["verdict"]["warnings"] == [message]
+    # the nominal condition's warning first, then the envelope's own (the bundled case has
+    # an envelope up to Mach 6), each named by its Mach number
+    nominal, *envelope = written["verdict"]["warnings"]
+    assert nominal == message
+    assert envelope and all(w.startswith("envelope at Mach ") for w in envelope)
     lines = [line for line in stderr.splitlines() if "supersonic linear theory" in line]
     assert len(lines) == 1 and lines[0].startswith("warning: Mach 6")
     assert "AeroRangeWarning" not in stderr and "Traceback" not in stderr
