@@ -13,6 +13,7 @@ from servoelastic.case.propellant import TrajectorySection
 from servoelastic.case.propulsion import PropulsionSection
 from servoelastic.case.requirements import RequirementsSection
 from servoelastic.case.structure import StructureSection
+from servoelastic.case.study import StudySection
 
 
 class CaseFile(CaseModel):
@@ -29,3 +30,4 @@ class CaseFile(CaseModel):
     requirements: RequirementsSection | None = None
     trajectory: TrajectorySection | None = None
     propulsion: PropulsionSection | None = None
+    study: StudySection | None = None  # read by `servoelastic study` only

@@ -42,6 +42,7 @@ def _register() -> None:
         modes,
         run,
         stability,
+        study,
     )
 
     app.command("run", help=run.__doc__)(run.command)
@@ -52,6 +53,7 @@ def _register() -> None:
     app.command("stability", help=stability.__doc__)(stability.command)
     app.command("atmosphere", help=atmosphere.__doc__)(atmosphere.command)
     app.command("import-ork", help=import_ork.__doc__)(import_ork.command)
+    app.command("study", help=study.__doc__)(study.command)
 
 
 def main() -> None:
