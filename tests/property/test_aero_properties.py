@@ -6,7 +6,7 @@ import math
 import warnings
 
 import numpy as np
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from servoelastic.aero.interference import interference
@@ -21,6 +21,7 @@ SETTINGS = settings(max_examples=30, deadline=None)
 
 
 @SETTINGS
+@example(1e-16)  # regression: K_B(W) once rounded to -2.2e-16 here
 @given(st.floats(0.0, 0.95))
 def test_interference_identities(tau: float) -> None:
     """K_W(B) + K_B(W) = (1 + tau)^2, k_W(B) + k_B(W) = K_W(B), all factors positive."""

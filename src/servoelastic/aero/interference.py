@@ -104,8 +104,10 @@ def interference(tau: float) -> Interference:
     """All four factors at ``tau`` (see the module docstring)."""
     K_WB = K_wing_body(tau)
     k_WB = k_wing_body(tau)
+    # K_B(W) vanishes as tau -> 0; the difference of two O(1) numbers can round to -2e-16
+    # there, and a carryover lift is never negative
     return Interference(
-        tau=tau, K_WB=K_WB, K_BW=(1.0 + tau) ** 2 - K_WB, k_WB=k_WB, k_BW=K_WB - k_WB
+        tau=tau, K_WB=K_WB, K_BW=max((1.0 + tau) ** 2 - K_WB, 0.0), k_WB=k_WB, k_BW=K_WB - k_WB
     )
 
 
