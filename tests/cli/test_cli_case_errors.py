@@ -93,7 +93,7 @@ EDITS = [
         "zero mass",
         "mass_per_length = [3.0, 3.0, 3.0]",
         "mass_per_length = [3.0, 0.0, 3.0]",
-        ["structure.mass_per_length[1] = 0.0", "greater than 0"],
+        ["structure.mass_per_length[1] = 0.0", "greater than or equal to 0.000001"],
     ),
     (
         "negative stiffness",

@@ -6,13 +6,19 @@ from collections.abc import Callable, Sequence
 from typing import TYPE_CHECKING, Annotated, Literal
 
 import numpy as np
-from pydantic import Field, model_validator
+from pydantic import Field, field_validator, model_validator
+from pydantic_core import PydanticCustomError
 
 from servoelastic.case.base import (
+    MAX_STATIONS,
     CaseModel,
     Finite,
+    FinLength,
+    Mach,
     NonNegative,
-    Positive,
+    NonNegativeLength,
+    Speed,
+    Station,
     check_increasing,
     check_table_lengths,
 )
@@ -37,8 +43,8 @@ class FlightSection(CaseModel):
     (U.S. Standard Atmosphere 1976, with ``[atmosphere] temperature_offset``).
     """
 
-    mach: Positive | None = None
-    speed: Positive | None = None
+    mach: Mach | None = None
+    speed: Speed | None = None
     altitude: NonNegative | None = None
     # remaining propellant at this condition (0 burnt out .. 1 loaded; case/propellant.py)
     propellant_fraction: Annotated[float, Field(ge=0.0, le=1.0, allow_inf_nan=False)] = 1.0
@@ -101,8 +107,8 @@ class FlightSection(CaseModel):
 class BodySection(CaseModel):
     """``[aerodynamics.body]``: radius (m) linear between stations (m)."""
 
-    station: Annotated[list[Finite], Field(min_length=2)]
-    radius: list[NonNegative]
+    station: Annotated[list[Station], Field(min_length=2, max_length=MAX_STATIONS)]
+    radius: list[NonNegativeLength]
 
     @model_validator(mode="after")
     def _table(self) -> BodySection:
@@ -121,11 +127,11 @@ class FinSetSection(CaseModel):
 
     name: str
     panels: Literal[2, 3, 4, 6, 8]
-    root_leading_edge: Finite
-    root_chord: Positive
-    tip_chord: NonNegative
-    span: Positive
-    tip_leading_edge_offset: Finite = 0.0
+    root_leading_edge: Station
+    root_chord: FinLength
+    tip_chord: NonNegativeLength
+    span: FinLength
+    tip_leading_edge_offset: Station = 0.0
     lift_slope: NonNegative | None = None
     control: list[Channel] = []
 
@@ -143,6 +149,16 @@ class FinSetSection(CaseModel):
             control=tuple(self.control),
         )
 
+    @field_validator("panels", mode="before")
+    @classmethod
+    def _panels_integer(cls, value: object) -> object:
+        # a Literal of ints accepts 4.0 (== 4); a count is written as an integer
+        if not isinstance(value, int) or isinstance(value, bool):
+            raise PydanticCustomError(
+                "panels_integer", "must be an integer count of panels (2, 3, 4, 6 or 8)"
+            )
+        return value
+
     @model_validator(mode="after")
     def _channels_once(self) -> FinSetSection:
         _check_unique(f"aerodynamics.fin_set[{self.name!r}].control", self.control)
@@ -152,7 +168,7 @@ class FinSetSection(CaseModel):
 class DistributedSection(CaseModel):
     """``[[aerodynamics.distributed]]``: normal-force slope per length, m^2/(m rad)."""
 
-    station: Annotated[list[Finite], Field(min_length=2)]
+    station: Annotated[list[Station], Field(min_length=2, max_length=MAX_STATIONS)]
     normal_force_slope_per_length: list[Finite]
 
     @model_validator(mode="after")
@@ -299,9 +315,10 @@ def check_aero_stations(case: CaseFile) -> None:
             raise field_error(
                 f"{path}.root_chord",
                 fin.root_chord,
-                f"the root chord ends at {trailing:.6g} m, aft of the body's end at {end!r} m "
+                f"the root chord ends at {trailing:.6g} m, aft of the body's end at {end:g} m "
                 "(structure.station, aerodynamics.body.station): the root lies off the body",
             )
+        _check_tip_on_body(path, fin, case.structure.station[0], end)
     for i, point in enumerate(aero.point):
         check_on_body(f"aerodynamics.point[{i}].station", point.station, case)
     for i, surface in enumerate(aero.control_surface):
@@ -310,6 +327,26 @@ def check_aero_stations(case: CaseFile) -> None:
         path = f"aerodynamics.distributed[{i}].station"
         check_on_body(f"{path}[0]", table.station[0], case)
         check_on_body(f"{path}[{len(table.station) - 1}]", table.station[-1], case)
+
+
+def _check_tip_on_body(path: str, fin: FinSetSection, first: float, end: float) -> None:
+    # the panel's lift acts at stations along the tip too (its centre of pressure lies
+    # between root and tip), and the mode shapes are known only along the body
+    from servoelastic.case.errors import field_error
+
+    tip_leading = fin.root_leading_edge + fin.tip_leading_edge_offset
+    tip_trailing = tip_leading + fin.tip_chord
+    for key, value, where, x in (
+        ("tip_leading_edge_offset", fin.tip_leading_edge_offset, "leading", tip_leading),
+        ("tip_chord", fin.tip_chord, "trailing", tip_trailing),
+    ):
+        if not first <= x <= end:
+            raise field_error(
+                f"{path}.{key}",
+                value,
+                f"the tip's {where} edge lies at {x:.6g} m, off the body ({first:g} .. "
+                f"{end:g} m); the panel's lift acts along the body's stations",
+            )
 
 
 def check_fin_methods(case: CaseFile) -> None:

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import Annotated
+from typing import Annotated, Any
 
 from pydantic import BaseModel, ConfigDict, Field
 
@@ -13,6 +13,54 @@ Positive = Annotated[float, Field(gt=0.0, allow_inf_nan=False)]
 NonNegative = Annotated[float, Field(ge=0.0, allow_inf_nan=False)]
 DampingRatio = Annotated[float, Field(ge=0.0, lt=1.0, allow_inf_nan=False)]
 Count = Annotated[int, Field(ge=0, strict=True)]
+
+# Plausibility bounds (issue 17; documented in docs/case-file.md, "Limits"). They are
+# wide (a model rocket to a launch vehicle, in SI) and certain: beyond them the input is a
+# typo or a unit slip, and near the floating-point limits the numerics overflow.
+#: Largest |station| and largest length (body, fin chord and span, offsets), m.
+MAX_LENGTH = 1.0e4
+#: Most entries a station table may hold (structure, body, distributed lift); 20,000 is
+#: a table every 0.5 mm over a 10 m body.
+MAX_STATIONS = 20_000
+#: Smallest fin span and root chord, m (a tenth of a millimetre).
+MIN_FIN_LENGTH = 1.0e-4
+#: Range of mass per length, kg/m.
+MASS_PER_LENGTH = (1.0e-6, 1.0e7)
+#: Range of bending and torsional stiffness, N m^2.
+STIFFNESS = (1.0e-6, 1.0e15)
+#: Range of roll inertia per length, kg m (mass per length times a radius squared).
+ROLL_INERTIA_PER_LENGTH = (1.0e-12, 1.0e9)
+#: Largest point mass, kg, and point inertia, kg m^2.
+MAX_POINT_MASS = 1.0e9
+MAX_POINT_INERTIA = 1.0e12
+#: Range of the flight Mach number and speed (m/s).
+MACH = (1.0e-3, 30.0)
+SPEED = (1.0e-2, 1.0e4)
+#: Largest |loop gain| (rad of deflection per rad/s of sensed rate, or per unit of the
+#: compensated signal).
+MAX_GAIN = 1.0e6
+#: Largest |coefficient| of a transfer function, and smallest nonzero one.
+MAX_COEFFICIENT = 1.0e30
+
+
+def _between(low: float, high: float) -> Any:
+    return Field(ge=low, le=high, allow_inf_nan=False)
+
+
+Station = Annotated[float, Field(ge=-MAX_LENGTH, le=MAX_LENGTH, allow_inf_nan=False)]
+Length = Annotated[float, Field(gt=0.0, le=MAX_LENGTH, allow_inf_nan=False)]
+FinLength = Annotated[float, Field(ge=MIN_FIN_LENGTH, le=MAX_LENGTH, allow_inf_nan=False)]
+NonNegativeLength = Annotated[float, Field(ge=0.0, le=MAX_LENGTH, allow_inf_nan=False)]
+Offset = Station
+MassPerLength = Annotated[float, _between(*MASS_PER_LENGTH)]
+Stiffness = Annotated[float, _between(*STIFFNESS)]
+RollInertiaPerLength = Annotated[float, _between(*ROLL_INERTIA_PER_LENGTH)]
+PointMassValue = Annotated[float, Field(gt=0.0, le=MAX_POINT_MASS, allow_inf_nan=False)]
+PointInertia = Annotated[float, Field(ge=0.0, le=MAX_POINT_INERTIA, allow_inf_nan=False)]
+Mach = Annotated[float, _between(*MACH)]
+Speed = Annotated[float, _between(*SPEED)]
+Gain = Annotated[float, Field(ge=-MAX_GAIN, le=MAX_GAIN, allow_inf_nan=False)]
+Coefficient = Annotated[float, Field(ge=-MAX_COEFFICIENT, le=MAX_COEFFICIENT, allow_inf_nan=False)]
 
 
 class CaseModel(BaseModel):
@@ -34,8 +82,13 @@ def check_table_lengths(section: str, columns: dict[str, Sequence[float] | None]
     """
     lengths = {name: len(col) for name, col in columns.items() if col is not None}
     if len(set(lengths.values())) > 1:
-        detail = ", ".join(f"{section}.{name} has {n}" for name, n in lengths.items())
-        raise ValueError(f"tables of unequal length: {detail}")
+        first, n_first = next(iter(lengths.items()))
+        name, n = next((k, v) for k, v in lengths.items() if v != n_first)
+        detail = ", ".join(f"{section}.{k} has {v}" for k, v in lengths.items())
+        raise ValueError(
+            f"{section}.{name}: {n} entries where {section}.{first} has {n_first}; "
+            f"the columns of one table must be of equal length ({detail})"
+        )
 
 
 def check_increasing(path: str, values: Sequence[float]) -> None:
@@ -43,6 +96,6 @@ def check_increasing(path: str, values: Sequence[float]) -> None:
     for i in range(1, len(values)):
         if not values[i] > values[i - 1]:
             raise ValueError(
-                f"{path}[{i}] = {values[i]!r} is not greater than {path}[{i - 1}] = "
-                f"{values[i - 1]!r}: stations must increase (m)"
+                f"{path}[{i}] = {values[i]!r}: not greater than {path}[{i - 1}] = "
+                f"{values[i - 1]!r} m; stations must increase (m)"
             )

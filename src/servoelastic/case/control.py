@@ -11,7 +11,7 @@ from typing import TYPE_CHECKING, Annotated
 
 from pydantic import Field, model_validator
 
-from servoelastic.case.base import CaseModel, Finite
+from servoelastic.case.base import CaseModel, Coefficient, Gain, Station
 from servoelastic.case.errors import format_value
 from servoelastic.vehicle import ControlLoop, TransferFunction
 
@@ -19,8 +19,8 @@ from servoelastic.vehicle import ControlLoop, TransferFunction
 class TransferFunctionSection(CaseModel):
     """``{ numerator = [...], denominator = [...] }``, coefficients of s, highest power first."""
 
-    numerator: Annotated[list[Finite], Field(min_length=1)]
-    denominator: Annotated[list[Finite], Field(min_length=1)]
+    numerator: Annotated[list[Coefficient], Field(min_length=1)]
+    denominator: Annotated[list[Coefficient], Field(min_length=1)]
 
     def to_transfer_function(self) -> TransferFunction:
         """The core's :class:`~servoelastic.vehicle.TransferFunction`."""
@@ -67,10 +67,10 @@ class LoopSection(CaseModel):
     """
 
     enabled: bool = True
-    gain: Finite | None = None
+    gain: Gain | None = None
     actuator: TransferFunctionSection | None = None
     sensor: TransferFunctionSection | None = None
-    sensor_station: Finite | None = None
+    sensor_station: Station | None = None
     compensator: list[TransferFunctionSection] = []
 
     def problems(self, path: str) -> list[str]:

@@ -19,5 +19,14 @@ def field_error(path: str, value: Any, reason: str) -> CaseError:
 
 def format_value(value: Any) -> str:
     """A short, readable rendering of a bad value for an error message."""
-    text = repr(value)
+    text = repr(_plain(value))
     return text if len(text) <= 80 else text[:77] + "..."
+
+
+def _plain(value: Any) -> Any:
+    # numpy scalars print as np.float64(...) under numpy 2; a user reads plain numbers
+    if hasattr(value, "item") and getattr(value, "ndim", None) == 0:
+        value = value.item()
+    if isinstance(value, list | tuple):
+        return [_plain(v) for v in value]
+    return value

@@ -50,6 +50,12 @@ def read_toml(path: Path) -> dict[str, Any]:
         raise CaseError(f"case file {str(path)!r} is not a text (UTF-8) file") from None
     except tomllib.TOMLDecodeError as exc:
         raise CaseError(f"case file {str(path)!r} is not valid TOML: {exc}") from None
+    except RecursionError:
+        # tomllib recurses once per level of nested arrays or inline tables
+        raise CaseError(
+            f"case file {str(path)!r} is not a usable TOML file: arrays or inline tables "
+            "nested too deeply (a case needs at most a few levels)"
+        ) from None
 
 
 def parse_override(text: str) -> tuple[list[str | int], Any]:
@@ -65,6 +71,8 @@ def parse_override(text: str) -> tuple[list[str | int], Any]:
         value = tomllib.loads(f"v = {raw.strip()}")["v"]
     except tomllib.TOMLDecodeError:
         value = raw.strip()
+    except RecursionError:
+        raise CaseError(f"--set {key!r}: the value is nested too deeply") from None
     parts: list[str | int] = [int(p) if p.isdigit() else p for p in key.split(".")]
     if any(p == "" for p in parts):
         raise CaseError(f"--set {text!r}: empty part in the key {key!r}")

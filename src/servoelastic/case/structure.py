@@ -9,11 +9,16 @@ import numpy as np
 from pydantic import Field, model_validator
 
 from servoelastic.case.base import (
+    MAX_LENGTH,
+    MAX_STATIONS,
     CaseModel,
     DampingRatio,
-    Finite,
-    NonNegative,
-    Positive,
+    MassPerLength,
+    PointInertia,
+    PointMassValue,
+    RollInertiaPerLength,
+    Station,
+    Stiffness,
     check_increasing,
     check_table_lengths,
 )
@@ -24,24 +29,28 @@ from servoelastic.vehicle import PointMass, Structure
 #: Largest mesh a case may ask for (see ``structure.elements``).
 MAX_ELEMENTS = 1000
 
+#: Shortest body, m: below it the beam's stiffness matrix (entries ~ EI / h^3) loses the
+#: mass matrix in its rounding.
+MIN_BODY_LENGTH = 1.0e-3
+
 
 class PointMassSection(CaseModel):
     """``[[structure.point_mass]]``: station (m), mass (kg), inertias (kg m^2)."""
 
-    station: Finite
-    mass: Positive
-    pitch_inertia: NonNegative = 0.0
-    roll_inertia: NonNegative = 0.0
+    station: Station
+    mass: PointMassValue
+    pitch_inertia: PointInertia = 0.0
+    roll_inertia: PointInertia = 0.0
 
 
 class StructureSection(CaseModel):
     """``[structure]``: tables linear between stations (m aft of the nose tip)."""
 
-    station: Annotated[list[Finite], Field(min_length=2)]
-    mass_per_length: list[Positive]
-    bending_stiffness: list[Positive]
-    torsional_stiffness: list[Positive] | None = None
-    roll_inertia_per_length: list[Positive] | None = None
+    station: Annotated[list[Station], Field(min_length=2, max_length=MAX_STATIONS)]
+    mass_per_length: list[MassPerLength]
+    bending_stiffness: list[Stiffness]
+    torsional_stiffness: list[Stiffness] | None = None
+    roll_inertia_per_length: list[RollInertiaPerLength] | None = None
     bending_damping_ratio: DampingRatio = 0.0
     torsion_damping_ratio: DampingRatio = 0.0
     # beyond ~1000 elements the n^4 conditioning of the beam stiffness starts to show in
@@ -64,16 +73,23 @@ class StructureSection(CaseModel):
         )
         check_increasing("structure.station", self.station)
         if (self.torsional_stiffness is None) != (self.roll_inertia_per_length is None):
-            raise ValueError(
-                "structure.torsional_stiffness and structure.roll_inertia_per_length "
-                "come together: give both or neither"
+            given, other = (
+                ("structure.torsional_stiffness", "structure.roll_inertia_per_length")
+                if self.roll_inertia_per_length is None
+                else ("structure.roll_inertia_per_length", "structure.torsional_stiffness")
             )
+            raise ValueError(f"{other}: missing; it comes with {given}: give both or neither")
         first, last = self.station[0], self.station[-1]
+        if not MIN_BODY_LENGTH <= last - first <= MAX_LENGTH:
+            raise ValueError(
+                f"structure.station = [{first:g} .. {last:g}]: the body is {last - first:g} m "
+                f"long; it must be {MIN_BODY_LENGTH:g} .. {MAX_LENGTH:g} m"
+            )
         for i, pm in enumerate(self.point_mass):
             if not first <= pm.station <= last:
                 raise ValueError(
-                    f"structure.point_mass[{i}].station = {pm.station!r} m lies off the body "
-                    f"(structure.station spans {first!r} .. {last!r} m)"
+                    f"structure.point_mass[{i}].station = {pm.station:g} m: lies off the body "
+                    f"(structure.station spans {first:g} .. {last:g} m)"
                 )
         return self
 

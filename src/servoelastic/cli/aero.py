@@ -73,6 +73,8 @@ def command(
     from servoelastic.aero.model import aerodynamics
     from servoelastic.aero.ranges import AeroRangeWarning
     from servoelastic.aero.summary import aero_summary
+    from servoelastic.case.errors import CaseError
+    from servoelastic.case.guards import check_result, stage
 
     if plot is not None:
         check_plot_target(plot)
@@ -85,9 +87,11 @@ def command(
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", AeroRangeWarning)
         try:
-            result = aerodynamics(vehicle.aerodynamics, vehicle.flight, cg)
-        except ValueError as exc:
-            fail(f"aerodynamics: {exc}")
+            with stage("aerodynamics"):
+                result = aerodynamics(vehicle.aerodynamics, vehicle.flight, cg)
+                check_result("aerodynamics", "an aerodynamic coefficient", result)
+        except CaseError as exc:
+            fail(str(exc))
     messages = list(dict.fromkeys(str(w.message) for w in caught))
     for message in messages:
         err_console.print(f"[bold yellow]warning:[/] {message}", markup=True, soft_wrap=True)

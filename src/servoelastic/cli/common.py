@@ -119,16 +119,25 @@ def build_channel_models(vehicle: Vehicle, purpose: str) -> dict[str, ChannelMod
 
     ``purpose`` names the command in the error for a case without ``[flight]``.
     """
+    from servoelastic.case.guards import check_result, stage
     from servoelastic.model.build import channel_models
     from servoelastic.structure.modes import free_free_modes
 
     if vehicle.flight is None:
         raise ValueError(f"flight: {purpose} needs a [flight] section (mach, speed)")
     analysis = vehicle.analysis
-    modes = free_free_modes(vehicle.structure, analysis.bending_modes, analysis.torsion_modes)
+    with stage("modes"):
+        modes = free_free_modes(vehicle.structure, analysis.bending_modes, analysis.torsion_modes)
+        check_result("modes", "a mass property, modal frequency or shape", modes)
     aero = None
     if vehicle.aerodynamics is not None:
         from servoelastic.aero.model import aerodynamics
 
-        aero = aerodynamics(vehicle.aerodynamics, vehicle.flight, modes.cg_station)
-    return channel_models(vehicle, modes, aero)
+        with stage("aerodynamics"):
+            aero = aerodynamics(vehicle.aerodynamics, vehicle.flight, modes.cg_station)
+            check_result("aerodynamics", "an aerodynamic coefficient", aero)
+    with stage("model"):
+        models = channel_models(vehicle, modes, aero)
+        for model in models.values():
+            check_result("model", f"the {model.channel} model matrix", model)
+    return models

@@ -109,6 +109,7 @@ def command(
     with its frequency and branch (rigid or bending-i), how each structural mode is
     stabilised, the Nyquist encirclement count and the closed-loop verdict (checked against
     the eigenvalues)."""
+    from servoelastic.case.guards import stage
     from servoelastic.margins.frequency_response import check_frequency_range
     from servoelastic.margins.study import analyse_loop, clearance_rows
 
@@ -166,9 +167,10 @@ def command(
     naming_grid = None if sweep_grid is None else sweep_grid.values()
     with threadpool_limits(1):
         for name in (c for c in CHANNELS if c in models):
-            analysis = analyse_loop(
-                models[name], dynamic_pressure, omega_min, omega_max, naming_grid
-            )
+            with user_errors(), stage("margins"):
+                analysis = analyse_loop(
+                    models[name], dynamic_pressure, omega_min, omega_max, naming_grid
+                )
             analyses[name] = analysis
             entry = analysis.to_dict()
             entry["loop_gain"] = models[name].loop.gain  # type: ignore[union-attr]
@@ -183,9 +185,10 @@ def command(
                 for b in analysis.margins.branches
             ]
             if vehicle.requirements is not None:
-                rows = clearance_rows(
-                    models[name], vehicle.requirements, omega_min, omega_max, naming_grid
-                )
+                with user_errors(), stage("margins"):
+                    rows = clearance_rows(
+                        models[name], vehicle.requirements, omega_min, omega_max, naming_grid
+                    )
                 entry["clearance"] = [r.to_dict() for r in rows]
             document["channels"][name] = entry
     written: list[Path] = []

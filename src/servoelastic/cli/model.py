@@ -105,13 +105,16 @@ def command(
         fail(f"--export = {str(export)!r}: the file name must end in .npz")
     if export is not None and not export.parent.is_dir():
         fail(f"--export = {str(export)!r}: the directory {str(export.parent)!r} does not exist")
+    from servoelastic.case.guards import stage
+
     vehicle = load_vehicle(case, overrides)
     with user_errors():
         try:
             models = build_models(vehicle)
         except ValueError as exc:
             fail(str(exc))
-    summary = model_summary(models, dynamic_pressure)
+        with stage("model"):
+            summary = model_summary(models, dynamic_pressure)
     if vehicle.flight is not None:
         from servoelastic.cli.atmosphere import flight_dict
 

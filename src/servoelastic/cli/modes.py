@@ -41,6 +41,7 @@ def command(
     Mode counts come from analysis.bending_modes and analysis.torsion_modes;
     --json prints the same data as JSON on stdout; --plot FILE.png draws the mode shapes.
     """
+    from servoelastic.case.guards import check_result, stage
     from servoelastic.structure.modes import free_free_modes
 
     if plot is not None:
@@ -49,12 +50,14 @@ def command(
     analysis = vehicle.analysis
     with user_errors():
         try:
-            result = free_free_modes(
-                vehicle.structure, analysis.bending_modes, analysis.torsion_modes
-            )
-        except (ValueError, RuntimeError) as exc:
-            # more modes than the mesh holds, or a mesh too fine for the solver's rounding:
-            # problems of the input, reported without a traceback
+            with stage("modes"):
+                result = free_free_modes(
+                    vehicle.structure, analysis.bending_modes, analysis.torsion_modes
+                )
+                check_result("modes", "a mass property, modal frequency or shape", result)
+        except RuntimeError as exc:
+            # a mesh too fine for the solver's rounding: a problem of the input, reported
+            # without a traceback
             fail(f"analysis: {exc}")
     summary = modal_summary(result)
     if vehicle.propulsion is not None:  # bending under thrust beside the unloaded modes

@@ -124,6 +124,20 @@ def realise(tf: TransferFunction) -> StateSpaceBlock:
     if n > 0:
         B[-1, 0] = 1.0
     C = remainder[::-1].reshape(1, n) if n > 0 else np.zeros((1, 0))
+    if n > 1:
+        # Frequency scaling (the diagonal similarity LAPACK's balancing applies before an
+        # eigenvalue problem, here in closed form): state k is v^(k-1) / w0^(k-n), w0 the
+        # geometric mean of the root sizes rounded to a power of 2 (an exact scaling, so a
+        # low-order block's numbers are unchanged to the last bit in every product). The
+        # companion form's last row holds w0^n-sized coefficients; scaled, each entry is
+        # w0 times a binomial-sized number, and a 30th-order lag no longer overflows the
+        # frequency response at high frequency.
+        size = abs(float(den[-1])) if den[-1] != 0.0 else 1.0
+        w0 = 2.0 ** round(np.log2(size) / n) if np.isfinite(np.log2(size)) else 1.0
+        t = w0 ** (np.arange(1, n + 1) - n)
+        A = A * t[None, :] / t[:, None]
+        B = B / t[:, None]
+        C = C * t[None, :]
     return StateSpaceBlock(A=A, B=B, C=C.astype(float), D=d)
 
 

@@ -249,12 +249,34 @@ def nearest_branch(frequency: float, branches: tuple[LoopBranch, ...]) -> str:
     return candidates[int(np.argmin(distance))].label
 
 
-def _brent(function: object, lo: float, hi: float) -> float:
+def _brent(function: Callable[[float], float], lo: float, hi: float) -> float | None:
+    """The root (rad/s) of ``function`` between ``lo`` and ``hi``, or None when there is none.
+
+    The grid saw a sign change in ``lo .. hi``; the exact evaluation is refined only where it
+    changes sign too (the grid's response and the exact one can disagree in the last digits
+    right at a crossing that sits on a grid point, or at a zero of ``L`` on the axis, where
+    the phase jumps by 180 deg). A bracket without a sign change of the exact function is not
+    a crossing, and neither is a jump: the refined point must be a root of ``function``
+    (``|f| <= 1e-6``), not a discontinuity (a zero or a pole of ``L`` on the axis, whose
+    phase jumps by 180 deg without passing through a crossover).
+    """
+
     # crossings are found in log(omega): the grid is logarithmic and so is the root's scale
     def f(log_w: float) -> float:
-        return float(function(np.exp(log_w)))  # type: ignore[operator]
+        return float(function(float(np.exp(log_w))))
 
-    return float(np.exp(scipy.optimize.brentq(f, np.log(lo), np.log(hi), xtol=1e-13)))
+    a, b = float(np.log(lo)), float(np.log(hi))
+    fa, fb = f(a), f(b)
+    if not (np.isfinite(fa) and np.isfinite(fb)) or fa * fb > 0.0:
+        return None
+    if fa == 0.0 or fb == 0.0:
+        root = a if fa == 0.0 else b
+    else:
+        root = float(scipy.optimize.brentq(f, a, b, xtol=1e-13))
+    residual = f(root)
+    if not np.isfinite(residual) or abs(residual) > 1e-6:
+        return None
+    return float(np.exp(root))
 
 
 def loop_margins(
@@ -281,11 +303,13 @@ def loop_margins(
     omega, L = response.omega, response.response
 
     def log_gain(w: float) -> float:
-        return float(np.log(np.abs(evaluate(1j * w))))
+        size = abs(complex(evaluate(1j * w)))
+        return float(np.log(size)) if size > 0.0 else -np.inf
 
     def sin_phase(w: float) -> float:
         value = complex(evaluate(1j * w))
-        return value.imag / abs(value)
+        size = abs(value)
+        return value.imag / size if size > 0.0 and np.isfinite(size) else np.nan
 
     finite = np.isfinite(L) & (L != 0)
     magnitude = np.where(finite, np.abs(L), np.nan)
@@ -296,6 +320,8 @@ def loop_margins(
     gain_side = _side(log_mag)
     for i in np.flatnonzero(gain_side[:-1] * gain_side[1:] < 0):
         w = _brent(log_gain, omega[i], omega[i + 1])
+        if w is None:
+            continue
         deg = float(np.degrees(np.angle(-complex(evaluate(1j * w)))))
         phase_margins.append(
             PhaseMargin(
@@ -311,7 +337,11 @@ def loop_margins(
         if not (L[i].real < 0.0 and L[i + 1].real < 0.0):
             continue
         w = _brent(sin_phase, omega[i], omega[i + 1])
+        if w is None:
+            continue
         value = complex(evaluate(1j * w))
+        if not value.real < 0.0:
+            continue
         db = float(-20.0 * np.log10(abs(value)))
         gain_margins.append(
             GainMargin(

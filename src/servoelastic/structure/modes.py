@@ -112,8 +112,8 @@ class ModalResult:
         if np.any(outside):
             bad = s[outside][0]
             raise ValueError(
-                f"station {bad!r} m lies off the body "
-                f"({self.first_station!r} .. {self.last_station!r} m)"
+                f"station {float(bad):g} m lies off the body "
+                f"({self.first_station:g} .. {self.last_station:g} m)"
             )
         s = np.clip(s, self.first_station, self.last_station)
         nodes = self.nodes
