@@ -104,7 +104,12 @@ def vehicle_at(vehicle: Vehicle, mach: float, speed: float, fraction: float) -> 
 
     return replace(
         vehicle,
-        flight=Flight(mach=float(mach), speed=float(speed)),
+        # the case's roll rate (a spinning vehicle's pitch_yaw channel) at every point
+        flight=Flight(
+            mach=float(mach),
+            speed=float(speed),
+            roll_rate=0.0 if vehicle.flight is None else vehicle.flight.roll_rate,
+        ),
         structure=structure_at(vehicle.structure, float(fraction)),
         trajectory=None,
     )

@@ -202,15 +202,18 @@ class Aerodynamics:
 
 @dataclass(frozen=True)
 class Flight:
-    """Flight condition: Mach number and speed (m/s).
+    """Flight condition: Mach number, speed (m/s) and roll rate (rad/s, body axis).
+
+    A non-zero ``roll_rate`` couples pitch and yaw into one channel (docs/spin.md).
 
     ``altitude`` (geometric, m) and ``dynamic_pressure`` (``rho u^2 / 2`` there, Pa) are
     data for reports and the default operating point when the case gives the flight by
-    altitude; the core uses ``mach`` and ``speed`` only.
+    altitude; the core uses ``mach``, ``speed`` and ``roll_rate``.
     """
 
     mach: float
     speed: float
+    roll_rate: float = 0.0
     altitude: float | None = None
     dynamic_pressure: float | None = None
 

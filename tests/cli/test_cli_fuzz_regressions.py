@@ -32,8 +32,14 @@ NOTCH = (
     "denominator=[0.0011111111111111111, 0.05, 1.0]}]"
 )
 
-#: 50 first-order lags 1/(0.001 s + 1) in series in the pitch feedback path.
+#: 20 first-order lags 1/(0.001 s + 1) in series in the pitch feedback path (the most
+#: compensators a loop may hold; the issue's 50 are now refused at load, see below).
 LAGS = (
+    "control.pitch.compensator=["
+    + ", ".join(["{numerator=[1.0], denominator=[0.001, 1.0]}"] * 20)
+    + "]"
+)
+LAGS_50 = (
     "control.pitch.compensator=["
     + ", ".join(["{numerator=[1.0], denominator=[0.001, 1.0]}"] * 50)
     + "]"
@@ -46,8 +52,10 @@ def _actuator_of_order(n: int, tau: float) -> str:
     return f"control.pitch.actuator={{numerator=[1.0], denominator=[{coefficients}]}}"
 
 
-#: An actuator of order 30: (0.0005 s + 1)^-30, one polynomial with coefficients from 1 to
-#: 9e-100 (its companion form held entries of 1e101 before the realisation was scaled).
+#: An actuator of order 19 (the highest a transfer function may have; the issue's order 30
+#: is now refused at load): (0.0005 s + 1)^-19, coefficients from 1 to 2e-63 (its companion
+#: form held entries of 1e63 before the realisation was scaled).
+ACTUATOR_19 = _actuator_of_order(19, 0.0005)
 ACTUATOR_30 = _actuator_of_order(30, 0.0005)
 
 
@@ -147,12 +155,22 @@ def test_notch_runs_through_the_margins_command() -> None:
         assert abs(row["frequency_hz"] * 2 * np.pi - 30.0) > 0.01
 
 
-def test_fifty_lags_in_series_give_the_brute_force_margins() -> None:
+def test_twenty_lags_in_series_give_the_brute_force_margins() -> None:
     _check_against_brute_force(LAGS, 60e3)
 
 
-def test_actuator_of_order_30_gives_the_brute_force_margins() -> None:
-    _check_against_brute_force(ACTUATOR_30, 60e3)
+def test_fifty_lags_are_one_field_named_line() -> None:
+    result = _invoke("margins", EXAMPLE, "-q", "60000", "--set", LAGS_50)
+    _assert_field_error(result, "control.pitch.compensator")
+
+
+def test_actuator_of_order_19_gives_the_brute_force_margins() -> None:
+    _check_against_brute_force(ACTUATOR_19, 60e3)
+
+
+def test_actuator_of_order_30_is_one_field_named_line() -> None:
+    result = _invoke("margins", EXAMPLE, "-q", "60000", "--set", ACTUATOR_30)
+    _assert_field_error(result, "control.pitch.actuator.denominator")
 
 
 # (name, command, override, fragments of the one error line)
