@@ -131,13 +131,16 @@ def _model(
     export: Path | None,
     overrides: list[str],
 ) -> None:
+    from servoelastic.case.guards import stage
+
     vehicle = load_vehicle(case, overrides)
     with user_errors():
         try:
             models = build_models(vehicle)
         except ValueError as exc:
             fail(str(exc))
-    summary = model_summary(models, dynamic_pressure)
+        with stage("model"):
+            summary = model_summary(models, dynamic_pressure)
     if vehicle.flight is not None:
         from servoelastic.cli.atmosphere import flight_dict
 

@@ -59,18 +59,21 @@ def command(
 
 
 def _modes(case: Path | None, json_output: bool, plot: Path | None, overrides: list[str]) -> None:
+    from servoelastic.case.guards import check_result, stage
     from servoelastic.structure.modes import free_free_modes
 
     vehicle = load_vehicle(case, overrides)
     analysis = vehicle.analysis
     with user_errors():
         try:
-            result = free_free_modes(
-                vehicle.structure, analysis.bending_modes, analysis.torsion_modes
-            )
-        except (ValueError, RuntimeError) as exc:
-            # more modes than the mesh holds, or a mesh too fine for the solver's rounding:
-            # problems of the input, reported without a traceback
+            with stage("modes"):
+                result = free_free_modes(
+                    vehicle.structure, analysis.bending_modes, analysis.torsion_modes
+                )
+                check_result("modes", "a mass property, modal frequency or shape", result)
+        except RuntimeError as exc:
+            # a mesh too fine for the solver's rounding: a problem of the input, reported
+            # without a traceback
             fail(f"analysis: {exc}")
     summary = modal_summary(result)
     if vehicle.propulsion is not None:  # bending under thrust beside the unloaded modes
