@@ -198,20 +198,42 @@ def test_a_locked_target_is_in_use(tmp_path: Path) -> None:
 
 
 @pytest.mark.parametrize(
-    ("override", "words"),
+    ("override", "field"),
     [
         (
             "structure.mass_per_length=[1.7e308, 1.7e308, 20, 23.5, 36.5, 36.5, 36.5, 29.5, 17.5]",
-            ("structure", "centre of gravity is not finite"),
+            "structure.mass_per_length[0] = 1.7e+308",
         ),
-        ("aerodynamics.fin_set.0.span=1e200", ("fin_sets[tail].roll_arm", "infinite or NaN")),
+        ("aerodynamics.fin_set.0.span=1e200", "aerodynamics.fin_set[0].span = 1e+200"),
     ],
 )
-def test_aero_non_finite_is_an_error_naming_inputs(override: str, words: tuple[str, ...]) -> None:
-    """Entries near 1e308 made ``aero --json`` print null with exit 0 (issue 18); now one
-    line naming the quantities and the inputs to look at, exit 2, nothing on stdout."""
+def test_aero_near_float_limits_is_an_error_naming_the_field(override: str, field: str) -> None:
+    """Entries near 1e308 made ``aero --json`` print null with exit 0 (issue 18); the
+    schema's plausibility bounds now refuse them before any arithmetic: exit 2, error lines
+    naming the field and its value, nothing on stdout."""
     result = invoke("aero", "--json", "--set", override)
-    one_error_line(result, *words)
+    assert result.exit_code == 2, result.output
+    assert result.stdout == ""
+    assert result.stderr.startswith(f"error: {field}: input should be less than or equal to")
+    assert "null" not in result.stderr and "Traceback" not in result.stderr
+
+
+def test_aero_non_finite_result_is_an_error_naming_inputs(monkeypatch) -> None:
+    """A non-finite aerodynamic summary that passes the schema (forced here) is one line
+    naming the quantities and the inputs to look at, exit 2, nothing on stdout: never a
+    ``null`` where a number is promised."""
+    import servoelastic.aero.summary as summary_module
+
+    real = summary_module.aero_summary
+
+    def poisoned(result):
+        data = real(result)
+        data["normal_force_slope"] = float("nan")
+        return data
+
+    monkeypatch.setattr(summary_module, "aero_summary", poisoned)
+    result = invoke("aero", "--json")
+    one_error_line(result, "normal_force_slope", "infinite or NaN")
     assert result.stdout == ""
 
 

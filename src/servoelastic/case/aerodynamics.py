@@ -332,23 +332,25 @@ def check_aero_stations(case: CaseFile) -> None:
 
 
 def _check_tip_on_body(path: str, fin: FinSetSection, first: float, end: float) -> None:
-    # the panel's lift acts at stations along the tip too (its centre of pressure lies
-    # between root and tip), and the mode shapes are known only along the body
+    # the panel's lift acts at a station between its root and its tip, and the mode shapes
+    # are known only along the body: the planform's area centroid must lie over the body (a
+    # swept tip may overhang the aft end, as many rocket fins do; a centre of pressure that
+    # still falls off the body is reported by the aerodynamics stage)
     from servoelastic.case.errors import field_error
 
-    tip_leading = fin.root_leading_edge + fin.tip_leading_edge_offset
-    tip_trailing = tip_leading + fin.tip_chord
-    for key, value, where, x in (
-        ("tip_leading_edge_offset", fin.tip_leading_edge_offset, "leading", tip_leading),
-        ("tip_chord", fin.tip_chord, "trailing", tip_trailing),
-    ):
-        if not first <= x <= end:
-            raise field_error(
-                f"{path}.{key}",
-                value,
-                f"the tip's {where} edge lies at {x:.6g} m, off the body ({first:g} .. "
-                f"{end:g} m); the panel's lift acts along the body's stations",
-            )
+    root, tip, offset = fin.root_chord, fin.tip_chord, fin.tip_leading_edge_offset
+    centroid = fin.root_leading_edge + (
+        root * root + root * tip + tip * tip + offset * (root + 2.0 * tip)
+    ) / (3.0 * (root + tip))
+    if not first <= centroid <= end:
+        # the tip's chord and leading-edge offset place it together: name both
+        raise field_error(
+            f"{path}.tip_chord",
+            tip,
+            f"with {path}.tip_leading_edge_offset = {offset:g} m the panel's area centroid "
+            f"lies at {centroid:.6g} m, off the body ({first:g} .. {end:g} m); the panel's "
+            "lift acts along the body's stations",
+        )
 
 
 def check_fin_methods(case: CaseFile) -> None:
