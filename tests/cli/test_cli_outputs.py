@@ -149,6 +149,7 @@ def test_full_disk_leaves_nothing_and_keeps_previous_results(
         raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
 
     monkeypatch.setattr(Figure, "savefig", full)
+    monkeypatch.setattr("servoelastic.plot.render.WORKERS", 1)  # the fault is in this process
     result = invoke("run", "--quiet", "--out", str(out))
     one_error_line(result, "--out", str(out), "No space left on device")
     assert (out / "results.json").read_text() == '{"previous": true}'

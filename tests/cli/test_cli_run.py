@@ -68,9 +68,13 @@ def test_every_listed_file_is_written(example_out: Path) -> None:
     assert sorted(results["files"]) == sorted(p.name for p in example_out.iterdir())
     for name in ("results.json", "roots.csv", "report.md", "report.html", "mode_shapes.png"):
         assert (example_out / name).is_file()
-    for ch in results["channels"]:
-        assert (example_out / f"frequency_damping_{ch}.png").is_file()
-        assert (example_out / f"root_locus_{ch}.png").is_file()
+    for ch, channel in results["channels"].items():
+        # a mirrored channel (yaw = pitch) is not re-plotted: its section points at pitch's
+        mirrored = channel["mirrored_from"] is not None
+        assert (example_out / f"frequency_damping_{ch}.png").is_file() is not mirrored
+        assert (example_out / f"root_locus_{ch}.png").is_file() is not mirrored
+    assert results["channels"]["yaw"]["mirrored_from"] == "pitch"
+    assert not any("yaw" in name for name in results["files"])
     assert (example_out / "gain_study_pitch.png").is_file()
     assert not (example_out / "roots_all.npz").exists()  # only on request
     assert not any(p.name.startswith(".") for p in example_out.parent.iterdir())
@@ -270,8 +274,27 @@ def test_failure_while_writing_leaves_nothing(
         raise RuntimeError("plotting failed")
 
     monkeypatch.setattr(stability_plots, "root_locus_figure", broken)
+    monkeypatch.setattr("servoelastic.plot.render.WORKERS", 1)  # the fault is in this process
     out = tmp_path / "failed"
     result = RUNNER.invoke(cli_app.app, ["run", "--out", str(out), "--quiet", *FAST, *PITCH_ONLY])
     assert result.exit_code != 0
     assert isinstance(result.exception, RuntimeError)
     assert list(tmp_path.iterdir()) == []
+
+
+def test_no_plots_writes_no_figures(tmp_path: Path, example_out: Path) -> None:
+    """``--no-plots``: no PNG, results.json lists exactly what is there, the report says the
+    figures were skipped and references none; every other file and value as with plots."""
+    out = tmp_path / "batch"
+    code, output = _run("--out", str(out), "--quiet", "--no-plots", *FAST)
+    assert code == 0, output
+    results = json.loads((out / "results.json").read_text())
+    assert sorted(results["files"]) == sorted(p.name for p in out.iterdir())
+    assert not any(name.endswith(".png") for name in results["files"])
+    report = (out / "report.md").read_text()
+    assert "Figures not written (servoelastic run --no-plots)" in report
+    assert "![" not in report and "<img" not in (out / "report.html").read_text()
+    full = json.loads((example_out / "results.json").read_text())
+    assert [f for f in full["files"] if not f.endswith(".png")] == results["files"]
+    assert results["channels"] == full["channels"]
+    assert "Figures not written" not in (example_out / "report.md").read_text()

@@ -49,6 +49,11 @@ def command(
         metavar="KEY=VALUE",
     ),
     quiet: bool = typer.Option(False, "--quiet", help="No progress bar and no summary table."),
+    no_plots: bool = typer.Option(
+        False,
+        "--no-plots",
+        help="Write no PNG figures (batch work); the report says so and keeps every table.",
+    ),
     example: str | None = typer.Option(
         None,
         "--example",
@@ -60,8 +65,9 @@ def command(
     """Run the whole analysis of a case and write results, plots and a report.
 
     Without CASE the bundled example runs. Output goes to DIR (default
-    ./servoelastic-out/<case name>): results.json, roots.csv, PNG plots, report.md and
-    report.html, written atomically (a failed run leaves no partial results).
+    ./servoelastic-out/<case name>): results.json, roots.csv, PNG plots (not with
+    --no-plots), report.md and report.html, written atomically (a failed run leaves no
+    partial results).
     """
     from servoelastic.pipeline import check_runnable, run_pipeline
     from servoelastic.report.output import write_run
@@ -80,13 +86,19 @@ def command(
         for message in result.warnings:  # recorded by the pipeline, shown once each
             err_console.print(f"[bold yellow]warning:[/] {escape(message)}", soft_wrap=True)
         with (
-            err_console.status("writing results, plots and report", spinner="dots")
+            err_console.status(
+                "writing results and report" if no_plots else "writing results, plots and report",
+                spinner="dots",
+            )
             if not quiet
             else _nothing(),
             output_errors(target, "--out"),
         ):
             results = write_run(
-                result, target, CaseSource(None if case is None else str(case), tuple(overrides))
+                result,
+                target,
+                CaseSource(None if case is None else str(case), tuple(overrides)),
+                plots=not no_plots,
             )
     if not quiet:
         print_summary(results)

@@ -34,7 +34,18 @@ def envelope_figure(envelope: Envelope, requirements: Requirements | None = None
 
     names = list(dict.fromkeys(name for p in envelope.points for name in p.channels))
     rows = max(len(names), 1)
-    fig = Figure(figsize=(10.0, 3.4 * rows), layout="constrained")
+    # fixed margins (inches), not the constrained layout engine: it costs a second draw
+    # and a layout pass per saved figure (docs/performance.md)
+    total, top, bottom, gap = 3.4 * rows, 0.3, 0.55, 0.75
+    fig = Figure(figsize=(10.0, total))
+    fig.subplots_adjust(
+        left=0.8 / 10.0,
+        right=1.0 - 0.12 / 10.0,
+        top=1.0 - top / total,
+        bottom=bottom / total,
+        wspace=0.95 / ((10.0 - 0.92 - 0.95) / 2),
+        hspace=gap / ((total - top - bottom - (rows - 1) * gap) / rows),
+    )
     mach = np.array([p.mach for p in envelope.points])
     dense = np.linspace(float(mach.min()), float(mach.max()), 100) if mach.size else mach
     q_max = max(

@@ -24,7 +24,18 @@ KPA = 1e-3  # Pa -> kPa
 def _figure(rows: int = 1, height: float = 4.0, width: float = 7.5) -> tuple[Figure, list[Axes]]:
     from matplotlib.figure import Figure
 
-    fig = Figure(figsize=(width, height * rows), layout="constrained")
+    # fixed margins (inches) rather than the constrained layout engine, which costs a
+    # second draw and a layout pass per saved figure (docs/performance.md)
+    total, top, bottom, gap = height * rows, 0.3, 0.55, 0.35
+    axes_height = (total - top - bottom - (rows - 1) * gap) / rows
+    fig = Figure(figsize=(width, total))
+    fig.subplots_adjust(
+        left=0.85 / width,
+        right=1.0 - 0.12 / width,
+        top=1.0 - top / total,
+        bottom=bottom / total,
+        hspace=gap / axes_height,
+    )
     axes = [fig.add_subplot(rows, 1, i + 1) for i in range(rows)]
     return fig, axes
 

@@ -34,7 +34,17 @@ def mode_shapes_figure(result: ModalResult, title: str = "") -> Figure:
     from matplotlib.figure import Figure
 
     rows = 2 if result.n_torsion else 1
-    fig = Figure(figsize=(7.5, 3.6 * rows), layout="constrained")
+    # fixed margins (inches), not the constrained layout engine: it costs a second draw
+    # and a layout pass per saved figure (docs/performance.md)
+    total, top, bottom, gap = 3.6 * rows, 0.3 + (0.35 if title else 0.0), 0.55, 0.55
+    fig = Figure(figsize=(7.5, total))
+    fig.subplots_adjust(
+        left=0.85 / 7.5,
+        right=1.0 - 0.12 / 7.5,
+        top=1.0 - top / total,
+        bottom=bottom / total,
+        hspace=gap / ((total - top - bottom - (rows - 1) * gap) / rows),
+    )
     s = np.linspace(result.first_station, result.last_station, SAMPLES)
     ax = fig.add_subplot(rows, 1, 1)
     if result.n_bending:

@@ -55,7 +55,9 @@ def num(value: float | None, digits: int = 4) -> str:
     return "–" if value is None else f"{value:.{digits}g}"
 
 
-def report_blocks(results: Mapping[str, Any], plots: Iterable[str] = ()) -> list[Block]:
+def report_blocks(
+    results: Mapping[str, Any], plots: Iterable[str] = (), figures_written: bool = True
+) -> list[Block]:
     """The report of one run.
 
     Parameters
@@ -65,6 +67,9 @@ def report_blocks(results: Mapping[str, Any], plots: Iterable[str] = ()) -> list
     plots : iterable of str
         File names of the plots written beside the report; a figure is referenced only
         when its file exists.
+    figures_written : bool
+        ``False`` when the run wrote no figures on purpose (``servoelastic run
+        --no-plots``): the report says so at the top.
     """
     from servoelastic.report.verdict import verdict_blocks  # it builds on this module's blocks
 
@@ -75,6 +80,13 @@ def report_blocks(results: Mapping[str, Any], plots: Iterable[str] = ()) -> list
         blocks.append(Paragraph(str(case["description"])))
     source = "the bundled example" if case.get("file") is None else f"`{case['file']}`"
     blocks.append(Paragraph(f"Case: {source}; servoelastic {results['servoelastic_version']}."))
+    if not figures_written:
+        blocks.append(
+            Paragraph(
+                "Figures not written (servoelastic run --no-plots): every value is in the "
+                "tables below and in results.json; run without --no-plots for the figures."
+            )
+        )
     if case.get("overrides"):
         blocks.append(Bullets(tuple(f"override `--set {text}`" for text in case["overrides"])))
     blocks += verdict_blocks(results)

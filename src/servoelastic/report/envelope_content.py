@@ -115,7 +115,8 @@ def envelope_blocks(results: Mapping[str, Any], plots: Iterable[str] = ()) -> li
             Image(
                 "envelope.png",
                 "Critical dynamic pressure and altitude versus Mach (grey: constant altitude; "
-                "dashed: operating, dotted: limit dynamic pressure).",
+                "dashed: operating, dotted: limit dynamic pressure; a mirrored channel's rows "
+                "are its source's and are not drawn again).",
             )
         )
     return blocks

@@ -12,17 +12,18 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from servoelastic.pipeline import RunResult
+from servoelastic.plot.render import DPI
 from servoelastic.report.results import CaseSource, results_dict
 from servoelastic.report.writer import write_atomically
 
 if TYPE_CHECKING:
-    from matplotlib.figure import Figure
-
-#: Dots per inch of the PNG figures.
-DPI = 120
+    from servoelastic.envelope import Envelope
+    from servoelastic.plot.render import FigureJob
 
 
-def write_run(result: RunResult, target: Path, source: CaseSource) -> dict[str, Any]:
+def write_run(
+    result: RunResult, target: Path, source: CaseSource, plots: bool = True
+) -> dict[str, Any]:
     """Write a run's output directory and return the ``results.json`` dict.
 
     Parameters
@@ -33,6 +34,8 @@ def write_run(result: RunResult, target: Path, source: CaseSource) -> dict[str, 
         Output directory; created, or replaced when it is a previous output directory.
     source : CaseSource
         Case file and overrides, recorded in ``results.json``.
+    plots : bool
+        ``False``: no PNG figures (``servoelastic run --no-plots``); the report says so.
 
     Raises
     ------
@@ -42,14 +45,17 @@ def write_run(result: RunResult, target: Path, source: CaseSource) -> dict[str, 
     written: dict[str, Any] = {}
 
     def fill(directory: Path) -> None:
-        written.update(write_files(result, directory, source))
+        written.update(write_files(result, directory, source, plots))
 
     write_atomically(target, fill)
     return written
 
 
-def write_files(result: RunResult, directory: Path, source: CaseSource) -> dict[str, Any]:
-    """Write every output file into an existing ``directory`` (not atomic by itself)."""
+def write_files(
+    result: RunResult, directory: Path, source: CaseSource, plots: bool = True
+) -> dict[str, Any]:
+    """Write every output file into an existing ``directory`` (not atomic by itself);
+    ``plots=False`` writes no PNG figures."""
     from servoelastic.cli.common import to_json
     from servoelastic.report.content import report_blocks
     from servoelastic.report.csv import write_roots_csv, write_roots_npz
@@ -67,78 +73,149 @@ def write_files(result: RunResult, directory: Path, source: CaseSource) -> dict[
 
         write_envelope_csv(directory / "envelope.csv", result.envelope)
         files.append("envelope.csv")
-    plots = write_plots(result, directory)
-    files += plots
     files += write_trajectory_files(result, directory)
-    plots = [f for f in files if f.endswith(".png")]
+    figures = write_plots(result, directory) if plots else []
+    files += figures
     files += ["results.json", "report.md", "report.html"]
     results = results_dict(result, source, files)
     # through JSON text and back: the report reads exactly what results.json holds
     text = to_json(results)
     (directory / "results.json").write_text(text + "\n", encoding="utf-8")
     data: dict[str, Any] = json.loads(text)
-    blocks = report_blocks(data, plots)
+    blocks = report_blocks(data, figures, figures_written=plots)
     (directory / "report.md").write_text(render_markdown(blocks), encoding="utf-8")
     title = f"servoelastic report: {result.vehicle.name}"
-    figures = {name: (directory / name).read_bytes() for name in plots}  # embedded
-    (directory / "report.html").write_text(render_html(blocks, title, figures), encoding="utf-8")
+    embedded = {name: (directory / name).read_bytes() for name in figures}
+    (directory / "report.html").write_text(render_html(blocks, title, embedded), encoding="utf-8")
     return data
 
 
 def write_plots(result: RunResult, directory: Path) -> list[str]:
-    """Save the PNG figures of a run; returns their file names."""
-    from servoelastic.plot import stability as plots
-    from servoelastic.plot.margins import margin_study_figure
-    from servoelastic.plot.modes import mode_shapes_figure
+    """Save the PNG figures of a run (:func:`figure_jobs`, rendered in parallel processes
+    when there are several, :func:`servoelastic.plot.render.render_all`); returns their
+    file names."""
+    from servoelastic.plot.render import render_all
 
-    names: list[str] = []
+    return render_all(figure_jobs(result), directory)
 
-    def save(figure: Figure, file: str) -> None:
-        figure.savefig(directory / file, dpi=DPI)
-        names.append(file)
 
+def figure_jobs(result: RunResult) -> list[FigureJob]:
+    """The figures of a run, one job each; none for a mirrored channel (its report section
+    points at its source's figures, which would be the same), nor its rows of the envelope
+    figure."""
+    from servoelastic.plot.render import FigureJob
+
+    stability = "servoelastic.plot.stability:"
+    jobs: list[FigureJob] = []
     for name, run in result.channels.items():
+        if run.mirrored_from is not None:
+            continue
         st = run.stability
-        save(
-            plots.frequency_damping_figure(st.sweep, st.instabilities),
-            f"frequency_damping_{name}.png",
+        jobs.append(
+            FigureJob(
+                f"frequency_damping_{name}.png",
+                stability + "frequency_damping_figure",
+                (st.sweep, st.instabilities),
+            )
         )
-        save(plots.root_locus_figure(st.sweep), f"root_locus_{name}.png")
+        jobs.append(
+            FigureJob(f"root_locus_{name}.png", stability + "root_locus_figure", (st.sweep,))
+        )
         if st.gain_study is not None:
             nominal = None if run.model.loop is None else run.model.loop.gain
-            save(
-                plots.gain_study_figure(st.gain_study, nominal_gain=nominal),
-                f"gain_study_{name}.png",
+            jobs.append(
+                FigureJob(
+                    f"gain_study_{name}.png",
+                    stability + "gain_study_figure",
+                    (st.gain_study,),
+                    {"nominal_gain": nominal},
+                )
             )
         if st.mode_convergence is not None and st.mode_convergence.rows:
-            save(plots.mode_convergence_figure(st.mode_convergence), f"mode_convergence_{name}.png")
+            jobs.append(
+                FigureJob(
+                    f"mode_convergence_{name}.png",
+                    stability + "mode_convergence_figure",
+                    (st.mode_convergence,),
+                )
+            )
         if run.margins is not None:
-            figure = margin_study_figure(run.margins, result.vehicle.requirements)
-            save(figure, f"margins_{name}.png")
-    save(mode_shapes_figure(result.modes, title=result.vehicle.name), "mode_shapes.png")
+            jobs.append(
+                FigureJob(
+                    f"margins_{name}.png",
+                    "servoelastic.plot.margins:margin_study_figure",
+                    (run.margins, result.vehicle.requirements),
+                )
+            )
+    jobs.append(
+        FigureJob(
+            "mode_shapes.png",
+            "servoelastic.plot.modes:mode_shapes_figure",
+            (result.modes,),
+            {"title": result.vehicle.name},
+        )
+    )
     if result.envelope is not None:
-        from servoelastic.plot.envelope import envelope_figure
+        jobs.append(
+            FigureJob(
+                "envelope.png",
+                "servoelastic.plot.envelope:envelope_figure",
+                (_unmirrored(result), result.vehicle.requirements),
+            )
+        )
+    if result.trajectory is not None:
+        from servoelastic.report.trajectory import DAMPING_PLOT, PRESSURE_PLOT
 
-        save(envelope_figure(result.envelope, result.vehicle.requirements), "envelope.png")
-    return names
+        data = result.trajectory.to_dict()  # plain data
+        trajectory = "servoelastic.plot.trajectory:"
+        jobs.append(FigureJob(PRESSURE_PLOT, trajectory + "critical_pressure_figure", (data,)))
+        jobs.append(FigureJob(DAMPING_PLOT, trajectory + "damping_history_figure", (data,)))
+    return jobs
+
+
+def _unmirrored(result: RunResult) -> Envelope:
+    """The envelope without the rows of a mirrored channel whose crossings are its
+    source's at every Mach (the same objects: :func:`servoelastic.envelope` reuses them)."""
+    from dataclasses import replace
+    from types import MappingProxyType
+
+    envelope = result.envelope
+    assert envelope is not None
+    sources = {n: run.mirrored_from for n, run in result.channels.items() if run.mirrored_from}
+    copies = {
+        name
+        for name, source in sources.items()
+        if all(
+            name in p.channels and p.channels.get(source) is p.channels[name]
+            for p in envelope.points
+        )
+    }
+    if not copies:
+        return envelope
+    points = tuple(
+        replace(
+            p, channels=MappingProxyType({k: v for k, v in p.channels.items() if k not in copies})
+        )
+        for p in envelope.points
+    )
+    return replace(envelope, points=points)
 
 
 def write_trajectory_files(result: RunResult, directory: Path) -> list[str]:
-    """``trajectory.csv`` and the trajectory plots (nothing without a trajectory)."""
+    """``trajectory.csv`` (nothing without a trajectory; its plots are in :func:`figure_jobs`)."""
     if result.trajectory is None:
         return []
-    from servoelastic.plot.trajectory import critical_pressure_figure, damping_history_figure
-    from servoelastic.report.trajectory import (
-        DAMPING_PLOT,
-        PRESSURE_PLOT,
-        write_trajectory_csv,
-    )
+    from servoelastic.report.trajectory import write_trajectory_csv
 
-    data = result.trajectory.to_dict()
-    write_trajectory_csv(directory / "trajectory.csv", data)
-    critical_pressure_figure(data).savefig(directory / PRESSURE_PLOT, dpi=DPI)
-    damping_history_figure(data).savefig(directory / DAMPING_PLOT, dpi=DPI)
-    return ["trajectory.csv", PRESSURE_PLOT, DAMPING_PLOT]
+    write_trajectory_csv(directory / "trajectory.csv", result.trajectory.to_dict())
+    return ["trajectory.csv"]
 
 
-__all__ = ["DPI", "write_files", "write_plots", "write_run", "write_trajectory_files"]
+__all__ = [
+    "DPI",
+    "figure_jobs",
+    "write_files",
+    "write_plots",
+    "write_run",
+    "write_trajectory_files",
+]

@@ -1,0 +1,136 @@
+"""Render figures to PNG files: one job per file, in two worker processes when it pays.
+
+A :class:`FigureJob` names the function that builds a figure (``"module:function"``) and
+its arguments (frozen dataclasses, arrays, plain values: anything picklable), so a job is a
+pure function of plain data that writes one PNG and can run in another process. The
+workers come from a ``forkserver`` context: its server is a fresh interpreter that imports
+matplotlib and the plot modules once (:data:`PRELOAD`); each worker is forked from it, so
+neither the main job nor the workers pay matplotlib's import twice, and no worker is
+forked from a process that has other threads running (the CLI's progress spinner).
+
+Parallel rendering shortens the wall time, not the CPU time (the server's start-up adds a
+little); the CPU savings are in what is drawn (docs/performance.md).
+"""
+
+from __future__ import annotations
+
+import importlib
+import os
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from types import MappingProxyType
+from typing import Any
+
+#: Dots per inch of the PNG figures.
+DPI = 120
+
+#: Worker processes for :func:`render_all`.
+WORKERS = 2
+
+#: Modules the forkserver imports once, before forking the workers.
+PRELOAD = [
+    "servoelastic.plot.render",
+    "matplotlib.figure",
+    "matplotlib.backends.backend_agg",
+    "servoelastic.plot.stability",
+    "servoelastic.plot.margins",
+    "servoelastic.plot.modes",
+]
+
+
+@dataclass(frozen=True)
+class FigureJob:
+    """One PNG: ``builder(*args, **kwargs).savefig(directory / file, dpi=DPI)``.
+
+    Attributes
+    ----------
+    file : str
+        File name of the PNG (no directory).
+    builder : str
+        ``"package.module:function"``: a function returning a matplotlib ``Figure``.
+    args : tuple
+        Positional arguments of ``builder`` (picklable).
+    kwargs : mapping
+        Keyword arguments of ``builder`` (picklable).
+    """
+
+    file: str
+    builder: str
+    args: tuple[Any, ...] = ()
+    kwargs: Mapping[str, Any] = field(default_factory=dict)
+
+
+def render(job: FigureJob, directory: str | Path) -> str:
+    """Build ``job``'s figure, save it as ``directory / job.file`` and return the file name."""
+    module, name = job.builder.split(":")
+    figure = getattr(importlib.import_module(module), name)(*job.args, **dict(job.kwargs))
+    figure.savefig(Path(directory) / job.file, dpi=DPI)
+    return job.file
+
+
+def usable_cpus() -> int:
+    """CPUs this process may run on (its affinity mask where the platform has one)."""
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # pragma: no cover - macOS, Windows
+        return os.cpu_count() or 1
+
+
+def render_all(
+    jobs: Sequence[FigureJob], directory: str | Path, workers: int | None = None
+) -> list[str]:
+    """Render every job into ``directory``; returns the file names in the order of ``jobs``.
+
+    In-process when there is only one job, one usable CPU or ``workers <= 1``; otherwise in
+    ``workers`` (default :data:`WORKERS`) processes, all in-process again if the pool
+    breaks. An interruption (Ctrl-C, SIGTERM) cancels the jobs not started and waits for
+    the running ones, so no worker writes into a directory being removed.
+    """
+    workers = min(WORKERS if workers is None else workers, len(jobs), usable_cpus())
+    if workers <= 1:
+        return [render(job, directory) for job in jobs]
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor
+    from multiprocessing.reduction import ForkingPickler
+
+    # results hold read-only mappings (MappingProxyType), which pickle cannot copy;
+    # multiprocessing's own pickler sends them as plain dicts re-wrapped on arrival
+    ForkingPickler.register(MappingProxyType, _reduce_mapping_proxy)
+    context = multiprocessing.get_context("forkserver")
+    context.set_forkserver_preload(PRELOAD)
+    from concurrent.futures.process import BrokenProcessPool
+
+    pool = ProcessPoolExecutor(max_workers=workers, mp_context=context, initializer=_quiet)
+    try:
+        futures = [pool.submit(render, job, str(directory)) for job in jobs]
+        names = [future.result() for future in futures]
+    except BrokenProcessPool:  # a worker could not start or died: draw them here instead
+        pool.shutdown(wait=True, cancel_futures=True)
+        return [render(job, directory) for job in jobs]
+    except BaseException:
+        pool.shutdown(wait=True, cancel_futures=True)
+        raise
+    pool.shutdown(wait=True)
+    return names
+
+
+def _reduce_mapping_proxy(
+    proxy: MappingProxyType[Any, Any],
+) -> tuple[Callable[[dict[Any, Any]], MappingProxyType[Any, Any]], tuple[dict[Any, Any]]]:
+    return _mapping_proxy, (dict(proxy),)
+
+
+def _mapping_proxy(items: dict[Any, Any]) -> MappingProxyType[Any, Any]:
+    return MappingProxyType(items)
+
+
+def _quiet() -> None:
+    # Ctrl-C reaches the whole process group: the main process handles it (cancels and
+    # waits, see render_all); a worker leaves it alone rather than die with a traceback
+    import signal
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+__all__ = ["DPI", "PRELOAD", "WORKERS", "FigureJob", "render", "render_all", "usable_cpus"]
