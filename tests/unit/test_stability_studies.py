@@ -208,3 +208,68 @@ def test_kept_root_cube_follows_the_nominal_branch_order() -> None:
     np.testing.assert_allclose(
         np.sort_complex(nominal), np.sort_complex(result.sweep.roots), rtol=0, atol=1e-9 * scale
     )
+
+
+@pytest.mark.parametrize("bending_modes", [4, 6])
+def test_gain_study_exact_path_equals_the_sweep_path(bending_modes: int) -> None:
+    """Independent model: the same gain study through the tracked sweep (``keep_roots=True``
+    takes it, whatever the size) and through the exact pencils (the default up to
+    ``EXACT_MAX_STATES``): same onsets and frequencies to 1e-8 (both are refined to
+    rounding; the tolerance leaves four decades), also at gains where there is none."""
+    model = vehicle_like_model(bending_modes)
+    gains = np.linspace(0.0, 3.0, 7)
+    exact = gain_study(model, gains, GRID).points
+    swept = gain_study(model, gains, GRID, keep_roots=True).points
+    assert sum(p.flutter_dynamic_pressure is not None for p in exact) >= 3
+    for e, s in zip(exact, swept, strict=True):
+        for got, want in [
+            (e.flutter_dynamic_pressure, s.flutter_dynamic_pressure),
+            (e.flutter_frequency_hz, s.flutter_frequency_hz),
+            (e.divergence_dynamic_pressure, s.divergence_dynamic_pressure),
+        ]:
+            assert (got is None) == (want is None)
+            if want is not None:
+                assert got == pytest.approx(want, rel=1e-8, abs=1e-12)
+
+
+def test_mode_convergence_exact_rows_equal_the_sweep_rows(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Rows from the exact pencils equal the rows from the labelled sweep (forced by a size
+    limit of 0 states) to 1e-8, the rigid divergence at 0 Pa included."""
+    import servoelastic.stability.convergence as convergence
+
+    counts = [1, 2, 4]
+
+    def build(count: int) -> ChannelModel:
+        return vehicle_like_model(count).with_gain(1.0)
+
+    exact = mode_convergence(build, counts, GRID).rows
+    monkeypatch.setattr(convergence, "EXACT_MAX_STATES", 0)
+    swept = mode_convergence(build, counts, GRID).rows
+    assert any(r.flutter_dynamic_pressure is not None for r in exact)
+    for e, s in zip(exact, swept, strict=True):
+        for got, want in [
+            (e.flutter_dynamic_pressure, s.flutter_dynamic_pressure),
+            (e.flutter_frequency_hz, s.flutter_frequency_hz),
+            (e.divergence_dynamic_pressure, s.divergence_dynamic_pressure),
+        ]:
+            assert (got is None) == (want is None)
+            if want is not None:
+                assert got == pytest.approx(want, rel=1e-8, abs=1e-12)
+
+
+def test_gain_study_streamed_in_slices_is_the_same(monkeypatch: pytest.MonkeyPatch) -> None:
+    """A stack budget of one byte (one gain per block, one grid point per eigenvalue call)
+    gives bit for bit the tracked roots and points of the default blocks: slicing changes
+    the memory, not the numbers."""
+    import importlib
+
+    module = importlib.import_module("servoelastic.stability.gain_study")  # not the function
+    model = vehicle_like_model(4)
+    gains = [0.5, 1.0, 2.0]
+    whole = gain_study(model, gains, GRID, keep_roots=True)
+    monkeypatch.setattr(module, "STACK_BYTES", 1)
+    sliced = gain_study(model, gains, GRID, keep_roots=True)
+    assert whole.roots is not None and sliced.roots is not None
+    np.testing.assert_array_equal(sliced.roots, whole.roots)
+    assert sliced.points == whole.points
+    assert sliced.branch_labels == whole.branch_labels

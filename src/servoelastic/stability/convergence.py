@@ -10,10 +10,14 @@ from __future__ import annotations
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
+import numpy as np
+
 from servoelastic.model.channel import ChannelModel
 from servoelastic.stability.crossings import Instability, find_instabilities
+from servoelastic.stability.exact import EXACT_MAX_STATES, lowest_onsets
 from servoelastic.stability.restrained import restrained_divergence
-from servoelastic.stability.sweep import sweep_roots
+from servoelastic.stability.structural import deflate_structural
+from servoelastic.stability.sweep import _grid, sweep_roots
 from servoelastic.vehicle import FloatArray
 
 
@@ -104,19 +108,15 @@ def mode_convergence(
     for done, count in enumerate(counts, start=1):
         model = build(int(count))
         channel = model.channel
-        found = find_instabilities(model, sweep_roots(model, dynamic_pressure))
-        flutter = _lowest(found, "flutter")
-        divergence = _lowest(found, "divergence")
+        divergence, flutter, frequency_hz = _critical(model, dynamic_pressure)
         torsion = mode_kind(channel) == "torsion"
         rows.append(
             ModeConvergenceRow(
                 bending_modes=None if torsion else int(count),
                 torsion_modes=int(count) if torsion else None,
-                divergence_dynamic_pressure=None
-                if divergence is None
-                else divergence.dynamic_pressure,
-                flutter_dynamic_pressure=None if flutter is None else flutter.dynamic_pressure,
-                flutter_frequency_hz=None if flutter is None else flutter.frequency_hz,
+                divergence_dynamic_pressure=divergence,
+                flutter_dynamic_pressure=flutter,
+                flutter_frequency_hz=frequency_hz,
                 restrained_divergence_dynamic_pressure=restrained_divergence(model),
             )
         )
@@ -129,6 +129,31 @@ def mode_kind(channel: str) -> str:
     """The kind of elastic mode a channel's model carries: roll couples the torsion
     modes, pitch and yaw the bending modes."""
     return "torsion" if channel == "roll" else "bending"
+
+
+def _critical(
+    model: ChannelModel, dynamic_pressure: FloatArray
+) -> tuple[float | None, float | None, float | None]:
+    """Lowest divergence onset (Pa), lowest flutter onset (Pa) and its frequency (Hz) on
+    the grid's range: from the exact pencils (:mod:`.exact`) up to
+    :data:`.exact.EXACT_MAX_STATES` deflated states, from the labelled sweep beyond."""
+    q = _grid(dynamic_pressure)
+    deflation = deflate_structural(model.A0, model.A1)
+    if deflation.A0.shape[0] <= EXACT_MAX_STATES:
+        exact_flutter, exact_divergence = lowest_onsets(deflation, float(q[0]), float(q[-1]))
+        return (
+            None if exact_divergence is None else exact_divergence.dynamic_pressure,
+            None if exact_flutter is None else exact_flutter.dynamic_pressure,
+            None if exact_flutter is None else exact_flutter.frequency / (2 * np.pi),
+        )
+    found = find_instabilities(model, sweep_roots(model, q))
+    flutter = _lowest(found, "flutter")
+    divergence = _lowest(found, "divergence")
+    return (
+        None if divergence is None else divergence.dynamic_pressure,
+        None if flutter is None else flutter.dynamic_pressure,
+        None if flutter is None else flutter.frequency_hz,
+    )
 
 
 def _lowest(found: tuple[Instability, ...], kind: str) -> Instability | None:

@@ -213,14 +213,53 @@ def exact_crossings(
     )
 
 
+#: Relative (to the range) distance of the side points that classify a crossing whose
+#: first-order slope is undefined, and the tolerance that puts a crossing at ``q_min``.
+SIDE_RTOL = 1e-6
+EDGE_RTOL = 1e-9
+
+
 def lowest_onsets(
     deflation: Deflation, q_min: float, q_max: float
 ) -> tuple[ExactCrossing | None, ExactCrossing | None]:
-    """The lowest flutter onset and the lowest divergence onset on ``[q_min, q_max]`` (Pa)."""
-    flutter, divergence = exact_crossings(deflation, q_min, q_max)
-    first_flutter = next((c for c in flutter if c.onset), None)
-    first_divergence = next((c for c in divergence if c.onset), None)
-    return first_flutter, first_divergence
+    """The lowest flutter onset and the lowest divergence onset on ``[q_min, q_max]`` (Pa).
+
+    As a sweep starting at ``q_min`` sees them: a crossing within ``EDGE_RTOL`` of the
+    range of ``q_min`` (either side) counts, at ``q_min`` (a root on the axis at the first
+    grid point that then moves right, e.g. the rigid double zero root at ``qbar = 0`` splitting into
+    ``+-sigma``); a crossing whose first-order slope is undefined (a defective root) is an
+    onset when more roots of its kind are in the right half plane just after it than just
+    before (``SIDE_RTOL`` of the range either side).
+    """
+    span = max(abs(q_max - q_min), 1.0)
+    flutter, divergence = exact_crossings(deflation, q_min - EDGE_RTOL * span, q_max)
+    found = []
+    for crossings in (flutter, divergence):
+        onsets = (_classified(deflation, c, q_min, span) for c in crossings)
+        found.append(next((c for c in onsets if c.onset), None))
+    return found[0], found[1]
+
+
+def _classified(deflation: Deflation, c: ExactCrossing, q_min: float, span: float) -> ExactCrossing:
+    # rounding puts a crossing at q_min a few ulps of the pencil's scale either side
+    edge = c.dynamic_pressure <= q_min + EDGE_RTOL * span
+    q = q_min if edge else c.dynamic_pressure
+    onset = c.onset
+    if onset is None:
+        delta = SIDE_RTOL * span
+        before = _unstable(deflation, max(q - delta, q_min - delta), c.kind)
+        after = _unstable(deflation, q + delta, c.kind)
+        onset = None if before == after else after > before
+    return ExactCrossing(c.kind, q, c.frequency, onset)
+
+
+def _unstable(deflation: Deflation, q: float, kind: str) -> int:
+    """Roots of ``kind`` (real for divergence, complex for flutter) in the right half plane."""
+    values = np.linalg.eigvals(deflation.A0 + q * deflation.A1)
+    band = ZERO_RTOL * max(float(np.max(np.abs(values))), np.finfo(float).tiny)
+    real = np.abs(values.imag) <= band
+    right = values.real > band
+    return int(np.count_nonzero(right & (real if kind == "divergence" else ~real)))
 
 
 __all__ = [

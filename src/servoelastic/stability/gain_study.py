@@ -11,6 +11,7 @@ from threadpoolctl import threadpool_limits
 
 from servoelastic.model.channel import ChannelModel
 from servoelastic.stability.crossings import Crossing, resolved_crossings
+from servoelastic.stability.exact import EXACT_MAX_STATES, lowest_onsets
 from servoelastic.stability.structural import Deflation, deflate_structural
 from servoelastic.stability.sweep import _grid, start_labels, with_structural
 from servoelastic.stability.tracking import track
@@ -113,7 +114,10 @@ def gain_study(
 
     Notes
     -----
-    Per gain the structural zeros are deflated exactly; then for blocks of
+    Per gain the structural zeros are deflated exactly. Without ``keep_roots``, a deflated
+    pencil of at most :data:`.exact.EXACT_MAX_STATES` states gets its critical values from
+    the exact pencils (:func:`.exact.lowest_onsets`: every crossing on ``[q[0], q[-1]]``,
+    also one a grid would step over). Otherwise, for blocks of
     :data:`BLOCK` gains the whole (gain, qbar) grid is stacked into one batched
     ``np.linalg.eigvals`` call and tracked at once by eigenvalue distance (no
     eigenvectors: the cheap path); sign changes are found on all branches at once, and only
@@ -132,7 +136,16 @@ def gain_study(
     with threadpool_limits(1):
         start = 0
         while start < values.size:
-            block = _next_block(loop.A0, loop_product, loop.A1, values, start)
+            if not keep_roots:
+                gain = float(values[start])
+                deflation = deflate_structural(loop.A0 + gain * loop_product, loop.A1)
+                if deflation.A0.shape[0] <= EXACT_MAX_STATES:
+                    points.append(_exact_point(gain, deflation, q))
+                    start += 1
+                    if progress is not None:
+                        progress(start, values.size)
+                    continue
+            block = _next_block(loop.A0, loop_product, loop.A1, values, start, q.size)
             moving_block = _tracked_block(block, q)
             for deflation, moving, gain in zip(
                 block, moving_block, values[start : start + len(block)], strict=True
@@ -160,21 +173,37 @@ def gain_study(
     )
 
 
-#: Gains solved in one batched eigenvalue call (memory ~ BLOCK * nq * n^2 * 16 bytes).
+#: Most gains solved in one batched eigenvalue call.
 BLOCK = 10
+
+#: Bytes of one batched eigenvalue stack (gains x grid points x m x m, float64): blocks
+#: hold fewer gains, and a single gain's grid is solved in slices, to stay below it, so a
+#: large model on a fine grid streams through instead of stacking gigabytes.
+STACK_BYTES = 32 * 2**20
 
 
 def _next_block(
-    A0: FloatArray, loop_product: FloatArray, A1: FloatArray, gains: FloatArray, start: int
+    A0: FloatArray,
+    loop_product: FloatArray,
+    A1: FloatArray,
+    gains: FloatArray,
+    start: int,
+    points: int,
 ) -> list[Deflation]:
-    """Deflated pencils of the next gains, as many as :data:`BLOCK` of one reduced size
-    (the structural zeros can differ between gains, e.g. with the loop open)."""
+    """Deflated pencils of the next gains of one reduced size (the structural zeros can
+    differ between gains, e.g. with the loop open): at most :data:`BLOCK`, and no more
+    than fit ``points`` grid points in :data:`STACK_BYTES`."""
     block: list[Deflation] = []
+    limit = BLOCK
     for gain in gains[start : start + BLOCK]:
         deflation = deflate_structural(A0 + gain * loop_product, A1)
         if block and deflation.A0.shape != block[0].A0.shape:
             break
         block.append(deflation)
+        size = deflation.A0.shape[0]
+        limit = min(BLOCK, max(1, STACK_BYTES // max(points * size * size * 8, 1)))
+        if len(block) >= limit:
+            break
     return block
 
 
@@ -185,8 +214,26 @@ def _tracked_block(block: list[Deflation], q: FloatArray) -> NDArray[np.complex1
         return np.zeros((len(block), q.size, 0), dtype=complex)
     A0 = np.stack([d.A0 for d in block])[:, None]
     A1 = np.stack([d.A1 for d in block])[:, None]
-    values = np.linalg.eigvals(A0 + q[None, :, None, None] * A1).astype(complex)
+    m = A0.shape[-1]
+    step = max(1, STACK_BYTES // (len(block) * m * m * 8))
+    values = np.empty((len(block), q.size, m), dtype=complex)
+    for k in range(0, q.size, step):  # slices of the grid: the stack stays within budget
+        stack = q[None, k : k + step, None, None] * A1
+        stack += A0
+        values[:, k : k + step] = np.linalg.eigvals(stack)
     return np.take_along_axis(values, track(values), axis=-1)
+
+
+def _exact_point(gain: float, deflation: Deflation, q: FloatArray) -> GainPoint:
+    """The critical values at one gain from the exact pencils (:mod:`.exact`), over the
+    grid's range ``[q[0], q[-1]]``: no sweep, and no crossing missed between grid points."""
+    flutter, divergence = lowest_onsets(deflation, float(q[0]), float(q[-1]))
+    return GainPoint(
+        gain=gain,
+        flutter_dynamic_pressure=None if flutter is None else flutter.dynamic_pressure,
+        flutter_frequency_hz=None if flutter is None else flutter.frequency / (2 * np.pi),
+        divergence_dynamic_pressure=None if divergence is None else divergence.dynamic_pressure,
+    )
 
 
 def _point(gain: float, flutter: Crossing | None, divergence: Crossing | None) -> GainPoint:
