@@ -18,6 +18,7 @@ BENCHMARKS = (
     ["bench_envelope.py"],
     ["bench_trajectory.py", "--points", "100"],
     ["bench_study.py", "--repeats", "1", "--samples", "16"],
+    ["bench_memory.py"],
 )
 
 
