@@ -135,6 +135,7 @@ def _margins(
     omega_max: float | None,
     overrides: list[str],
 ) -> None:
+    from servoelastic.case.guards import stage
     from servoelastic.margins.study import analyse_loop, clearance_rows
 
     vehicle = load_vehicle(case, overrides)
@@ -180,9 +181,10 @@ def _margins(
     naming_grid = None if sweep_grid is None else sweep_grid.values()
     with threadpool_limits(1):
         for name in (c for c in CHANNELS if c in models):
-            analysis = analyse_loop(
-                models[name], dynamic_pressure, omega_min, omega_max, naming_grid
-            )
+            with user_errors(), stage("margins"):
+                analysis = analyse_loop(
+                    models[name], dynamic_pressure, omega_min, omega_max, naming_grid
+                )
             analyses[name] = analysis
             entry = analysis.to_dict()
             entry["loop_gain"] = models[name].loop.gain  # type: ignore[union-attr]
@@ -197,9 +199,10 @@ def _margins(
                 for b in analysis.margins.branches
             ]
             if vehicle.requirements is not None:
-                rows = clearance_rows(
-                    models[name], vehicle.requirements, omega_min, omega_max, naming_grid
-                )
+                with user_errors(), stage("margins"):
+                    rows = clearance_rows(
+                        models[name], vehicle.requirements, omega_min, omega_max, naming_grid
+                    )
                 entry["clearance"] = [r.to_dict() for r in rows]
             document["channels"][name] = entry
     written: list[Path] = []
