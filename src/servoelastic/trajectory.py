@@ -13,6 +13,12 @@ time's Mach number and speed, then per channel
   propellant gives the same numbers), and the margin ``qbar_crit / qbar(t)``;
 * at a thinned set of points, the loop's gain and phase margins at ``qbar(t)``.
 
+With a non-zero roll rate (the trajectory's ``roll_rate`` column, else ``[flight]
+roll_rate``) anywhere, pitch and yaw are one coupled ``pitch_yaw`` channel at EVERY point
+(at ``p = 0`` it is the two planes, uncoupled), so each channel is one history; each point
+also keeps the rigid body's ``M_alpha / I_y`` and ``I_x / I_y`` for roll resonance and the
+gyroscopic stability factor in time (:mod:`servoelastic.trajectory_spin`).
+
 Quasi-steady, frozen mass: jet damping and the variable-mass terms are left out
 (docs/trajectory.md). Points are independent, so they run in worker processes.
 """
@@ -31,6 +37,7 @@ from servoelastic.trajectory_result import (
     TrajectoryPoint,
     TrajectoryResult,
 )
+from servoelastic.trajectory_spin import case_roll_rate, rigid_spin_terms, spinning
 from servoelastic.vehicle import Flight, FloatArray, Trajectory, Vehicle
 
 if TYPE_CHECKING:
@@ -83,6 +90,10 @@ def flight_history(
         fraction = fraction_from_burn_time(trajectory.time, trajectory.burn_time)
     else:
         fraction = np.full(trajectory.time.shape, structure.propellant_fraction)
+    if trajectory.roll_rate is not None:
+        roll_rate = np.asarray(trajectory.roll_rate, dtype=float)
+    else:  # today's behaviour: the case's roll rate at every point
+        roll_rate = np.full(trajectory.time.shape, case_roll_rate(vehicle))
     return FlightHistory(
         time=trajectory.time,
         altitude=trajectory.altitude,
@@ -93,6 +104,7 @@ def flight_history(
         thrust=None
         if vehicle.propulsion is None
         else np.array([vehicle.propulsion.thrust_at(float(t)) for t in trajectory.time]),
+        roll_rate=roll_rate,
     )
 
 
@@ -106,11 +118,17 @@ def analysed_indices(history: FlightHistory, every: int) -> list[int]:
 
 
 def vehicle_at(
-    vehicle: Vehicle, mach: float, speed: float, fraction: float, thrust: float | None = None
+    vehicle: Vehicle,
+    mach: float,
+    speed: float,
+    fraction: float,
+    thrust: float | None = None,
+    roll_rate: float | None = None,
 ) -> Vehicle:
-    """The vehicle at one flight point: that Mach, speed (m/s), propellant fraction and
-    (with ``[propulsion]``) thrust ``thrust`` (N; None keeps the case's). The axial load's
-    inertia relief then uses that point's mass (``propulsion/axial.py``)."""
+    """The vehicle at one flight point: that Mach, speed (m/s), propellant fraction,
+    (with ``[propulsion]``) thrust ``thrust`` (N; None keeps the case's) and roll rate
+    (rad/s; None keeps the case's). The axial load's inertia relief then uses that point's
+    mass (``propulsion/axial.py``)."""
     from servoelastic.structure.burn import structure_at
 
     propulsion = vehicle.propulsion
@@ -118,11 +136,10 @@ def vehicle_at(
         propulsion = replace(propulsion, thrust=float(thrust))
     return replace(
         vehicle,
-        # the case's roll rate (a spinning vehicle's pitch_yaw channel) at every point
         flight=Flight(
             mach=float(mach),
             speed=float(speed),
-            roll_rate=0.0 if vehicle.flight is None else vehicle.flight.roll_rate,
+            roll_rate=case_roll_rate(vehicle) if roll_rate is None else float(roll_rate),
         ),
         structure=structure_at(vehicle.structure, float(fraction)),
         trajectory=None,
@@ -136,16 +153,21 @@ def analyse_point(
     dynamic_pressure: float,
     with_margins: bool,
     branches: bool = True,
+    coupled: bool = False,
 ) -> TrajectoryPoint:
     """Roots at ``dynamic_pressure`` (Pa), critical dynamic pressures and (optionally)
     loop margins of every channel of ``vehicle`` (already at the point's condition).
+
+    ``coupled=True`` (a spinning trajectory) builds the ``pitch_yaw`` channel even where
+    this point's roll rate is 0 (the two planes, uncoupled) and keeps the rigid body's
+    ``M_alpha / I_y`` (1/(Pa s^2)) and ``I_x / I_y`` for the spin verdicts in time.
 
     ``branches=False`` takes the gain study's path for the critical dynamic pressures of
     a channel with a loop (batched eigenvalues without eigenvectors, the same refinement:
     the same values as the sweep, for less work) and leaves the crossing branches
     unnamed; ``True`` runs the labelled sweep of a plain ``run``."""
     from servoelastic.aero.model import aerodynamics
-    from servoelastic.model.build import channel_models
+    from servoelastic.model.build import channel_model, channel_models, roll_applicable
     from servoelastic.structure.modes import free_free_modes
 
     analysis = vehicle.analysis
@@ -154,7 +176,12 @@ def analyse_point(
     grid = analysis.dynamic_pressure.values()
     modes = free_free_modes(vehicle.structure, analysis.bending_modes, analysis.torsion_modes)
     aero = aerodynamics(vehicle.aerodynamics, vehicle.flight, modes.cg_station)
-    models = channel_models(vehicle, modes, aero)
+    if coupled:
+        names = ["pitch_yaw", *(["roll"] if roll_applicable(vehicle, modes) else [])]
+        models = {name: channel_model(vehicle, modes, aero, name) for name in names}
+    else:
+        models = channel_models(vehicle, modes, aero)
+    moment_slope, inertia_ratio = rigid_spin_terms(models, modes) if coupled else (None, None)
     channels: dict[str, ChannelPoint] = {}
     for name, model in models.items():
         source = channels.get(model.mirrored_from or "")
@@ -169,6 +196,8 @@ def analyse_point(
         cg_station=modes.cg_station,
         first_bending_hz=float(first_bending),
         channels=channels,
+        moment_slope=moment_slope,
+        inertia_ratio=inertia_ratio,
     )
 
 
@@ -235,7 +264,7 @@ def _finite(value: float) -> float | None:
     return float(value) if np.isfinite(value) else None
 
 
-Job = tuple[Vehicle, float, float, bool, bool]
+Job = tuple[Vehicle, float, float, bool, bool, bool]
 
 
 def _point_job(args: Job) -> TrajectoryPoint:
@@ -281,6 +310,7 @@ def analyse_trajectory(
         raise ValueError("the case has no [trajectory]")
     history = flight_history(vehicle, trajectory, atmosphere)
     kept = analysed_indices(history, trajectory.every)
+    coupled = spinning(vehicle, history)
     margin_step = max(1, -(-len(kept) // MARGIN_POINTS))
     jobs: list[Job] = [
         (
@@ -290,11 +320,13 @@ def analyse_trajectory(
                 history.speed[i],
                 history.propellant_fraction[i],
                 None if history.thrust is None else float(history.thrust[i]),
+                None if history.roll_rate is None else float(history.roll_rate[i]),
             ),
             float(history.time[i]),
             float(history.dynamic_pressure[i]),
             k % margin_step == 0 or k == len(kept) - 1,
             False,
+            coupled,
         )
         for k, i in enumerate(kept)
     ]
@@ -319,7 +351,7 @@ def analyse_trajectory(
     }
     with threadpool_limits(1):
         for k in sorted(smallest):
-            points[k] = _point_job((*jobs[k][:4], True))
+            points[k] = _point_job((*jobs[k][:4], True, coupled))
     return replace(result, points=tuple(points)) if smallest else result
 
 

@@ -5,18 +5,22 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import NDArray
 
 from servoelastic.vehicle import FloatArray
 
+if TYPE_CHECKING:
+    from servoelastic.trajectory_spin import TrajectorySpin
+
 
 @dataclass(frozen=True)
 class FlightHistory:
     """Every trajectory point: time (s), altitude (m), Mach, speed (m/s), dynamic pressure
-    (Pa), remaining propellant fraction (0 .. 1) and thrust (N; None without
-    ``[propulsion]``)."""
+    (Pa), remaining propellant fraction (0 .. 1), thrust (N; None without
+    ``[propulsion]``) and roll rate (rad/s; None: not given, no spin)."""
 
     time: FloatArray
     altitude: FloatArray
@@ -25,6 +29,7 @@ class FlightHistory:
     dynamic_pressure: FloatArray
     propellant_fraction: FloatArray
     thrust: FloatArray | None = None
+    roll_rate: FloatArray | None = None
 
 
 @dataclass(frozen=True)
@@ -107,14 +112,17 @@ class ChannelPoint:
 
 @dataclass(frozen=True)
 class TrajectoryPoint:
-    """One analysed point: time (s), mass (kg), CG (m), first bending frequency (Hz) and
-    each channel's :class:`ChannelPoint`."""
+    """One analysed point: time (s), mass (kg), CG (m), first bending frequency (Hz),
+    each channel's :class:`ChannelPoint` and, on a spinning trajectory, the rigid body's
+    ``M_alpha / I_y`` per unit dynamic pressure (1/(Pa s^2)) and ``I_x / I_y`` (-)."""
 
     time: float
     mass: float
     cg_station: float
     first_bending_hz: float
     channels: Mapping[str, ChannelPoint]
+    moment_slope: float | None = None
+    inertia_ratio: float | None = None
 
 
 @dataclass(frozen=True)
@@ -179,6 +187,23 @@ class TrajectoryResult:
                 best = (value, k, crit[1])
         return best
 
+    def spin(self) -> TrajectorySpin | None:
+        """Roll resonance and gyroscopic stability along a spinning trajectory (None when
+        no point spins: every channel is then today's pitch and yaw)."""
+        from servoelastic.trajectory_spin import TrajectorySpin
+
+        if self.history.roll_rate is None or not self.points:
+            return None
+        if any(p.moment_slope is None or p.inertia_ratio is None for p in self.points):
+            return None
+        return TrajectorySpin(
+            time=self.column("time"),
+            roll_rate=self.column("roll_rate"),
+            dynamic_pressure=self.column("dynamic_pressure"),
+            moment_slope=np.array([p.moment_slope for p in self.points], dtype=float),
+            inertia_ratio=np.array([p.inertia_ratio for p in self.points], dtype=float),
+        )
+
     def verdict(self) -> TrajectoryVerdict:
         """Smallest margin over channels and time; any unstable root at any time."""
         best: tuple[float, float, str, str] | None = None
@@ -234,6 +259,7 @@ class TrajectoryResult:
             "cg_station": [p.cg_station for p in self.points],
             "first_bending_hz": [p.first_bending_hz for p in self.points],
             "channels": channels,
+            "spin": None if (spin := self.spin()) is None else spin.to_dict(),
             "verdict": self.verdict().to_dict(),
         }
 

@@ -230,6 +230,8 @@ class Trajectory:
         At least one is given; the other comes from the standard atmosphere.
     mass : ndarray or None
         Total vehicle mass, kg; the remaining propellant is ``mass - dry mass``.
+    roll_rate : ndarray or None
+        Roll rate, rad/s, at each time; None: ``flight.roll_rate`` at every point.
     burn_time : float or None
         Without ``mass``: the propellant burns linearly from t = 0 to ``burn_time`` (s).
     every : int
@@ -245,6 +247,7 @@ class Trajectory:
     mass: FloatArray | None = None
     burn_time: float | None = None
     every: int = 1
+    roll_rate: FloatArray | None = None
     source: str = "[trajectory]"
 
 

@@ -201,7 +201,10 @@ def verdict(result: RunResult) -> Verdict:
         for point in (() if result.envelope is None else result.envelope.points)
         for note in point.warnings
     )
-    return Verdict(passed, channels, result.warnings + envelope_notes)
+    # roll resonance and gyroscopic stability in time (servoelastic.trajectory_spin)
+    spin = None if result.trajectory is None else result.trajectory.spin()
+    spin_notes = () if spin is None else tuple(f"trajectory: {w}" for w in spin.warnings())
+    return Verdict(passed, channels, result.warnings + envelope_notes + spin_notes)
 
 
 def channel_verdict(

@@ -54,7 +54,12 @@ class TrajectoryChannelVerdict:
 def trajectory_channel_verdict(
     trajectory: TrajectoryResult, channel: str
 ) -> TrajectoryChannelVerdict | None:
-    """``channel`` judged along ``trajectory`` (None when it was not analysed there)."""
+    """``channel`` judged along ``trajectory`` (None when it was not analysed there).
+
+    A spinning trajectory's coupled ``pitch_yaw`` channel judges the fixed condition's
+    ``pitch`` and ``yaw`` (a case flown with a roll rate only along its trajectory)."""
+    if channel in ("pitch", "yaw") and "pitch_yaw" in trajectory.channel_names:
+        channel = "pitch_yaw"
     if channel not in trajectory.channel_names:
         return None
     times = trajectory.column("time")

@@ -191,9 +191,11 @@ def to_vehicle(case: CaseFile, default_name: str, base_dir: Path | None = None) 
         structure = replace(structure, propellant_fraction=case.flight.propellant_fraction)
     trajectory = None
     if case.trajectory is not None:
+        from servoelastic.case.spin import check_spinning_trajectory
         from servoelastic.io.trajectory import to_trajectory
 
         trajectory = to_trajectory(case.trajectory, structure, base_dir or Path.cwd())
+        check_spinning_trajectory(case, trajectory)
     return Vehicle(
         name=case.name or default_name,
         structure=structure,

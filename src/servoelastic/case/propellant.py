@@ -58,13 +58,15 @@ class TrajectoryColumns(CaseModel):
     mach: str | None = None
     speed: str | None = None
     mass: str | None = None
+    roll_rate: str | None = None
 
 
 class TrajectorySection(CaseModel):
     """``[trajectory]``: a CSV ``file`` (relative to the case file) or inline arrays.
 
     ``time`` (s), ``altitude`` (m above sea level), ``mach`` and/or ``speed`` (m/s),
-    optional ``mass`` (kg, total); ``burn_time`` (s) when there is no mass: the
+    optional ``mass`` (kg, total) and ``roll_rate`` (rad/s; without it ``[flight]
+    roll_rate`` applies at every point, docs/spin.md); ``burn_time`` (s) when there is no mass: the
     propellant burns linearly from t = 0 to ``burn_time``; ``altitude_offset`` (m) is
     added to every altitude (the launch site's elevation for above-ground exports);
     ``every`` analyses every k-th point.
@@ -77,6 +79,7 @@ class TrajectorySection(CaseModel):
     mach: list[NonNegative] | None = None
     speed: list[NonNegative] | None = None
     mass: list[Positive] | None = None
+    roll_rate: list[Finite] | None = None
     burn_time: Positive | None = None
     altitude_offset: Finite = 0.0
     every: Annotated[int, Field(ge=1, strict=True)] = 1
@@ -89,6 +92,7 @@ class TrajectorySection(CaseModel):
             "mach": self.mach,
             "speed": self.speed,
             "mass": self.mass,
+            "roll_rate": self.roll_rate,
         }
         given = [k for k, v in inline.items() if v is not None]
         if self.file is not None:

@@ -7,6 +7,7 @@ from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:
     from servoelastic.case.schema import CaseFile
+    from servoelastic.vehicle import Trajectory
 
 
 def check_axisymmetric_fins(case: CaseFile) -> None:
@@ -27,6 +28,32 @@ def check_axisymmetric_fins(case: CaseFile) -> None:
                 f"flight.roll_rate = {case.flight.roll_rate!r} rad/s needs fins axisymmetric in "
                 "lift (3 or more panels): a spinning two-panel set lifts in a rotating plane, "
                 "outside the spinning model (docs/spin.md)",
+            )
+
+
+def check_spinning_trajectory(case: CaseFile, trajectory: Trajectory) -> None:
+    """A trajectory's non-zero ``roll_rate`` needs what ``[flight] roll_rate`` needs: fins
+    axisymmetric in lift, and no ``[propulsion]`` (thrust on a spinning vehicle is not
+    modelled)."""
+    from servoelastic.case.errors import CaseError
+
+    if trajectory.roll_rate is None or not (trajectory.roll_rate != 0.0).any():
+        return
+    k = int((trajectory.roll_rate != 0.0).argmax())
+    where = (
+        f"{trajectory.source}: roll rate {float(trajectory.roll_rate[k])!r} rad/s at "
+        f"t = {float(trajectory.time[k])!r} s"
+    )
+    if case.propulsion is not None:
+        raise CaseError(
+            f"{where}: thrust on a spinning vehicle is not modelled: give either [propulsion] "
+            "or a roll rate (docs/spin.md)"
+        )
+    for i, fin in enumerate(() if case.aerodynamics is None else case.aerodynamics.fin_set):
+        if fin.panels < 3:
+            raise CaseError(
+                f"{where}: aerodynamics.fin_set[{i}].panels = {fin.panels!r}: a spinning "
+                "vehicle needs fins axisymmetric in lift (3 or more panels; docs/spin.md)"
             )
 
 

@@ -4,10 +4,11 @@ The input edge of the trajectory analysis (the core in ``servoelastic.trajectory
 reads files). Headers are matched by name after dropping a leading ``#``, a unit in
 parentheses or brackets and the case: ``"Time (s)"``, ``"# Time (s)"``, ``"time[s]"`` are
 all ``time``. The unit in the header is converted to SI (``g``, ``lb`` -> kg; ``ft``,
-``km`` -> m; ``ft/s``, ``km/h`` -> m/s; ``ms`` -> s). OpenRocket CSV exports ("Time (s)",
-"Altitude (m)", "Mach number", "Total velocity (m/s)", "Mass (g)") and RocketPy exports
-("# Time (s)", "Z (m)" or "Altitude AGL (m)", "Mach Number", "Speed - Velocity Magnitude
-(m/s)") are read as they are; ``[trajectory.columns]`` names the headers of any other file.
+``km`` -> m; ``ft/s``, ``km/h`` -> m/s; ``ms`` -> s; ``deg/s``, ``°/s``, ``rpm``, ``Hz``
+(rev/s) -> rad/s). OpenRocket CSV exports ("Time (s)", "Altitude (m)", "Mach number",
+"Total velocity (m/s)", "Mass (g)", "Roll rate (°/s)") and RocketPy exports ("# Time (s)",
+"Z (m)" or "Altitude AGL (m)", "Mach Number", "Speed - Velocity Magnitude (m/s)") are
+read as they are; ``[trajectory.columns]`` names the headers of any other file.
 Every problem is one :class:`~servoelastic.case.errors.CaseError` line naming the file,
 the row (1-based line of the file) and the column.
 """
@@ -51,6 +52,8 @@ ALIASES: dict[str, tuple[str, ...]] = {
         "airspeed",
     ),
     "mass": ("mass", "total mass"),
+    # OpenRocket's "Roll rate (°/s)"; optional: without it [flight] roll_rate applies
+    "roll_rate": ("roll rate", "roll_rate", "spin rate", "spin_rate"),
 }
 
 #: Unit (lower case, as in a header) -> factor to SI, per column.
@@ -60,6 +63,16 @@ UNITS: dict[str, dict[str, float]] = {
     "mach": {"": 1.0, "-": 1.0, "1": 1.0},
     "speed": {"": 1.0, "m/s": 1.0, "km/h": 1.0 / 3.6, "ft/s": 0.3048, "kn": 1852.0 / 3600.0},
     "mass": {"": 1.0, "kg": 1.0, "g": 1e-3, "lb": 0.45359237},
+    "roll_rate": {
+        "": 1.0,
+        "rad/s": 1.0,
+        "deg/s": math.pi / 180.0,
+        "°/s": math.pi / 180.0,
+        "rpm": 2.0 * math.pi / 60.0,
+        "hz": 2.0 * math.pi,
+        "rev/s": 2.0 * math.pi,
+        "rps": 2.0 * math.pi,
+    },
 }
 
 _UNIT = re.compile(r"^(.*?)\s*[\(\[]([^\)\]]*)[\)\]]\s*$")
@@ -88,7 +101,13 @@ def _is_number(text: str) -> bool:
 
 
 def read_table(path: Path) -> tuple[list[str], list[tuple[int, list[str]]]]:
-    """Headers and data rows ``(line number, fields)`` of a CSV export.
+    """Headers and data rows ``(line number, fields)`` of a CSV export."""
+    headers, rows, _ = read_table_rows(path)
+    return headers, rows
+
+
+def read_table_rows(path: Path) -> tuple[list[str], list[tuple[int, list[str]]], int]:
+    """:func:`read_table` with the header's own (1-based) line number, for messages.
 
     The header is the nearest line above the first data line (a line whose first field is
     a number) with as many fields; comment lines (``#``) after the data starts are
@@ -116,24 +135,24 @@ def read_table(path: Path) -> tuple[list[str], list[tuple[int, list[str]]]]:
     delimiter = _sniff(lines[first_data])
     width = len(next(csv.reader([lines[first_data]], delimiter=delimiter)))
     # the nearest line above with as many fields (OpenRocket puts event comments between)
-    header_line = next(
+    header_index = next(
         (
-            lines[i]
+            i
             for i in range(first_data - 1, -1, -1)
             if len(next(csv.reader([lines[i]], delimiter=delimiter), [])) == width
         ),
         None,
     )
-    if header_line is None:
+    if header_index is None:
         raise CaseError(f"trajectory.file = {str(path)!r}: no header line above the data")
-    headers = [h.strip() for h in next(csv.reader([header_line], delimiter=delimiter))]
+    headers = [h.strip() for h in next(csv.reader([lines[header_index]], delimiter=delimiter))]
     rows = []
     for i in range(first_data, len(lines)):
         line = lines[i]
         if not line.strip() or line.lstrip().startswith("#"):
             continue
         rows.append((i + 1, [f.strip() for f in next(csv.reader([line], delimiter=delimiter))]))
-    return headers, rows
+    return headers, rows, header_index + 1
 
 
 def find_columns(headers: list[str], mapping: dict[str, str | None], source: str) -> dict[str, int]:
@@ -169,7 +188,7 @@ def read_trajectory_file(
 ) -> dict[str, tuple[FloatArray, list[int], str]]:
     """Columns (SI values, file line numbers, header) of a trajectory CSV."""
     source = f"trajectory file {str(path)!r}"
-    headers, rows = read_table(path)
+    headers, rows, header_row = read_table_rows(path)
     index = find_columns(headers, mapping, source)
     for required in ("time", "altitude"):
         if required not in index:
@@ -190,7 +209,7 @@ def read_trajectory_file(
         if factor is None:
             raise _column_error(
                 source,
-                None,
+                header_row,
                 header,
                 f"unit {unit!r} not understood (known: {', '.join(u for u in UNITS[ours] if u)})",
             )
@@ -281,7 +300,7 @@ def to_trajectory(section: TrajectorySection, structure: Structure, base_dir: Pa
         source = "[trajectory]"
         columns = {
             name: (np.asarray(values, dtype=float), None, name)
-            for name in ("time", "altitude", "mach", "speed", "mass")
+            for name in ("time", "altitude", "mach", "speed", "mass", "roll_rate")
             if (values := getattr(section, name)) is not None
         }
 
@@ -316,6 +335,7 @@ def to_trajectory(section: TrajectorySection, structure: Structure, base_dir: Pa
         mach=columns["mach"][0] if "mach" in columns else None,
         speed=columns["speed"][0] if "speed" in columns else None,
         mass=mass,
+        roll_rate=columns["roll_rate"][0] if "roll_rate" in columns else None,
         burn_time=section.burn_time,
         every=section.every,
         source=source,
@@ -330,6 +350,7 @@ __all__ = [
     "check_columns",
     "find_columns",
     "read_table",
+    "read_table_rows",
     "read_trajectory_file",
     "split_header",
     "to_trajectory",

@@ -117,4 +117,26 @@ def critical_pressure_figure(trajectory: Mapping[str, Any]) -> Figure:
     return fig
 
 
-__all__ = ["critical_pressure_figure", "damping_history_figure"]
+def roll_resonance_figure(trajectory: Mapping[str, Any]) -> Figure:
+    """Roll rate ``|p(t)|`` against the aerodynamic pitch frequency ``w_a(t)`` (rad/s), the
+    resonance times marked; needs ``trajectory["spin"]`` (a spinning trajectory)."""
+    from matplotlib.figure import Figure
+
+    spin = trajectory["spin"]
+    fig = Figure(figsize=(7.5, 4.0), layout="constrained")
+    ax = fig.add_subplot(1, 1, 1)
+    time = np.asarray(trajectory["time"], dtype=float)
+    ax.plot(time, np.abs(_values(spin["roll_rate"])), marker=".", label="roll rate |p|")
+    ax.plot(time, _values(spin["pitch_frequency"]), marker=".", label="aerodynamic pitch frequency")
+    for k, t in enumerate(spin["resonance_times"]):
+        ax.axvline(t, color="tab:red", linestyle=":", label="roll resonance" if k == 0 else None)
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel("rad/s")
+    ax.set_ylim(bottom=0.0)
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize="small")
+    ax.set_title("Roll rate against the aerodynamic pitch frequency")
+    return fig
+
+
+__all__ = ["critical_pressure_figure", "damping_history_figure", "roll_resonance_figure"]

@@ -138,7 +138,13 @@ def write_trajectory_files(result: RunResult, directory: Path) -> list[str]:
     write_trajectory_csv(directory / "trajectory.csv", data)
     critical_pressure_figure(data).savefig(directory / PRESSURE_PLOT, dpi=DPI)
     damping_history_figure(data).savefig(directory / DAMPING_PLOT, dpi=DPI)
-    return ["trajectory.csv", PRESSURE_PLOT, DAMPING_PLOT]
+    if data.get("spin") is None:
+        return ["trajectory.csv", PRESSURE_PLOT, DAMPING_PLOT]
+    from servoelastic.plot.trajectory import roll_resonance_figure
+    from servoelastic.report.trajectory import RESONANCE_PLOT
+
+    roll_resonance_figure(data).savefig(directory / RESONANCE_PLOT, dpi=DPI)
+    return ["trajectory.csv", PRESSURE_PLOT, DAMPING_PLOT, RESONANCE_PLOT]
 
 
 __all__ = ["DPI", "write_files", "write_plots", "write_run", "write_trajectory_files"]

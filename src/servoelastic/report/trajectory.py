@@ -7,7 +7,16 @@ from collections.abc import Iterable, Mapping
 from pathlib import Path
 from typing import Any
 
-from servoelastic.report.content import Block, Heading, Image, Paragraph, Table, kpa, num
+from servoelastic.report.content import (
+    Block,
+    Bullets,
+    Heading,
+    Image,
+    Paragraph,
+    Table,
+    kpa,
+    num,
+)
 
 #: Columns of ``trajectory.csv`` common to every channel (units in the names).
 COMMON_COLUMNS: tuple[tuple[str, str], ...] = (
@@ -36,6 +45,14 @@ CHANNEL_COLUMNS: tuple[tuple[str, str], ...] = (
 #: File names of the trajectory plots.
 DAMPING_PLOT = "trajectory_damping.png"
 PRESSURE_PLOT = "trajectory_dynamic_pressure.png"
+RESONANCE_PLOT = "trajectory_roll_resonance.png"
+
+#: Spin columns of ``trajectory.csv`` (a spinning trajectory only).
+SPIN_COLUMNS: tuple[tuple[str, str], ...] = (
+    ("roll_rate_rad_per_s", "roll_rate"),
+    ("pitch_frequency_rad_per_s", "pitch_frequency"),
+    ("gyroscopic_stability_factor", "gyroscopic_stability_factor"),
+)
 
 
 def _cell(value: Any) -> str:
@@ -46,9 +63,11 @@ def write_trajectory_csv(path: Path, trajectory: Mapping[str, Any]) -> None:
     """One row per analysed point; empty cells where there is no value (none in range,
     or margins not computed at that point)."""
     channels = list(trajectory["channels"])
+    spin = trajectory.get("spin")
     header = [name for name, _ in COMMON_COLUMNS] + [
         f"{ch}_{name}" for ch in channels for name, _ in CHANNEL_COLUMNS
     ]
+    header += [] if spin is None else [name for name, _ in SPIN_COLUMNS]
     with path.open("w", newline="", encoding="utf-8") as handle:
         writer = csv.writer(handle)
         writer.writerow(header)
@@ -57,6 +76,8 @@ def write_trajectory_csv(path: Path, trajectory: Mapping[str, Any]) -> None:
             for ch in channels:
                 data = trajectory["channels"][ch]
                 row += [_cell(data[key][k]) for _, key in CHANNEL_COLUMNS]
+            if spin is not None:
+                row += [_cell(spin[key][k]) for _, key in SPIN_COLUMNS]
             writer.writerow(row)
 
 
@@ -142,12 +163,51 @@ def trajectory_blocks(results: Mapping[str, Any], plots: Iterable[str] = ()) -> 
         blocks.append(
             Image(DAMPING_PLOT, "Least damping ratio of each branch at the flight's qbar(t).")
         )
+    return blocks + spin_blocks(trajectory, available)
+
+
+def spin_blocks(trajectory: Mapping[str, Any], available: set[str]) -> list[Block]:
+    """The spin subsection: roll resonance in time and the gyroscopic stability factor."""
+    spin = trajectory.get("spin")
+    if not spin:
+        return []
+    times = spin["resonance_times"]
+    factors = [s for s in spin["gyroscopic_stability_factor"] if s is not None]
+    text = (
+        "Pitch and yaw are one coupled pitch_yaw channel at every analysed point (uncoupled "
+        "where the roll rate is 0). Roll resonance: the roll rate |p| against the "
+        "aerodynamic pitch frequency sqrt(-qbar M_alpha / I_y) (rad/s); "
+        + (
+            "they cross at t = " + ", ".join(f"{t:.4g}" for t in times) + " s."
+            if times
+            else "they do not cross at the analysed times."
+        )
+        + (
+            f" Least gyroscopic stability factor s_g = {min(factors):.3g}."
+            if factors
+            else " The body is statically stable at every analysed time (no s_g requirement)."
+        )
+    )
+    blocks: list[Block] = [Heading(3, "Spin along the trajectory"), Paragraph(text)]
+    if spin["warnings"]:
+        blocks.append(Bullets(tuple(f"Warning: {w}" for w in spin["warnings"])))
+    if RESONANCE_PLOT in available:
+        blocks.append(
+            Image(
+                RESONANCE_PLOT,
+                "Roll rate |p(t)| against the aerodynamic pitch frequency (rad/s); dotted: "
+                "roll resonance.",
+            )
+        )
     return blocks
 
 
 __all__ = [
     "CHANNEL_COLUMNS",
     "COMMON_COLUMNS",
+    "RESONANCE_PLOT",
+    "SPIN_COLUMNS",
+    "spin_blocks",
     "trajectory_blocks",
     "trajectory_verdict",
     "write_trajectory_csv",
