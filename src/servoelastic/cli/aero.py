@@ -93,6 +93,8 @@ def _aero(case: Path | None, json_output: bool, plot: Path | None, overrides: li
     from servoelastic.aero.model import aerodynamics
     from servoelastic.aero.ranges import AeroRangeWarning
     from servoelastic.aero.summary import aero_summary
+    from servoelastic.case.errors import CaseError
+    from servoelastic.case.guards import check_result, stage
 
     vehicle = load_vehicle(case, overrides)
     if vehicle.aerodynamics is None:
@@ -110,9 +112,11 @@ def _aero(case: Path | None, json_output: bool, plot: Path | None, overrides: li
                 "physical size)"
             )
         try:
-            result = aerodynamics(vehicle.aerodynamics, vehicle.flight, cg)
-        except ValueError as exc:
-            fail(f"aerodynamics: {exc}")
+            with stage("aerodynamics"):
+                result = aerodynamics(vehicle.aerodynamics, vehicle.flight, cg)
+                check_result("aerodynamics", "an aerodynamic coefficient", result)
+        except CaseError as exc:
+            fail(str(exc))
     messages = list(dict.fromkeys(str(w.message) for w in caught))
     for message in messages:
         err_console.print(f"[bold yellow]warning:[/] {message}", markup=True, soft_wrap=True)
