@@ -170,6 +170,10 @@ def figure_jobs(result: RunResult) -> list[FigureJob]:
         trajectory = "servoelastic.plot.trajectory:"
         jobs.append(FigureJob(PRESSURE_PLOT, trajectory + "critical_pressure_figure", (data,)))
         jobs.append(FigureJob(DAMPING_PLOT, trajectory + "damping_history_figure", (data,)))
+        if data.get("spin") is not None:  # a spinning flight: roll rate against pitch frequency
+            from servoelastic.report.trajectory import RESONANCE_PLOT
+
+            jobs.append(FigureJob(RESONANCE_PLOT, trajectory + "roll_resonance_figure", (data,)))
     return jobs
 
 
