@@ -4,20 +4,17 @@ temperature, pressure, density and speed of sound."""
 from __future__ import annotations
 
 import math
-import re
 from typing import Any
 
 import typer
 from rich.table import Table
 
 from servoelastic.cli.common import console, fail, print_json
+from servoelastic.cli.units import parse_quantity
 from servoelastic.vehicle import Flight
 
 #: Metres per unit accepted after an altitude (bare numbers are m).
 LENGTH_UNITS: dict[str, float] = {"m": 1.0, "km": 1000.0, "ft": 0.3048}
-
-# Kept here, not in cli/units.py (pressures), so the two parsers stay one idea each.
-_NUMBER_UNIT = re.compile(r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*([A-Za-z]*)\s*$")
 
 
 def parse_altitude(text: str, option: str = "ALTITUDE") -> float:
@@ -28,20 +25,7 @@ def parse_altitude(text: str, option: str = "ALTITUDE") -> float:
     ValueError
         ``option = 'text': reason`` for a malformed number or an unknown unit.
     """
-    units = ", ".join(LENGTH_UNITS)
-    match = _NUMBER_UNIT.match(text)
-    if match is None:
-        raise ValueError(
-            f"{option} = {text!r}: expected a number with an optional unit ({units}; bare "
-            "numbers are m), e.g. 11km"
-        )
-    number, unit = match.groups()
-    if unit and unit not in LENGTH_UNITS:
-        raise ValueError(f"{option} = {text!r}: unknown length unit {unit!r} (use {units})")
-    value = float(number) * LENGTH_UNITS[unit or "m"]
-    if not math.isfinite(value):
-        raise ValueError(f"{option} = {text!r}: not a finite altitude")
-    return value
+    return parse_quantity(text, option, LENGTH_UNITS, "m", "length", "11km")
 
 
 def flight_dict(flight: Flight) -> dict[str, Any]:

@@ -23,6 +23,43 @@ PRESSURE_UNITS: dict[str, float] = {
 _NUMBER_UNIT = re.compile(r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*([A-Za-z]*)\s*$")
 
 
+def parse_quantity(
+    text: str, option: str, units: dict[str, float], default: str, kind: str, example: str
+) -> float:
+    """A number with an optional unit from ``units`` (SI per unit), in SI.
+
+    Parameters
+    ----------
+    text : str
+        A number, optionally followed by one of ``units`` (bare numbers: ``default``).
+    option : str
+        The option's name, for the error message.
+    units : dict of str to float
+        SI units per named unit (case-sensitive).
+    default, kind, example : str
+        The unit of a bare number, the quantity's name (``"pressure"``) and an example.
+
+    Raises
+    ------
+    ValueError
+        ``option = 'text': reason``, when the text is not a finite number with a known unit.
+    """
+    match = _NUMBER_UNIT.match(text)
+    names = ", ".join(units)
+    if match is None:
+        raise ValueError(
+            f"{option} = {text!r}: expected a number with an optional unit ({names}; bare "
+            f"numbers are {default}), e.g. {example}"
+        )
+    number, unit = match.groups()
+    if unit and unit not in units:
+        raise ValueError(f"{option} = {text!r}: unknown {kind} unit {unit!r} (use {names})")
+    value = float(number) * units[unit or default]
+    if not math.isfinite(value):
+        raise ValueError(f"{option} = {text!r}: not a finite {kind}")
+    return value
+
+
 def parse_pressure(text: str, option: str = "--dynamic-pressure") -> float:
     """A pressure in Pa from ``text`` such as ``60kPa``, ``0.06 MPa`` or ``60000``.
 
@@ -43,20 +80,7 @@ def parse_pressure(text: str, option: str = "--dynamic-pressure") -> float:
     ValueError
         ``option = 'text': reason``, when the text is not a finite number with a known unit.
     """
-    match = _NUMBER_UNIT.match(text)
-    units = ", ".join(PRESSURE_UNITS)
-    if match is None:
-        raise ValueError(
-            f"{option} = {text!r}: expected a number with an optional unit ({units}; bare "
-            "numbers are Pa), e.g. 60kPa"
-        )
-    number, unit = match.groups()
-    if unit and unit not in PRESSURE_UNITS:
-        raise ValueError(f"{option} = {text!r}: unknown pressure unit {unit!r} (use {units})")
-    value = float(number) * PRESSURE_UNITS[unit or "Pa"]
-    if not math.isfinite(value):
-        raise ValueError(f"{option} = {text!r}: not a finite pressure")
-    return value
+    return parse_quantity(text, option, PRESSURE_UNITS, "Pa", "pressure", "60kPa")
 
 
 def parse_pressure_range(text: str, option: str = "--dynamic-pressure") -> tuple[float, float, int]:
