@@ -11,6 +11,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from servoelastic.case.errors import CaseError
+from servoelastic.io import is_number
 
 #: OpenRocket manufacturer names and the abbreviations RASP files use for them (lower case).
 MAKER_ALIASES: dict[str, tuple[str, ...]] = {
@@ -90,7 +91,7 @@ def parse_rasp(text: str, source: str = "motor file") -> tuple[Motor, ...]:
             header, points = None, []
             continue
         fields = line.split()
-        if header is None or (len(fields) >= 7 and not _is_number(fields[0])):
+        if header is None or (len(fields) >= 7 and not is_number(fields[0])):
             close()
             if len(fields) < 7:
                 raise CaseError(
@@ -109,14 +110,6 @@ def parse_rasp(text: str, source: str = "motor file") -> tuple[Motor, ...]:
         points.append((t, f))
     close()
     return tuple(motors)
-
-
-def _is_number(text: str) -> bool:
-    try:
-        float(text)
-    except ValueError:
-        return False
-    return True
 
 
 def _motor(fields: list[str], points: list[tuple[float, float]], source: str, line: int) -> Motor:

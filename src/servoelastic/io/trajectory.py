@@ -25,6 +25,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from servoelastic.case.errors import CaseError
+from servoelastic.io import is_number
 from servoelastic.vehicle import FloatArray, Structure, Trajectory
 
 if TYPE_CHECKING:
@@ -92,14 +93,6 @@ def _sniff(line: str) -> str:
     return best if counts[best] else ","
 
 
-def _is_number(text: str) -> bool:
-    try:
-        float(text)
-    except ValueError:
-        return False
-    return True
-
-
 def read_table(path: Path) -> tuple[list[str], list[tuple[int, list[str]]]]:
     """Headers and data rows ``(line number, fields)`` of a CSV export."""
     headers, rows, _ = read_table_rows(path)
@@ -126,7 +119,7 @@ def read_table_rows(path: Path) -> tuple[list[str], list[tuple[int, list[str]]],
             for i, line in enumerate(lines)
             if line.strip()
             and not line.lstrip().startswith("#")
-            and _is_number(re.split(r"[,;\t]", line)[0].strip())
+            and is_number(re.split(r"[,;\t]", line)[0].strip())
         ),
         None,
     )
