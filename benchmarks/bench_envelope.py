@@ -60,7 +60,7 @@ def main() -> None:
         start = time.perf_counter()
         for name, model in models.items():
             if model.mirrored_from is not None:
-                continue  # run reuses the mirrored plane (pipeline._same_model)
+                continue  # run reuses the mirrored plane (pipeline.same_model)
             gains = analysis.gain_sweep.values if name == analysis.gain_sweep.channel else None
             analyse_channel(
                 model,

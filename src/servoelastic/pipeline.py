@@ -218,7 +218,7 @@ def run_pipeline(vehicle: Vehicle, progress: Progress | None = None) -> RunResul
             modes = free_free_modes(
                 vehicle.structure, analysis.bending_modes, analysis.torsion_modes
             )
-            aero, aero_warnings = _aerodynamics_with_warnings(
+            aero, aero_warnings = aerodynamics_with_warnings(
                 lambda: aerodynamics(aero_input, flight, modes.cg_station)
             )
             models = channel_models(vehicle, modes, aero)
@@ -237,7 +237,7 @@ def run_pipeline(vehicle: Vehicle, progress: Progress | None = None) -> RunResul
         channels: dict[str, ChannelRun] = {}
         for name, model in models.items():
             source = channels.get(model.mirrored_from or "")
-            if source is not None and name != study_channel and _same_model(source.model, model):
+            if source is not None and name != study_channel and same_model(source.model, model):
                 # a mirrored plane with the same loop has its source's roots: reuse them
                 channels[name] = _mirrored(source, model)
                 continue
@@ -276,9 +276,11 @@ def run_pipeline(vehicle: Vehicle, progress: Progress | None = None) -> RunResul
     )
 
 
-def _aerodynamics_with_warnings(
+def aerodynamics_with_warnings(
     compute: Callable[[], AeroResult],
 ) -> tuple[AeroResult, tuple[str, ...]]:
+    """``compute()`` with its aerodynamic-validity warnings returned as data, each once,
+    in the order raised (other warnings pass on unchanged)."""
     # the range warnings are results (the report and results.json state them), not
     # messages for stderr: record them, each once, in the order raised
     import warnings
@@ -319,7 +321,9 @@ def run_envelope(
             raise CaseError(str(exc)) from None
 
 
-def _same_model(a: ChannelModel, b: ChannelModel) -> bool:
+def same_model(a: ChannelModel, b: ChannelModel) -> bool:
+    """Whether two channel models have the same matrices, loop-break matrices and gain
+    (so one's roots, crossings and margins are the other's)."""
     # the loop-break matrices too: the margins are computed from them
     same = np.array_equal(a.A0, b.A0) and np.array_equal(a.A1, b.A1)
     if a.loop is None or b.loop is None:
@@ -458,9 +462,11 @@ __all__ = [
     "ChannelRun",
     "Progress",
     "RunResult",
+    "aerodynamics_with_warnings",
     "check_runnable",
     "margin_dynamic_pressures",
     "mode_builder",
     "run_envelope",
     "run_pipeline",
+    "same_model",
 ]

@@ -202,9 +202,9 @@ def analyse_point(
 
 
 def _same(a: ChannelModel, b: ChannelModel) -> bool:
-    from servoelastic.pipeline import _same_model
+    from servoelastic.pipeline import same_model
 
-    return _same_model(a, b)
+    return same_model(a, b)
 
 
 def _channel_point(

@@ -120,7 +120,7 @@ def channel_quantities(
     from servoelastic.margins.margins import loop_margins
     from servoelastic.margins.study import check_dynamic_pressure
     from servoelastic.model.build import channel_models
-    from servoelastic.pipeline import _aerodynamics_with_warnings, _same_model, check_runnable
+    from servoelastic.pipeline import aerodynamics_with_warnings, check_runnable, same_model
     from servoelastic.stability.analysis import analyse_channel
     from servoelastic.structure.modes import free_free_modes
 
@@ -135,7 +135,7 @@ def channel_quantities(
         aero = reuse.get_aero(
             pickle.dumps((aero_input, flight, modes.cg_station)),
             # the range warnings are the run's notes, not results of a study: dropped
-            lambda: _aerodynamics_with_warnings(
+            lambda: aerodynamics_with_warnings(
                 lambda: aerodynamics(aero_input, flight, modes.cg_station)
             )[0],
         )
@@ -145,7 +145,7 @@ def channel_quantities(
     out: dict[str, dict[str, float | None]] = {}
     for name, model in models.items():
         source = model.mirrored_from
-        if source in out and _same_model(models[source], model):
+        if source in out and same_model(models[source], model):
             out[name] = dict(out[source])  # the mirrored plane has the same roots
             continue
         stability = analyse_channel(model, grid)
