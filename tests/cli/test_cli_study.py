@@ -20,6 +20,7 @@ from typer.testing import CliRunner
 
 from servoelastic.case.load import bundled_case_path, load_case_document, read_toml
 from servoelastic.cli import app as cli_app
+from servoelastic.stability.crossings import QBAR_RTOL
 from servoelastic.study.evaluate import channel_quantities
 from servoelastic.study.parameters import sample_overrides
 from servoelastic.study.run import prepare_study
@@ -205,13 +206,17 @@ def test_a_sample_equals_a_plain_run(case_file: Path, reference: Path, tmp_path:
     result = RUNNER.invoke(cli_app.app, args)
     assert result.exit_code == 0, result.output
     pitch = json.loads((out / "results.json").read_text())["channels"]["pitch"]
-    # the same functions on the same inputs: equal to rounding only
+    # the study's flutter onset is the exact pencils' (Newton-polished to rounding), the
+    # run's is its sweep's bracket refined by brentq to rtol QBAR_RTOL: they agree to the
+    # sweep's refinement, brentq's stopping width 4 * rtol * |q|
     assert row["pitch.flutter_dynamic_pressure"] == pytest.approx(
-        pitch["flutter_dynamic_pressure"], rel=1e-12
+        pitch["flutter_dynamic_pressure"], rel=4 * QBAR_RTOL
     )
+    # divergence: both from the determinant pencil (same function, same inputs)
     assert row["pitch.divergence_dynamic_pressure"] == pytest.approx(
         pitch["divergence_dynamic_pressure"], rel=1e-12
     )
+    # the same functions on the same inputs: equal to rounding only
     operating = next(c for c in pitch["margins"]["conditions"] if c["condition"] == "operating")
     smallest = min(abs(g["db"]) for g in operating["gain_margins"])
     assert row["pitch.min_gain_margin_db"] == pytest.approx(smallest, rel=1e-12)

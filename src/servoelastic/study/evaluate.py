@@ -1,8 +1,9 @@
 """The quantities of interest of one sample, and of one chunk of samples.
 
-Per channel: the lowest flutter and free-flight divergence dynamic pressures of the sweep
-(:func:`servoelastic.stability.analysis.analyse_channel`, the same call ``servoelastic run``
-makes, without its gain study and mode convergence) and the smallest ``|GM|`` at the
+Per channel: the lowest flutter and free-flight divergence dynamic pressures on the grid's
+range, from the exact pencils without a tracked sweep (:func:`.onsets.lowest_onsets`; the
+sweep of ``servoelastic run`` finds the same onsets, ``docs/study.md``) and the smallest
+``|GM|`` at the
 operating dynamic pressure (the margins of
 :func:`servoelastic.margins.study.analyse_loop`, the loop ``results.json`` reports under
 ``margins.conditions``). Modes and aerodynamics are reused
@@ -121,8 +122,8 @@ def channel_quantities(
     from servoelastic.margins.study import check_dynamic_pressure
     from servoelastic.model.build import channel_models
     from servoelastic.pipeline import aerodynamics_with_warnings, check_runnable, same_model
-    from servoelastic.stability.analysis import analyse_channel
     from servoelastic.structure.modes import free_free_modes
+    from servoelastic.study.onsets import lowest_onsets
 
     check_runnable(vehicle)
     reuse = Reuse() if reuse is None else reuse
@@ -148,21 +149,18 @@ def channel_quantities(
         if source in out and same_model(models[source], model):
             out[name] = dict(out[source])  # the mirrored plane has the same roots
             continue
-        stability = analyse_channel(model, grid)
-        flutter, divergence = stability.flutter_onset, stability.divergence_onset
+        onsets = lowest_onsets(model, grid)
         margin: float | None = None
         if model.loop is not None and vehicle.requirements is not None:
             # analyse_loop's margins without its Nyquist count (a fifth of its cost): the
-            # closed loop's stability is already in the sweep's onsets
+            # closed loop's stability is already in the onsets
             q_operating = vehicle.requirements.operating_dynamic_pressure
             check_dynamic_pressure(q_operating)
             crossings = loop_margins(open_loop(model, q_operating)).gain_margins
             margin = min((abs(g.db) for g in crossings), default=None)
         out[name] = {
-            "flutter_dynamic_pressure": None if flutter is None else flutter.dynamic_pressure,
-            "divergence_dynamic_pressure": None
-            if divergence is None
-            else divergence.dynamic_pressure,
+            "flutter_dynamic_pressure": onsets.flutter_dynamic_pressure,
+            "divergence_dynamic_pressure": onsets.divergence_dynamic_pressure,
             "min_gain_margin_db": margin,
         }
     return out
