@@ -18,11 +18,12 @@ fine meshes. Everything is banded or sparse: the cost is linear in the mesh size
 from __future__ import annotations
 
 from collections.abc import Callable
+from functools import cache
 
 import numpy as np
 import scipy.linalg
 from scipy import sparse
-from threadpoolctl import threadpool_limits
+from threadpoolctl import ThreadpoolController
 
 from servoelastic.vehicle import FloatArray
 
@@ -34,6 +35,14 @@ MAX_ITERATIONS = 100
 STALLED = 1e-7
 #: Solve densely when the subspace would be at least this fraction of the whole space.
 DENSE_FRACTION = 3
+
+
+@cache
+def _blas() -> ThreadpoolController:
+    # threadpool_limits() scans the loaded libraries (/proc/self/maps) on every call, 0.2 to
+    # 2 ms, a tenth of a six-mode solve; the BLAS libraries are loaded by the imports above,
+    # so one scan serves every call
+    return ThreadpoolController()
 
 
 def _banded_upper(matrix: sparse.csr_array, bandwidth: int) -> FloatArray:
@@ -92,7 +101,7 @@ def mean_axes_modes(
         raise ValueError("need more starting vectors than modes")
     # Threads only contend on these small dense steps (2 cores shared by many processes
     # made one QR 300x slower); one thread is also the fastest on an idle machine here.
-    with threadpool_limits(1):
+    with _blas().limit(limits=1):
         if DENSE_FRACTION * width >= size - n_rigid:
             return _dense_modes(stiffness, mass, rigid, count)
         return _subspace_iteration(

@@ -12,6 +12,7 @@ the Gauss rule below integrates the element matrices of such elements exactly.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -247,11 +248,54 @@ def bending_energy(structure: Structure, mesh: Mesh, shapes: FloatArray) -> Floa
     shapes : ndarray, shape (2 n_nodes, p)
         Bending dof vectors as columns.
     """
+    return bending_energy_operator(structure, mesh)(shapes)
+
+
+def bending_energy_operator(structure: Structure, mesh: Mesh) -> Callable[[FloatArray], FloatArray]:
+    """:func:`bending_energy` as a function of the shapes only, its operator built once.
+
+    The curvatures at the Gauss points are a sparse linear map of the dofs (four dofs per
+    element), so the subspace iteration's every pass costs one sparse product and one
+    small dense one instead of rebuilding the basis and the stiffness table.
+    """
     h = mesh.lengths[:, None]
     s = gauss_stations(mesh)
     xi = np.broadcast_to(GAUSS_POINTS[None, :], s.shape)
     b = hermite_basis_curvature(xi, h)  # (4, n_el, n_g)
     dof = 2 * np.arange(mesh.n_nodes - 1)[:, None] + np.arange(4)[None, :]
-    curvature = np.einsum("keg,ekv->veg", b, shapes[dof])
     weight = table(structure, structure.bending_stiffness, s) * GAUSS_WEIGHTS[None, :] * h
-    return np.einsum("ueg,veg,eg->uv", curvature, curvature, weight)
+    return gauss_point_energy(b, dof, weight, 2 * mesh.n_nodes)
+
+
+def gauss_point_energy(
+    basis: FloatArray, dof: NDArray[np.int_], weight: FloatArray, size: int
+) -> Callable[[FloatArray], FloatArray]:
+    """``X -> sum_eg weight_eg (D X)_eg,u (D X)_eg,v``: the energy ``X^T K X`` of a field
+    whose derivative at Gauss point ``g`` of element ``e`` is ``sum_k basis[k, e, g] X[dof[e,
+    k]]``.
+
+    Parameters
+    ----------
+    basis : ndarray, shape (k, n_el, n_g)
+        The shape functions' derivative at the Gauss points.
+    dof : ndarray of int, shape (n_el, k)
+        Global dof of each element's local dof.
+    weight : ndarray, shape (n_el, n_g)
+        Stiffness times Gauss weight times element length.
+    size : int
+        Number of global dofs.
+    """
+    k, n_el, n_g = basis.shape
+    rows = np.broadcast_to(np.arange(n_el * n_g).reshape(n_el, 1, n_g), (n_el, k, n_g))
+    cols = np.broadcast_to(dof[:, :, None], (n_el, k, n_g))
+    values = np.moveaxis(basis, 0, 1)  # (n_el, k, n_g), matching rows and cols
+    derivative = sparse.csr_array(
+        (values.ravel(), (rows.ravel(), cols.ravel())), shape=(n_el * n_g, size)
+    )
+    w = weight.reshape(-1, 1)
+
+    def energy(shapes: FloatArray) -> FloatArray:
+        field = derivative @ shapes  # (n_el * n_g, p)
+        return np.asarray(field.T @ (w * field))
+
+    return energy

@@ -19,7 +19,7 @@ import numpy as np
 from servoelastic.structure.eigen import mean_axes_modes
 from servoelastic.structure.fem import (
     Mesh,
-    bending_energy,
+    bending_energy_operator,
     bending_matrices,
     build_mesh,
     hermite_basis,
@@ -29,7 +29,7 @@ from servoelastic.structure.massprops import mass_properties
 from servoelastic.structure.torsion import (
     dof_stations,
     quadratic_basis,
-    torsion_energy,
+    torsion_energy_operator,
     torsion_matrices,
 )
 from servoelastic.vehicle import FloatArray, Structure
@@ -292,7 +292,7 @@ def free_free_modes(
         rigid_bending_vectors(mesh, props.cg_station),
         held=2,
         bandwidth=3,
-        energy=lambda x: bending_energy(structure, mesh, x),
+        energy=bending_energy_operator(structure, mesh),
         start=_start_vectors(mesh.nodes, bending_modes, slopes=True),
         count=bending_modes,
     )
@@ -308,7 +308,7 @@ def free_free_modes(
             np.ones((t_stiffness.shape[0], 1)),
             held=1,
             bandwidth=2,
-            energy=lambda x: torsion_energy(structure, mesh, x),
+            energy=torsion_energy_operator(structure, mesh),
             start=_start_vectors(dof_stations(mesh), torsion_modes, slopes=False),
             count=torsion_modes,
         )

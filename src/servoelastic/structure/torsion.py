@@ -9,6 +9,8 @@ point mass with roll inertia (a concentrated inertia torque).
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import numpy as np
 from scipy import sparse
 
@@ -18,6 +20,7 @@ from servoelastic.structure.fem import (
     Mesh,
     add_diagonal,
     assemble,
+    gauss_point_energy,
     gauss_stations,
     node_index,
     table,
@@ -92,12 +95,17 @@ def torsion_energy(structure: Structure, mesh: Mesh, twists: FloatArray) -> Floa
 
     From the twist rates at the Gauss points (see :func:`.fem.bending_energy` for why).
     """
+    return torsion_energy_operator(structure, mesh)(twists)
+
+
+def torsion_energy_operator(structure: Structure, mesh: Mesh) -> Callable[[FloatArray], FloatArray]:
+    """:func:`torsion_energy` as a function of the twists only, its operator built once
+    (see :func:`.fem.bending_energy_operator`)."""
     gj_table, _ = _require_data(structure)
     h = mesh.lengths[:, None]
     s = gauss_stations(mesh)
     xi = np.broadcast_to(GAUSS_POINTS[None, :], s.shape)
     dn = quadratic_basis_slope(xi, h)  # (3, n_el, n_g)
     dof = 2 * np.arange(mesh.n_nodes - 1)[:, None] + np.arange(3)[None, :]
-    rate = np.einsum("keg,ekv->veg", dn, twists[dof])
     weight = table(structure, gj_table, s) * GAUSS_WEIGHTS[None, :] * h
-    return np.einsum("ueg,veg,eg->uv", rate, rate, weight)
+    return gauss_point_energy(dn, dof, weight, torsion_size(mesh))
