@@ -49,6 +49,7 @@ import warnings
 import numpy as np
 from scipy.special import ellipe
 
+from servoelastic.aero.gauss import gauss_legendre
 from servoelastic.aero.panel import PanelGeometry, PanelLift
 from servoelastic.aero.ranges import AeroRangeWarning
 from servoelastic.vehicle import FloatArray
@@ -146,7 +147,7 @@ def _split(points: list[float], lo: float, hi: float) -> FloatArray:
 
 def _gauss(edges: FloatArray, n: int) -> tuple[FloatArray, FloatArray]:
     """Gauss-Legendre nodes and weights on each interval of ``edges``."""
-    x, w = np.polynomial.legendre.leggauss(n)
+    x, w = gauss_legendre(n)
     a, b = edges[:-1, None], edges[1:, None]
     return (0.5 * (b - a) * x + 0.5 * (a + b)).ravel(), (0.5 * (b - a) * w).ravel()
 
@@ -190,13 +191,23 @@ def _supersonic_leading_edge(panel: PanelGeometry, beta: float) -> PanelLift:
     x_te = cr + e * ys
     x_le = panel.leading_edge_slope * ys
     sectional = 4.0 * potential(panel, beta, x_te, ys)  # c_l c per rad, m
-    chord_integral = np.empty_like(ys)
-    for i, (yy, xl, xr) in enumerate(zip(ys, x_le, x_te, strict=True)):
+    # every station's chordwise rule first, then the potential at all their points in one
+    # vectorised call (a call per station was nine tenths of the cost)
+    rules = []
+    for yy, xl, xr in zip(ys, x_le, x_te, strict=True):
         knots = []
         for level in kink_levels:
             knots += [level - beta * yy, level + beta * yy]
-        xs, wx = _gauss(_split(knots, float(xl), float(xr)), _CHORD_POINTS)
-        chord_integral[i] = float(np.sum(wx * potential(panel, beta, xs, np.full_like(xs, yy))))
+        rules.append(_gauss(_split(knots, float(xl), float(xr)), _CHORD_POINTS))
+    xs = np.concatenate([x for x, _ in rules])
+    station = np.repeat(np.arange(ys.size), [x.size for x, _ in rules])
+    weighted = np.concatenate([w for _, w in rules]) * potential(panel, beta, xs, ys[station])
+    chord_integral = np.array(
+        [
+            float(np.sum(part))
+            for part in np.split(weighted, np.cumsum([x.size for x, _ in rules])[:-1])
+        ]
+    )
     normal = float(np.sum(wy * sectional))
     moment = float(np.sum(wy * (x_te * sectional - 4.0 * chord_integral)))
     rolling = float(np.sum(wy * ys * sectional))
@@ -234,7 +245,7 @@ def _tip_relief(panel: PanelGeometry, beta: float, x: FloatArray, y: FloatArray)
     w_edges = np.concatenate(
         [np.zeros_like(u_p)[..., None], w_edges, np.sqrt(np.maximum(u_p, 0.0))[..., None]], -1
     )
-    nodes, weights = np.polynomial.legendre.leggauss(8)
+    nodes, weights = gauss_legendre(8)
     lo, hi = w_edges[..., :-1, None], w_edges[..., 1:, None]
     w = 0.5 * (hi - lo) * nodes + 0.5 * (hi + lo)
     u = u_p[..., None, None] - w**2

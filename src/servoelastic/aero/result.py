@@ -11,6 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from servoelastic.aero.gauss import gauss_legendre
 from servoelastic.vehicle import FloatArray
 
 
@@ -47,7 +48,7 @@ class PiecewiseLinear:
         (called once, with a 1-D array of all quadrature stations)."""
         if self.start.size == 0:
             return 0.0
-        x, wq = np.polynomial.legendre.leggauss(order)
+        x, wq = gauss_legendre(order)
         a, b = self.start[:, None], self.end[:, None]
         s = 0.5 * (b - a) * x + 0.5 * (a + b)
         val = self.value_start[:, None] + (self.value_end - self.value_start)[:, None] * (s - a) / (
