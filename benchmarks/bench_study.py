@@ -3,9 +3,11 @@
 Prints (no assertions, not a test):
 
 - CPU time per stage of one sample of the bundled vehicle's pitch channel at six bending
-  modes (modes, aerodynamics, channel models, the sweep with its crossings, the loop
-  margins at the operating dynamic pressure), on the case's 401-point grid and on a
-  101-point grid, best of ``--repeats``;
+  modes, no torsion modes (the pitch channel has none): modes, aerodynamics, channel model,
+  the lowest onsets from the exact pencils (and, for comparison, the tracked sweep with its
+  crossings that ``run`` makes), the smallest gain margin at the operating dynamic pressure
+  (and ``run``'s full ``loop_margins``), on the case's 401-point grid and on a 101-point
+  grid, best of ``--repeats``;
 - the CPU per sample of ``channel_quantities`` when every input changes, and when only the
   bending stiffness changes (modes recomputed, aerodynamics reused: the CG does not move);
 - the wall time and samples/s of a whole ``run_study`` (pitch and yaw, roll off) on 1 and
@@ -60,14 +62,21 @@ def _cpu(fn: Callable[[], Any], repeats: int) -> tuple[float, Any]:
 
 def stages(points: int, repeats: int) -> None:
     from servoelastic.aero.model import aerodynamics
+    from servoelastic.margins.crossovers import smallest_gain_margin_db
     from servoelastic.margins.frequency_response import open_loop
     from servoelastic.margins.margins import loop_margins
     from servoelastic.model.build import channel_model
     from servoelastic.stability.analysis import analyse_channel
     from servoelastic.structure.modes import free_free_modes
+    from servoelastic.study.onsets import lowest_onsets
 
     vehicle = load_case(
-        None, ["analysis.bending_modes=6", f"analysis.dynamic_pressure.points={points}"]
+        None,
+        [
+            "analysis.bending_modes=6",
+            *PITCH_ONLY,
+            f"analysis.dynamic_pressure.points={points}",
+        ],
     )
     a = vehicle.analysis
     assert vehicle.flight and vehicle.aerodynamics and a.dynamic_pressure and vehicle.requirements
@@ -79,21 +88,28 @@ def stages(points: int, repeats: int) -> None:
         lambda: aerodynamics(vehicle.aerodynamics, vehicle.flight, modes.cg_station), repeats
     )
     t_model, model = _cpu(lambda: channel_model(vehicle, modes, aero, "pitch"), repeats)
+    t_onsets, _ = _cpu(lambda: lowest_onsets(model, grid), repeats)
     t_sweep, _ = _cpu(lambda: analyse_channel(model, grid), repeats)
     q_op = vehicle.requirements.operating_dynamic_pressure
-    t_margin, _ = _cpu(lambda: loop_margins(open_loop(model, q_op)), repeats)
-    total = t_modes + t_aero + t_model + t_sweep + t_margin
-    print(f"pitch channel, six bending modes, {points}-point grid (CPU, best of {repeats}):")
+    t_margin, _ = _cpu(lambda: smallest_gain_margin_db(open_loop(model, q_op)), repeats)
+    t_full, _ = _cpu(lambda: loop_margins(open_loop(model, q_op)), repeats)
+    total = t_modes + t_aero + t_model + t_onsets
+    print(
+        f"pitch channel, six bending modes, no torsion, {points}-point grid "
+        f"(CPU, best of {repeats}):"
+    )
     for name, t in (
         ("modes", t_modes),
         ("aerodynamics", t_aero),
         ("channel model", t_model),
-        ("sweep + crossings", t_sweep),
-        ("margins at operating qbar", t_margin),
-        ("total", total),
+        ("onsets (exact pencils)", t_onsets),
+        ("  [run's sweep + crossings]", t_sweep),
+        ("smallest |GM| at operating", t_margin),
+        ("  [run's loop_margins]", t_full),
     ):
-        print(f"  {name:28s} {t * 1e3:8.1f} ms")
-    print(f"  total without the margins    {(total - t_margin) * 1e3:8.1f} ms  (goal <= 30 ms)")
+        print(f"  {name:30s} {t * 1e3:8.1f} ms")
+    print(f"  per case without the margins   {total * 1e3:8.1f} ms  (goal <= 30 ms)")
+    print(f"  per case with the margins      {(total + t_margin) * 1e3:8.1f} ms")
 
 
 def reuse(repeats: int) -> None:
@@ -162,6 +178,9 @@ def main() -> None:
     parser.add_argument("--samples", type=int, default=48)
     parser.add_argument("--repeats", type=int, default=3)
     args = parser.parse_args()
+    # scipy's own OpenBLAS must be loaded before the limit, or it keeps a thread per core
+    import scipy.linalg  # noqa: F401
+
     with threadpool_limits(1):
         stages(401, args.repeats)
         stages(101, args.repeats)

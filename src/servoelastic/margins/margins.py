@@ -28,9 +28,9 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.optimize
 
 from servoelastic.margins.crossing_roots import gain_factor, phase_factor, root_label
+from servoelastic.margins.crossovers import gain_crossovers, gain_margin_db, phase_crossovers
 from servoelastic.margins.frequency_response import (
     FrequencyResponse,
     HessenbergLoop,
@@ -249,36 +249,6 @@ def nearest_branch(frequency: float, branches: tuple[LoopBranch, ...]) -> str:
     return candidates[int(np.argmin(distance))].label
 
 
-def _brent(function: Callable[[float], float], lo: float, hi: float) -> float | None:
-    """The root (rad/s) of ``function`` between ``lo`` and ``hi``, or None when there is none.
-
-    The grid saw a sign change in ``lo .. hi``; the exact evaluation is refined only where it
-    changes sign too (the grid's response and the exact one can disagree in the last digits
-    right at a crossing that sits on a grid point, or at a zero of ``L`` on the axis, where
-    the phase jumps by 180 deg). A bracket without a sign change of the exact function is not
-    a crossing, and neither is a jump: the refined point must be a root of ``function``
-    (``|f| <= 1e-6``), not a discontinuity (a zero or a pole of ``L`` on the axis, whose
-    phase jumps by 180 deg without passing through a crossover).
-    """
-
-    # crossings are found in log(omega): the grid is logarithmic and so is the root's scale
-    def f(log_w: float) -> float:
-        return float(function(float(np.exp(log_w))))
-
-    a, b = float(np.log(lo)), float(np.log(hi))
-    fa, fb = f(a), f(b)
-    if not (np.isfinite(fa) and np.isfinite(fb)) or fa * fb > 0.0:
-        return None
-    if fa == 0.0 or fb == 0.0:
-        root = a if fa == 0.0 else b
-    else:
-        root = float(scipy.optimize.brentq(f, a, b, xtol=1e-13))
-    residual = f(root)
-    if not np.isfinite(residual) or abs(residual) > 1e-6:
-        return None
-    return float(np.exp(root))
-
-
 def loop_margins(
     loop: OpenLoop,
     omega_min: float | None = None,
@@ -301,27 +271,8 @@ def loop_margins(
     branches = loop_branches(loop)
     dominant = dominant_branches(loop)
     omega, L = response.omega, response.response
-
-    def log_gain(w: float) -> float:
-        size = abs(complex(evaluate(1j * w)))
-        return float(np.log(size)) if size > 0.0 else -np.inf
-
-    def sin_phase(w: float) -> float:
-        value = complex(evaluate(1j * w))
-        size = abs(value)
-        return value.imag / size if size > 0.0 and np.isfinite(size) else np.nan
-
-    finite = np.isfinite(L) & (L != 0)
-    magnitude = np.where(finite, np.abs(L), np.nan)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        log_mag = np.log(magnitude)
-        sin_ph = L.imag / magnitude
     phase_margins = []
-    gain_side = _side(log_mag)
-    for i in np.flatnonzero(gain_side[:-1] * gain_side[1:] < 0):
-        w = _brent(log_gain, omega[i], omega[i + 1])
-        if w is None:
-            continue
+    for w in gain_crossovers(evaluate, omega, L):
         deg = float(np.degrees(np.angle(-complex(evaluate(1j * w)))))
         phase_margins.append(
             PhaseMargin(
@@ -332,17 +283,8 @@ def loop_margins(
             )
         )
     gain_margins = []
-    phase_side = _side(sin_ph)
-    for i in np.flatnonzero(phase_side[:-1] * phase_side[1:] < 0):
-        if not (L[i].real < 0.0 and L[i + 1].real < 0.0):
-            continue
-        w = _brent(sin_phase, omega[i], omega[i + 1])
-        if w is None:
-            continue
-        value = complex(evaluate(1j * w))
-        if not value.real < 0.0:
-            continue
-        db = float(-20.0 * np.log10(abs(value)))
+    for w, value in phase_crossovers(evaluate, omega, L):
+        db = gain_margin_db(value)
         gain_margins.append(
             GainMargin(
                 db,
@@ -377,14 +319,6 @@ def _crossing_label(
     if len(loop.state_labels) == loop.n_states:
         return root_label(loop, factor, omega)
     return nearest_branch(omega, branches)
-
-
-def _side(values: np.ndarray) -> np.ndarray:
-    # a crossing exactly on a grid point (value 0) is counted once, in the interval it ends
-    # or starts; NaN (L = 0 or inf) never brackets a crossing
-    side = np.sign(values)
-    side[side == 0] = 1.0
-    return side
 
 
 def _mode_stabilisation(

@@ -117,8 +117,8 @@ def channel_quantities(
         When the case cannot be run (missing section, a stage rejecting the input).
     """
     from servoelastic.aero.model import aerodynamics
+    from servoelastic.margins.crossovers import smallest_gain_margin_db
     from servoelastic.margins.frequency_response import open_loop
-    from servoelastic.margins.margins import loop_margins
     from servoelastic.margins.study import check_dynamic_pressure
     from servoelastic.model.build import channel_models
     from servoelastic.pipeline import aerodynamics_with_warnings, check_runnable, same_model
@@ -152,12 +152,11 @@ def channel_quantities(
         onsets = lowest_onsets(model, grid)
         margin: float | None = None
         if model.loop is not None and vehicle.requirements is not None:
-            # analyse_loop's margins without its Nyquist count (a fifth of its cost): the
-            # closed loop's stability is already in the onsets
+            # analyse_loop's gain margins, without its Nyquist count (the closed loop's
+            # stability is already in the onsets), the phase margins and the names
             q_operating = vehicle.requirements.operating_dynamic_pressure
             check_dynamic_pressure(q_operating)
-            crossings = loop_margins(open_loop(model, q_operating)).gain_margins
-            margin = min((abs(g.db) for g in crossings), default=None)
+            margin = smallest_gain_margin_db(open_loop(model, q_operating))
         out[name] = {
             "flutter_dynamic_pressure": onsets.flutter_dynamic_pressure,
             "divergence_dynamic_pressure": onsets.divergence_dynamic_pressure,
@@ -202,12 +201,24 @@ def evaluate_sample(spec: StudySpec, index: int, reuse: Reuse | None = None) -> 
     return row
 
 
-def evaluate_chunk(spec: StudySpec, chunk: int) -> tuple[int, list[dict[str, Any]]]:
-    """``(chunk, rows)`` for every sample of ``chunk``, with one BLAS thread."""
+def one_blas_thread() -> Any:
+    """A threadpoolctl limit of one thread for every BLAS library the core uses.
+
+    threadpoolctl limits only the libraries loaded when the limit is set; scipy brings its
+    own OpenBLAS, which a lazy import would load later with one thread per core (measured:
+    the study's QZ then ran on two threads, and two workers on two cores slowed each other
+    down). scipy.linalg is therefore imported first.
+    """
+    import scipy.linalg  # noqa: F401  (loads scipy's OpenBLAS before the limit is set)
     from threadpoolctl import threadpool_limits
 
+    return threadpool_limits(1)
+
+
+def evaluate_chunk(spec: StudySpec, chunk: int) -> tuple[int, list[dict[str, Any]]]:
+    """``(chunk, rows)`` for every sample of ``chunk``, with one BLAS thread."""
     reuse = Reuse()
-    with threadpool_limits(1):
+    with one_blas_thread():
         rows = [evaluate_sample(spec, i, reuse) for i in spec.chunk_samples(chunk)]
     return chunk, rows
 
@@ -219,4 +230,5 @@ __all__ = [
     "channel_quantities",
     "evaluate_chunk",
     "evaluate_sample",
+    "one_blas_thread",
 ]

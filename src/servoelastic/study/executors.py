@@ -22,9 +22,9 @@ ChunkResult = tuple[int, list[dict[str, Any]]]
 def _limit_blas() -> None:
     # a worker runs many small eigenvalue problems: one BLAS thread per process, and
     # parallelism from the processes (the limit holds until restored: the worker's life)
-    from threadpoolctl import threadpool_limits
+    from servoelastic.study.evaluate import one_blas_thread
 
-    threadpool_limits(1)
+    one_blas_thread()
 
 
 def run_serial(spec: StudySpec, chunks: Sequence[int]) -> Iterator[ChunkResult]:

@@ -1,0 +1,143 @@
+"""Gain and phase crossovers of a loop transfer ``L(j omega)``, located exactly.
+
+Each crossing is bracketed on the grid of
+:func:`~servoelastic.margins.frequency_response.frequency_response` and solved to machine
+precision by Brent's method on the exact ``L(j omega)`` (in ``log omega``). Conventions as in
+:mod:`~servoelastic.margins.margins`: a gain crossover is where ``|L| = 1``, a phase
+crossover where ``L`` crosses the negative real axis. :func:`smallest_gain_margin_db` is
+what a study needs of a loop: the smallest ``|GM|`` without naming the crossings.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import numpy as np
+import scipy.optimize
+
+from servoelastic.margins.frequency_response import (
+    ComplexArray,
+    HessenbergLoop,
+    OpenLoop,
+    frequency_response,
+)
+from servoelastic.vehicle import FloatArray
+
+
+def brent(function: Callable[[float], float], lo: float, hi: float) -> float | None:
+    """The root (rad/s) of ``function`` between ``lo`` and ``hi``, or None when there is none.
+
+    The grid saw a sign change in ``lo .. hi``; the exact evaluation is refined only where it
+    changes sign too (the grid's response and the exact one can disagree in the last digits
+    right at a crossing that sits on a grid point, or at a zero of ``L`` on the axis, where
+    the phase jumps by 180 deg). A bracket without a sign change of the exact function is not
+    a crossing, and neither is a jump: the refined point must be a root of ``function``
+    (``|f| <= 1e-6``), not a discontinuity (a zero or a pole of ``L`` on the axis, whose
+    phase jumps by 180 deg without passing through a crossover).
+    """
+
+    # crossings are found in log(omega): the grid is logarithmic and so is the root's scale
+    def f(log_w: float) -> float:
+        return float(function(float(np.exp(log_w))))
+
+    a, b = float(np.log(lo)), float(np.log(hi))
+    fa, fb = f(a), f(b)
+    if not (np.isfinite(fa) and np.isfinite(fb)) or fa * fb > 0.0:
+        return None
+    if fa == 0.0 or fb == 0.0:
+        root = a if fa == 0.0 else b
+    else:
+        root = float(scipy.optimize.brentq(f, a, b, xtol=1e-13))
+    residual = f(root)
+    if not np.isfinite(residual) or abs(residual) > 1e-6:
+        return None
+    return float(np.exp(root))
+
+
+def side(values: np.ndarray) -> np.ndarray:
+    """Sign of each value, 0 counted as +1: a crossing exactly on a grid point (value 0) is
+    counted once, in the interval it ends or starts; NaN (L = 0 or inf) never brackets."""
+    out = np.sign(values)
+    out[out == 0] = 1.0
+    return out
+
+
+def gain_crossovers(
+    evaluate: HessenbergLoop, omega: FloatArray, response: ComplexArray
+) -> list[float]:
+    """Every gain crossover ``|L(j w)| = 1`` (rad/s) bracketed on ``omega``, ascending."""
+
+    def log_gain(w: float) -> float:
+        size = abs(complex(evaluate(1j * w)))
+        return float(np.log(size)) if size > 0.0 else -np.inf
+
+    finite = np.isfinite(response) & (response != 0)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        log_mag = np.log(np.where(finite, np.abs(response), np.nan))
+    gain_side = side(log_mag)
+    found = (
+        brent(log_gain, omega[i], omega[i + 1])
+        for i in np.flatnonzero(gain_side[:-1] * gain_side[1:] < 0)
+    )
+    return [w for w in found if w is not None]
+
+
+def phase_crossovers(
+    evaluate: HessenbergLoop, omega: FloatArray, response: ComplexArray
+) -> list[tuple[float, complex]]:
+    """Every phase crossover (rad/s) bracketed on ``omega``, ascending, with ``L`` there
+    (real part negative)."""
+
+    def sin_phase(w: float) -> float:
+        value = complex(evaluate(1j * w))
+        size = abs(value)
+        return value.imag / size if size > 0.0 and np.isfinite(size) else np.nan
+
+    finite = np.isfinite(response) & (response != 0)
+    magnitude = np.where(finite, np.abs(response), np.nan)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        sin_ph = response.imag / magnitude
+    phase_side = side(sin_ph)
+    out = []
+    for i in np.flatnonzero(phase_side[:-1] * phase_side[1:] < 0):
+        if not (response[i].real < 0.0 and response[i + 1].real < 0.0):
+            continue
+        w = brent(sin_phase, omega[i], omega[i + 1])
+        if w is None:
+            continue
+        value = complex(evaluate(1j * w))
+        if value.real < 0.0:
+            out.append((w, value))
+    return out
+
+
+def gain_margin_db(value: complex) -> float:
+    """The gain margin (dB) of a phase crossover where ``L = value``: ``-20 log10 |L|``."""
+    return float(-20.0 * np.log10(abs(value)))
+
+
+def smallest_gain_margin_db(
+    loop: OpenLoop, omega_min: float | None = None, omega_max: float | None = None
+) -> float | None:
+    """The smallest ``|GM|`` (dB) of ``loop`` in ``omega_min .. omega_max`` (rad/s, default
+    as :func:`~servoelastic.margins.frequency_response.frequency_response`), None without
+    a phase crossover.
+
+    The same crossings, to the bit, as
+    :func:`~servoelastic.margins.margins.loop_margins`'s gain margins, without naming them,
+    the phase margins or the modes' stabilisation.
+    """
+    response = frequency_response(loop, omega_min, omega_max)
+    evaluate = HessenbergLoop.from_loop(loop)
+    crossings = phase_crossovers(evaluate, response.omega, response.response)
+    return min((abs(gain_margin_db(value)) for _, value in crossings), default=None)
+
+
+__all__ = [
+    "brent",
+    "gain_crossovers",
+    "gain_margin_db",
+    "phase_crossovers",
+    "side",
+    "smallest_gain_margin_db",
+]
