@@ -11,10 +11,9 @@ degree 9, leaving margin for torsion shapes (linear) and for a caller's cubic we
 
 from __future__ import annotations
 
-import itertools
-
 import numpy as np
 
+from servoelastic.aero.gauss import gauss_legendre
 from servoelastic.aero.result import PiecewiseLinear
 from servoelastic.vehicle import FloatArray
 
@@ -43,29 +42,31 @@ def quadrature_rule(
     weights : ndarray
         ``l(s_q)`` times the Gauss weight times the sub-interval half length, m^2/rad.
     """
-    x, wg = np.polynomial.legendre.leggauss(order)
-    stations: list[FloatArray] = []
-    weights: list[FloatArray] = []
+    x, wg = gauss_legendre(order)
     nodes = np.asarray(nodes, dtype=float)
-    for a, b, va, vb in zip(
-        distribution.start,
-        distribution.end,
-        distribution.value_start,
-        distribution.value_end,
-        strict=True,
-    ):
+    # the sub-intervals of every segment first, then every Gauss point at once (a Python
+    # step per sub-interval was most of a channel model's cost); the arithmetic is the
+    # same, point by point
+    lows: list[FloatArray] = []
+    highs: list[FloatArray] = []
+    segment: list[np.ndarray] = []
+    for index, (a, b) in enumerate(zip(distribution.start, distribution.end, strict=True)):
         if not b > a:
             continue
         inner = nodes[(nodes > a) & (nodes < b)]
         cuts = np.concatenate([[a], inner, [b]])
-        for lo, hi in itertools.pairwise(cuts):
-            s = 0.5 * (hi - lo) * x + 0.5 * (hi + lo)
-            value = va + (vb - va) * (s - a) / (b - a)
-            stations.append(s)
-            weights.append(0.5 * (hi - lo) * wg * value)
-    if not stations:
+        lows.append(cuts[:-1])
+        highs.append(cuts[1:])
+        segment.append(np.full(cuts.size - 1, index))
+    if not lows:
         return np.zeros(0), np.zeros(0)
-    return np.concatenate(stations), np.concatenate(weights)
+    lo, hi = np.concatenate(lows)[:, None], np.concatenate(highs)[:, None]
+    k = np.concatenate(segment)
+    a, b = distribution.start[k][:, None], distribution.end[k][:, None]
+    va, vb = distribution.value_start[k][:, None], distribution.value_end[k][:, None]
+    s = 0.5 * (hi - lo) * x + 0.5 * (hi + lo)
+    value = va + (vb - va) * (s - a) / (b - a)
+    return s.ravel(), (0.5 * (hi - lo) * wg * value).ravel()
 
 
 def generalised_matrix(
