@@ -11,7 +11,8 @@ Prints (no assertions, not a test):
 - the CPU per sample of ``channel_quantities`` when every input changes, and when only the
   bending stiffness changes (modes recomputed, aerodynamics reused: the CG does not move);
 - the wall time and samples/s of a whole ``run_study`` (pitch and yaw, roll off) on 1 and
-  2 worker processes, and their ratio.
+  2 worker processes, and their ratio; and the marginal rate (the chunks of ``3N`` samples
+  minus those of ``N``: without the pool's start-up and the workers' first chunk).
 
 Run: ``python benchmarks/bench_study.py`` (``--samples 48 --repeats 3`` by default).
 BLAS is limited to one thread, as in the study's workers.
@@ -147,7 +148,40 @@ def _pool_start() -> float:
         return time.perf_counter() - start
 
 
+def _busy(n: int) -> int:
+    total = 0
+    for i in range(n):
+        total += i * i
+    return total
+
+
+def _machine_ratio() -> float:
+    """What the machine gives a second process right now: the speed-up of a pure-Python
+    busy loop on 2 processes over 1 (2.0 on two idle cores; less when the cores are shared
+    with other work). The study's ratio is to be read against it."""
+    from concurrent.futures import ProcessPoolExecutor
+
+    walls = {}
+    for workers in (1, 2):
+        with ProcessPoolExecutor(workers) as pool:
+            list(pool.map(_busy, [10] * workers))  # started
+            start = time.perf_counter()
+            list(pool.map(_busy, [2_000_000] * 8))
+            walls[workers] = time.perf_counter() - start
+    return walls[1] / walls[2]
+
+
+def _chunks_wall(spec: Any, workers: int) -> float:
+    from servoelastic.study.executors import run_chunks
+
+    start = time.perf_counter()
+    for _ in run_chunks(spec, list(range(spec.chunks)), workers, None):
+        pass
+    return time.perf_counter() - start
+
+
 def throughput(samples: int) -> None:
+    import dataclasses
     import os
 
     from servoelastic.study.run import prepare_study, run_study
@@ -167,9 +201,29 @@ def throughput(samples: int) -> None:
             rates[workers] = samples / wall
             print(
                 f"run_study, {samples} samples, {workers} worker(s): {wall:.2f} s wall, "
-                f"{rates[workers]:.2f} samples/s"
+                f"{rates[workers]:.2f} samples/s (pool start-up, store and summary included)"
             )
         print(f"throughput ratio 2 workers / 1 worker: {rates[2] / rates[1]:.2f}")
+        # the marginal rate: the chunks of 3N samples minus those of N, which cancels the
+        # fixed costs (pool start-up, each worker's first chunk)
+        small = spec
+        large = dataclasses.replace(
+            spec, design=dataclasses.replace(spec.design, samples=3 * samples)
+        )
+        marginal = {}
+        for workers in (1, 2):
+            extra = _chunks_wall(large, workers) - _chunks_wall(small, workers)
+            marginal[workers] = 2 * samples / extra
+            print(
+                f"marginal rate, {workers} worker(s): {marginal[workers]:.1f} samples/s "
+                f"({extra / (2 * samples) * 1e3:.1f} ms wall per sample)"
+            )
+        print(f"marginal ratio 2 workers / 1 worker: {marginal[2] / marginal[1]:.2f}")
+        machine = _machine_ratio()
+        print(
+            f"the machine's own ratio (a busy loop on 2 processes / 1): {machine:.2f}; "
+            f"the study's marginal ratio is {marginal[2] / marginal[1] / machine:.2f} of it"
+        )
         print(f"load average after the runs: {os.getloadavg()[0]:.1f}")
 
 

@@ -61,12 +61,21 @@ def _context(multiprocessing: Any) -> Any:
     return multiprocessing.get_context("spawn")
 
 
+#: What a sample imports (measured: a worker's first chunk imported these lazily, scipy.stats
+#: alone 0.7 s per worker, for the samples' quantile functions).
 _PRELOAD = [
+    "scipy.stats",
     "servoelastic.study.evaluate",
+    "servoelastic.study.onsets",
+    "servoelastic.study.sampling",
     "servoelastic.case.load",
+    "servoelastic.case.checks",
+    "servoelastic.pipeline",
     "servoelastic.aero.model",
-    "servoelastic.margins.margins",
+    "servoelastic.aero.panel_supersonic",
+    "servoelastic.margins.crossovers",
     "servoelastic.model.build",
+    "servoelastic.stability.exact",
     "servoelastic.stability.analysis",
     "servoelastic.structure.modes",
 ]
