@@ -180,9 +180,19 @@ def _chunks_wall(spec: Any, workers: int) -> float:
     return time.perf_counter() - start
 
 
+def _import_wall(modules: str) -> float:
+    import subprocess
+    import sys
+
+    start = time.perf_counter()
+    subprocess.run([sys.executable, "-c", f"import {modules}"], check=True)
+    return time.perf_counter() - start
+
+
 def throughput(samples: int) -> None:
     import dataclasses
     import os
+    import pickle
 
     from servoelastic.study.run import prepare_study, run_study
 
@@ -193,6 +203,13 @@ def throughput(samples: int) -> None:
         case = Path(tmp) / "bench.toml"
         case.write_text(bundled_case_path().read_text() + STUDY)
         spec = prepare_study(case, ["analysis.bending_modes=6", *PITCH_ONLY], samples=samples)
+        print(f"pickled study spec sent with each chunk: {len(pickle.dumps(spec))} bytes")
+        base = min(_import_wall("numpy, scipy.linalg") for _ in range(3))
+        stats = min(_import_wall("numpy, scipy.linalg, scipy.stats") for _ in range(3))
+        print(
+            f"importing scipy.stats in a fresh process (preloaded by the pool's server): "
+            f"{stats - base:.2f} s wall"
+        )
         rates = {}
         for workers in (1, 2):
             start = time.perf_counter()

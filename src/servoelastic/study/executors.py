@@ -61,8 +61,8 @@ def _context(multiprocessing: Any) -> Any:
     return multiprocessing.get_context("spawn")
 
 
-#: What a sample imports (measured: a worker's first chunk imported these lazily, scipy.stats
-#: alone 0.7 s per worker, for the samples' quantile functions).
+#: What a sample imports, so that no worker imports it again on its first chunk (scipy.stats,
+#: for the samples' quantile functions, is the largest: ``benchmarks/bench_study.py``).
 _PRELOAD = [
     "scipy.stats",
     "servoelastic.study.evaluate",
