@@ -45,6 +45,10 @@ MAX_ITERATIONS = 30
 #: Points of the per-Mach sweep when ``[analysis.envelope] altitude`` sets its range.
 BAND_POINTS = 201
 
+#: Most points of the case's grid an envelope sweeps (every k-th point beyond it,
+#: :func:`servoelastic.stability.sweep.thinned_grid`); the crossings are refined anyway.
+GRID_POINTS = 401
+
 
 @dataclass(frozen=True)
 class MatchedPoint:
@@ -199,7 +203,8 @@ class Envelope:
 
 
 def envelope_grid(vehicle: Vehicle, mach: float) -> FloatArray:
-    """The dynamic-pressure sweep (Pa) at ``mach``: the altitude band's, else the case's."""
+    """The dynamic-pressure sweep (Pa) at ``mach``: the altitude band's, else the case's
+    (thinned to :data:`GRID_POINTS`)."""
     from servoelastic.atmosphere import matched_dynamic_pressure
 
     spec = vehicle.analysis.envelope
@@ -208,7 +213,10 @@ def envelope_grid(vehicle: Vehicle, mach: float) -> FloatArray:
         q = matched_dynamic_pressure(np.array([high, low]), mach, vehicle.temperature_offset)
         return np.linspace(float(q[0]), float(q[1]), BAND_POINTS)
     assert vehicle.analysis.dynamic_pressure is not None  # check_runnable
-    return vehicle.analysis.dynamic_pressure.values()
+    from servoelastic.stability.sweep import thinned_grid
+
+    # each crossing's fixed point sweeps several times: a long grid is thinned
+    return thinned_grid(vehicle.analysis.dynamic_pressure.values(), GRID_POINTS)
 
 
 def envelope_analysis(

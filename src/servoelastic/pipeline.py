@@ -38,6 +38,11 @@ Progress = Callable[[str, int, int], None]
 #: grid: a frequency response per point costs far more than an eigenvalue problem).
 MARGIN_POINTS = 21
 
+#: Most points of the grid the margin rows are named along (the sweep grid, thinned by
+#: :func:`servoelastic.stability.sweep.thinned_grid` beyond it): each gain row tracks its
+#: own closed loop along it, so a 6,401-point grid at 65 states would cost minutes.
+NAMING_POINTS = 401
+
 
 @dataclass(frozen=True)
 class ChannelRun:
@@ -377,8 +382,13 @@ def _run_channel(
         task = f"{channel}: loop margins"
         if progress is not None:
             progress(task, 0, 1)
+        from servoelastic.stability.sweep import thinned_grid
+
         margins = margin_study(
-            model, margin_dynamic_pressures(grid), vehicle.requirements, naming_grid=grid
+            model,
+            margin_dynamic_pressures(grid),
+            vehicle.requirements,
+            naming_grid=thinned_grid(grid, NAMING_POINTS),
         )
         if progress is not None:
             progress(task, 1, 1)

@@ -26,8 +26,16 @@ def example():
     return {name: models[name] for name in ("pitch", "roll")}, grid
 
 
+@pytest.mark.parametrize("block_bytes", [None, 50_000])
 @pytest.mark.parametrize("channel", ["pitch", "roll"])
-def test_sweep_to_equals_a_fresh_sweep(example, channel):
+def test_sweep_to_equals_a_fresh_sweep(example, channel, block_bytes, monkeypatch):
+    """Also with sweeps streamed in small blocks (50 kB: a few dozen points per block, as a
+    66-state model on a long grid streams): the rows' paths are tracked in the same blocks."""
+    if block_bytes is not None:
+        import importlib
+
+        sweep_module = importlib.import_module("servoelastic.stability.sweep")
+        monkeypatch.setattr(sweep_module, "TRACK_BYTES", block_bytes)
     models, grid = example
     nominal = NominalRoots.on_grid(models[channel], grid)
     # off the grid, on a grid point, next to the start (a two-point path), at the end

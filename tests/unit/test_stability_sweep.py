@@ -117,3 +117,44 @@ def test_bad_grid_is_rejected(grid: list[float]) -> None:
     """A grid must be ascending, finite, at least two points."""
     with pytest.raises(ValueError, match="dynamic_pressure"):
         sweep_roots(section_model(), np.array(grid))
+
+
+@pytest.mark.parametrize(
+    ("model", "grid"),
+    [
+        (section_model(), np.linspace(0.0, 1200.0, 121)),  # a coincident point at 1050 Pa
+        (hump_model(), np.linspace(0.0, 800.0, 161)),  # two exceptional points
+        (vehicle_like_model(bending_modes=4), np.linspace(0.0, 4e5, 201)),
+    ],
+)
+def test_a_sweep_streamed_in_blocks_is_the_same(
+    monkeypatch: pytest.MonkeyPatch, model: object, grid: np.ndarray
+) -> None:
+    """A block budget of one byte (three points per block, each block continuing the last
+    two points of the one before) gives bit for bit the roots and names of the whole grid
+    tracked at once: the blocks bound the memory, not the branches. A seam without the
+    overlap (the prediction restarted at each block) swaps branches of the vehicle model."""
+    import importlib
+
+    module = importlib.import_module("servoelastic.stability.sweep")  # not the function
+    whole = sweep_roots(model, grid)  # type: ignore[arg-type]
+    monkeypatch.setattr(module, "TRACK_BYTES", 1)
+    streamed = sweep_roots(model, grid)  # type: ignore[arg-type]
+    np.testing.assert_array_equal(streamed.roots, whole.roots)
+    assert streamed.branch_labels == whole.branch_labels
+
+
+def test_thinned_grid_keeps_the_ends_and_bounds_the_points() -> None:
+    """A short grid is returned as is; a long one keeps every k-th point, its first and
+    last included, in at most the points asked (6,401 -> 401: every 16th)."""
+    from servoelastic.stability.sweep import thinned_grid
+
+    short = np.linspace(0.0, 6e5, 401)
+    np.testing.assert_array_equal(thinned_grid(short, 401), short)
+    long = np.linspace(0.0, 6e5, 6401)
+    thin = thinned_grid(long, 401)
+    assert thin.size == 401
+    np.testing.assert_array_equal(thin, long[::16])
+    odd = thinned_grid(long[:-3], 401)  # 6,398 points: the last one appended
+    assert odd.size <= 401 and odd[0] == long[0] and odd[-1] == long[-4]
+    assert np.all(np.isin(odd, long)) and np.all(np.diff(odd) > 0)

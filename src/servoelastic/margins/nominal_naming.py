@@ -26,10 +26,11 @@ from servoelastic.stability.structural import Deflation, deflate_structural
 from servoelastic.stability.sweep import (
     RootSweep,
     _labels,
+    block_points,
     sweep_roots,
     with_structural,
 )
-from servoelastic.stability.tracking import track
+from servoelastic.stability.tracking import track_in_blocks
 from servoelastic.vehicle import FloatArray
 
 
@@ -79,11 +80,20 @@ class NominalRoots:
         if k < 2 or m == 0 or k > self.grid.size or not np.array_equal(below, self.grid[:k]):
             return sweep_roots(self.model, path)
         last_values, last_vectors = _eig(self.deflation, path[-1:])
-        values = np.concatenate([self.values[:k], last_values])
-        vectors = np.concatenate([self.vectors[:k], last_vectors])
-        order = track(values, vectors)
-        moving = np.take_along_axis(values, order, axis=-1)
-        first = vectors[0][:, order[0]]
+
+        def solve(start: int, stop: int) -> tuple[np.ndarray, np.ndarray]:
+            # the grid's eigenpairs, then the row's own point: tracked in the same blocks
+            # as sweep_roots tracks the path (bounded memory, the same names)
+            if stop <= k:
+                return self.values[start:stop], self.vectors[start:stop]
+            return (
+                np.concatenate([self.values[start:k], last_values]),
+                np.concatenate([self.vectors[start:k], last_vectors]),
+            )
+
+        moving, first_vectors = track_in_blocks(solve, k + 1, block_points(m, True))
+        assert first_vectors is not None  # solved with eigenvectors
+        first = first_vectors
         roots, structural, tol = with_structural(moving, self.deflation.n_structural)
         labels = _labels(self.deflation, path, roots, first, structural, self.model.state_labels)
         loop = self.model.loop

@@ -13,11 +13,11 @@ from dataclasses import dataclass
 import numpy as np
 
 from servoelastic.model.channel import ChannelModel
-from servoelastic.stability.crossings import Instability, find_instabilities
 from servoelastic.stability.exact import EXACT_MAX_STATES, lowest_onsets
+from servoelastic.stability.gain_study import swept_onsets
 from servoelastic.stability.restrained import restrained_divergence
 from servoelastic.stability.structural import deflate_structural
-from servoelastic.stability.sweep import _grid, sweep_roots
+from servoelastic.stability.sweep import _grid
 from servoelastic.vehicle import FloatArray
 
 
@@ -136,7 +136,8 @@ def _critical(
 ) -> tuple[float | None, float | None, float | None]:
     """Lowest divergence onset (Pa), lowest flutter onset (Pa) and its frequency (Hz) on
     the grid's range: from the exact pencils (:mod:`.exact`) up to
-    :data:`.exact.EXACT_MAX_STATES` deflated states, from the labelled sweep beyond."""
+    :data:`.exact.EXACT_MAX_STATES` deflated states, from the gain study's sweep path
+    (:func:`.gain_study.swept_onsets`) beyond."""
     q = _grid(dynamic_pressure)
     deflation = deflate_structural(model.A0, model.A1)
     if deflation.A0.shape[0] <= EXACT_MAX_STATES:
@@ -146,19 +147,14 @@ def _critical(
             None if exact_flutter is None else exact_flutter.dynamic_pressure,
             None if exact_flutter is None else exact_flutter.frequency / (2 * np.pi),
         )
-    found = find_instabilities(model, sweep_roots(model, q))
-    flutter = _lowest(found, "flutter")
-    divergence = _lowest(found, "divergence")
+    # beyond it the gain study's sweep path: eigenvalues only, streamed in blocks (a
+    # labelled sweep's eigenvectors cost time and memory the critical values do not need)
+    flutter, divergence = swept_onsets(deflation, q)
     return (
         None if divergence is None else divergence.dynamic_pressure,
         None if flutter is None else flutter.dynamic_pressure,
-        None if flutter is None else flutter.frequency_hz,
+        None if flutter is None else abs(flutter.root.imag) / (2 * np.pi),
     )
-
-
-def _lowest(found: tuple[Instability, ...], kind: str) -> Instability | None:
-    onsets = [i for i in found if i.kind == kind and i.onset]
-    return min(onsets, key=lambda i: i.dynamic_pressure, default=None)
 
 
 __all__ = ["ModeConvergence", "ModeConvergenceRow", "mode_convergence", "mode_kind"]

@@ -13,8 +13,8 @@ from servoelastic.model.channel import ChannelModel
 from servoelastic.stability.crossings import Crossing, resolved_crossings
 from servoelastic.stability.exact import EXACT_MAX_STATES, lowest_onsets
 from servoelastic.stability.structural import Deflation, deflate_structural
-from servoelastic.stability.sweep import _grid, start_labels, with_structural
-from servoelastic.stability.tracking import track
+from servoelastic.stability.sweep import TRACK_BYTES, _grid, start_labels, with_structural
+from servoelastic.stability.tracking import track_in_blocks
 from servoelastic.vehicle import FloatArray
 
 ProgressCallback = Callable[[int, int], None]
@@ -208,20 +208,23 @@ def _next_block(
 
 
 def _tracked_block(block: list[Deflation], q: FloatArray) -> NDArray[np.complex128]:
-    """Tracked roots (b, nq, m) of a block of deflated pencils of one size: one batched
-    ``eigvals`` call and one batched tracking."""
+    """Tracked roots (b, nq, m) of a block of deflated pencils of one size: batched
+    ``eigvals`` calls and batched tracking, in slices of the grid of at most
+    :data:`STACK_BYTES` and :data:`.sweep.TRACK_BYTES` (:func:`.tracking.track_in_blocks`)."""
     if block[0].A0.shape[0] == 0:  # every root structural
         return np.zeros((len(block), q.size, 0), dtype=complex)
     A0 = np.stack([d.A0 for d in block])[:, None]
     A1 = np.stack([d.A1 for d in block])[:, None]
     m = A0.shape[-1]
-    step = max(1, STACK_BYTES // (len(block) * m * m * 8))
-    values = np.empty((len(block), q.size, m), dtype=complex)
-    for k in range(0, q.size, step):  # slices of the grid: the stack stays within budget
-        stack = q[None, k : k + step, None, None] * A1
+    # slices of both budgets: the stack, and the tracking's cost matrices of the same size
+    step = max(3, min(STACK_BYTES, TRACK_BYTES) // (len(block) * m * m * 8))
+
+    def solve(start: int, stop: int) -> tuple[NDArray[np.complex128], None]:
+        stack = q[None, start:stop, None, None] * A1
         stack += A0
-        values[:, k : k + step] = np.linalg.eigvals(stack)
-    return np.take_along_axis(values, track(values), axis=-1)
+        return np.linalg.eigvals(stack).astype(complex), None
+
+    return track_in_blocks(solve, q.size, step)[0]
 
 
 def _exact_point(gain: float, deflation: Deflation, q: FloatArray) -> GainPoint:
@@ -273,4 +276,14 @@ def _lowest_onsets(
 _KINDS = ("flutter", "divergence")
 
 
-__all__ = ["GainPoint", "GainStudy", "ProgressCallback", "gain_study"]
+def swept_onsets(deflation: Deflation, q: FloatArray) -> tuple[Crossing | None, Crossing | None]:
+    """The lowest flutter onset and lowest divergence onset of a deflated pencil on the
+    grid ``q`` (Pa) by the gain study's sweep path: eigenvalues only (no eigenvectors),
+    tracked by distance and prediction in blocks of bounded bytes, onsets refined."""
+    with threadpool_limits(1):
+        moving = _tracked_block([deflation], q)[0]
+        roots, structural, tol = with_structural(moving, deflation.n_structural)
+        return _lowest_onsets(deflation, q, roots, tol, structural)
+
+
+__all__ = ["GainPoint", "GainStudy", "ProgressCallback", "gain_study", "swept_onsets"]

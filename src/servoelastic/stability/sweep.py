@@ -12,11 +12,20 @@ from threadpoolctl import threadpool_limits
 
 from servoelastic.model.channel import ChannelModel
 from servoelastic.stability.structural import Deflation, deflate_structural, zero_tolerance
-from servoelastic.stability.tracking import track
+from servoelastic.stability.tracking import track_in_blocks
 from servoelastic.vehicle import FloatArray
 
 ComplexArray = NDArray[np.complex128]
 BoolArray = NDArray[np.bool_]
+
+#: Bytes of one block of a sweep: its eigenvectors (``points x m x m`` complex), or its
+#: stacked matrices without eigenvectors. A grid that fits is solved and tracked at once
+#: (809 points at 18 states); a longer one streams through in blocks
+#: (:func:`.tracking.track_in_blocks`), so the eigenvectors of the whole grid are never
+#: held (6,401 points at 66 states would be 446 MB). The tracking's temporaries are a few
+#: times one block: a 66-state sweep of 6,401 points peaks at 28 MB of arrays with 4 MiB
+#: blocks (88 MB with 16 MiB), at the same speed.
+TRACK_BYTES = 4 * 2**20
 
 #: Suffix of the negative-imaginary member of a pair at the first grid point.
 CONJ_SUFFIX = " (conj)"
@@ -99,11 +108,12 @@ def sweep_roots(model: ChannelModel, dynamic_pressure: FloatArray) -> RootSweep:
     Notes
     -----
     Structural zero roots are removed exactly first (:mod:`.structural`); the remaining
-    pencil is stacked over the whole grid and solved by one batched ``np.linalg.eig`` call
-    (BLAS limited to one thread: small matrices gain nothing from threads and the cores are
-    shared); roots are tracked by :func:`.tracking.track` (eigenvalue distance, prediction
-    and eigenvector correlation) and labelled from the modal participation factors at the
-    first grid point.
+    pencil is stacked over the grid and solved by batched ``np.linalg.eig`` calls, in blocks
+    of at most :data:`TRACK_BYTES` of eigenvectors (BLAS limited to one thread: small
+    matrices gain nothing from threads and the cores are shared); roots are tracked by
+    :func:`.tracking.track_in_blocks` (eigenvalue distance, prediction and eigenvector
+    correlation; only one block's eigenvectors held at a time) and labelled from the modal
+    participation factors at the first grid point.
     """
     q = _grid(dynamic_pressure)
     with threadpool_limits(1):
@@ -167,25 +177,35 @@ def tracked_roots(
     """Tracked roots of the deflated pencil on the grid ``q`` (nq, m), and the eigenvectors
     (m, m) at the first point in branch order (empty without ``with_vectors``).
 
-    The pencil is stacked over the grid and solved in one batched LAPACK call; without
-    eigenvectors the tracking uses eigenvalue distance only (the cheap path of gain studies).
+    The pencil is stacked over the grid and solved by batched LAPACK calls, in blocks of at
+    most :data:`TRACK_BYTES`; without eigenvectors the tracking uses eigenvalue distance
+    only (the cheap path of gain studies).
     """
     m = deflation.A0.shape[0]
     if m == 0:  # every root structural
         return np.zeros((q.size, 0), dtype=complex), np.zeros((0, 0), dtype=complex)
-    stack = deflation.A0[None] + q[:, None, None] * deflation.A1[None]
-    if with_vectors:
-        raw_values, raw_vectors = np.linalg.eig(stack)
-        # numpy returns real arrays when every root of the stack is real
-        values = raw_values.astype(complex)
-        vectors = raw_vectors.astype(complex)
-        order = track(values, vectors)
-        first = vectors[0][:, order[0]]
-    else:
-        values = np.linalg.eigvals(stack).astype(complex)
-        order = track(values)
+
+    def solve(start: int, stop: int) -> tuple[ComplexArray, ComplexArray | None]:
+        stack = q[start:stop, None, None] * deflation.A1[None]
+        stack += deflation.A0[None]
+        if with_vectors:
+            raw_values, raw_vectors = np.linalg.eig(stack)
+            # numpy returns real arrays when every root of the stack is real
+            return raw_values.astype(complex), raw_vectors.astype(complex)
+        return np.linalg.eigvals(stack).astype(complex), None
+
+    # blocks of bounded bytes: the eigenvectors of one block only, never of the whole grid
+    roots, first = track_in_blocks(solve, q.size, block_points(m, with_vectors))
+    if first is None:
         first = np.zeros((0, 0), dtype=complex)
-    return np.take_along_axis(values, order, axis=-1), first
+    return roots, first
+
+
+def block_points(m: int, with_vectors: bool) -> int:
+    """Grid points per block of a sweep of ``m`` deflated states: :data:`TRACK_BYTES` of
+    eigenvectors (``with_vectors``) or of stacked matrices, at least 3."""
+    per_point = max(m, 1) ** 2 * (16 if with_vectors else 8)
+    return max(TRACK_BYTES // per_point, 3)
 
 
 def with_structural(
@@ -198,6 +218,18 @@ def with_structural(
     structural = np.all(np.abs(full) <= tol[:, None], axis=0)
     structural[full.shape[1] - n_structural :] = True
     return full, structural, tol
+
+
+def thinned_grid(grid: FloatArray, max_points: int) -> FloatArray:
+    """``grid`` itself when it has at most ``max_points`` points, else every k-th point
+    (the first and the last kept, ``k`` the smallest step that fits): a bounded grid for
+    studies whose cost grows with the grid but whose crossings are refined anyway."""
+    q = np.asarray(grid, dtype=float)
+    if q.size <= max_points:
+        return q
+    k = -(-(q.size - 1) // max(max_points - 1, 1))  # ceil
+    thin = q[::k]
+    return thin if thin[-1] == q[-1] else np.append(thin, q[-1])
 
 
 def _grid(dynamic_pressure: FloatArray) -> FloatArray:
@@ -307,10 +339,13 @@ def branch_names(
 
 __all__ = [
     "CONJ_SUFFIX",
+    "TRACK_BYTES",
     "RootSweep",
+    "block_points",
     "branch_names",
     "start_labels",
     "sweep_roots",
+    "thinned_grid",
     "tracked_roots",
     "with_structural",
 ]

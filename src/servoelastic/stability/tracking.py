@@ -14,6 +14,8 @@ Hungarian algorithm (``scipy.optimize.linear_sum_assignment``) only on the other
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import numpy as np
 from numpy.typing import NDArray
 from scipy.optimize import linear_sum_assignment
@@ -78,6 +80,7 @@ def track(
     roots: NDArray[np.complex128],
     vectors: NDArray[np.complex128] | None = None,
     passes: int = 2,
+    ordered_start: bool = False,
 ) -> IntArray:
     """Column order that makes each column one continuous branch.
 
@@ -94,6 +97,9 @@ def track(
         of the branch's last step, plus :data:`CORRELATION_WEIGHT` times the eigenvector
         term; this resolves two roots passing through the same point (a crossing, or a
         resonance) where neither distance nor eigenvectors alone do.
+    ordered_start : bool
+        The first two points are already in branch order (the last two points of the
+        previous block, :func:`track_in_blocks`): their step is the identity.
 
     Returns
     -------
@@ -111,6 +117,8 @@ def track(
     cost = _relative_distance(flat[:, :-1, :, None], flat[:, 1:, None, :], rho)
     if corr is not None:
         cost = cost + corr
+    if ordered_start:
+        cost[:, 0] = 1.0 - np.eye(n)
     first_step = cost[:, :1].copy()
     order = _compose(_assign(cost), None)
     for _ in range(passes):
@@ -133,4 +141,77 @@ def track(
     return order.reshape(*lead, nq, n)
 
 
-__all__ = ["CORRELATION_WEIGHT", "DISTANCE_FLOOR", "STEP_FLOOR", "track"]
+#: Overlap of consecutive blocks of :func:`track_in_blocks`: the corrector's prediction
+#: needs a branch's last two points.
+OVERLAP = 2
+
+
+def track_in_blocks(
+    solve: Callable[[int, int], tuple[NDArray[np.complex128], NDArray[np.complex128] | None]],
+    nq: int,
+    step: int,
+) -> tuple[NDArray[np.complex128], NDArray[np.complex128] | None]:
+    """Tracked roots of a grid solved and tracked block by block (bounded memory).
+
+    Parameters
+    ----------
+    solve : callable(start, stop) -> (values, vectors or None)
+        Eigenvalues ``(..., stop - start, n)`` and optionally unit eigenvectors
+        ``(..., stop - start, n, n)`` of grid points ``start:stop``.
+    nq : int
+        Grid points.
+    step : int
+        Grid points solved per block (at least 2).
+
+    Returns
+    -------
+    roots : ndarray, shape (..., nq, n)
+        The roots in branch order (branch ``j`` is root ``j`` at the first point).
+    first_vectors : ndarray, shape (..., n, n), or None
+        The eigenvectors at the first point in branch order (``None`` without vectors).
+
+    Notes
+    -----
+    Each block after the first starts with the last :data:`OVERLAP` points of the one
+    before, already in branch order (their step is held to the identity), so the corrector's
+    prediction runs on across the seam; only the eigenvectors of one block are held. A grid
+    of at most ``step`` points is one block: exactly :func:`track` on the whole grid.
+    """
+    step = max(int(step), OVERLAP)
+    pieces: list[NDArray[np.complex128]] = []
+    carry: tuple[NDArray[np.complex128], NDArray[np.complex128] | None] | None = None
+    first_vectors = None
+    start = 0
+    while start < nq:
+        stop = min(nq, start + step)
+        values, vectors = solve(start, stop)
+        if carry is not None:
+            values = np.concatenate([carry[0], values], axis=-2)
+            if vectors is not None and carry[1] is not None:
+                vectors = np.concatenate([carry[1], vectors], axis=-3)
+        order = track(values, vectors, ordered_start=carry is not None)
+        tracked = np.take_along_axis(values, order, axis=-1)
+        tracked_vectors = None
+        if vectors is not None:
+            # only the carried points' and the first point's vectors are kept
+            if first_vectors is None:
+                first_vectors = np.take_along_axis(
+                    vectors[..., 0, :, :], order[..., 0, None, :], -1
+                )
+            tracked_vectors = np.take_along_axis(
+                vectors[..., -OVERLAP:, :, :], order[..., -OVERLAP:, None, :], axis=-1
+            )
+        pieces.append(tracked if carry is None else tracked[..., OVERLAP:, :])
+        carry = (tracked[..., -OVERLAP:, :], tracked_vectors)
+        start = stop
+    return np.concatenate(pieces, axis=-2), first_vectors
+
+
+__all__ = [
+    "CORRELATION_WEIGHT",
+    "DISTANCE_FLOOR",
+    "OVERLAP",
+    "STEP_FLOOR",
+    "track",
+    "track_in_blocks",
+]
