@@ -1,4 +1,4 @@
-"""Render figures to PNG files: one job per file, in two worker processes when it pays.
+"""Render figures to PNG files: one job per file, in-process or in worker processes.
 
 A :class:`FigureJob` names the function that builds a figure (``"module:function"``) and
 its arguments (frozen dataclasses, arrays, plain values: anything picklable), so a job is a
@@ -8,8 +8,10 @@ matplotlib and the plot modules once (:data:`PRELOAD`); each worker is forked fr
 neither the main job nor the workers pay matplotlib's import twice, and no worker is
 forked from a process that has other threads running (the CLI's progress spinner).
 
-Parallel rendering shortens the wall time, not the CPU time (the server's start-up adds a
-little); the CPU savings are in what is drawn (docs/performance.md).
+Parallel rendering shortens the wall time, not the CPU time: the server's start-up costs
+more CPU than matplotlib's import in the main process, so by default (:data:`WORKERS`) the
+figures are drawn in-process; ``render_all(..., workers=2)`` uses the pool
+(docs/performance.md).
 """
 
 from __future__ import annotations
@@ -25,8 +27,11 @@ from typing import Any
 #: Dots per inch of the PNG figures.
 DPI = 120
 
-#: Worker processes for :func:`render_all`.
-WORKERS = 2
+#: Worker processes for :func:`render_all` by default: one, i.e. in-process. Measured on
+#: the bundled example (docs/performance.md) two workers shorten the wall time but cost
+#: more CPU than they save: the forkserver's fresh interpreter imports numpy, matplotlib
+#: and the plot modules again, and each worker warms its own font cache.
+WORKERS = 1
 
 #: Modules the forkserver imports once, before forking the workers.
 PRELOAD = [
@@ -82,8 +87,8 @@ def render_all(
 ) -> list[str]:
     """Render every job into ``directory``; returns the file names in the order of ``jobs``.
 
-    In-process when there is only one job, one usable CPU or ``workers <= 1``; otherwise in
-    ``workers`` (default :data:`WORKERS`) processes, all in-process again if the pool
+    In-process when there is only one job, one usable CPU or ``workers <= 1`` (the default,
+    :data:`WORKERS`); otherwise in ``workers`` processes, all in-process again if the pool
     breaks. An interruption (Ctrl-C, SIGTERM) cancels the jobs not started and waits for
     the running ones, so no worker writes into a directory being removed.
     """
