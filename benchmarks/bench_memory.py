@@ -6,7 +6,11 @@ Prints (no assertions, not a test) the peak resident set size of the main job,
 ``RUSAGE_CHILDREN`` (the largest of the waited-for children: the main job here, since
 ``--no-plots`` starts no figure workers), with its CPU and wall time.
 
-Run: ``python benchmarks/bench_memory.py [--modes N] [--points N]``.
+With ``--stages`` it also runs the pipeline alone (``run_pipeline``, no output files) in a
+child process and prints its CPU time and peak RSS when each stage starts (the progress
+callback's tasks) and at the end, to show which stage sets the peak.
+
+Run: ``python benchmarks/bench_memory.py [--modes N] [--points N] [--stages]``.
 """
 
 from __future__ import annotations
@@ -20,11 +24,54 @@ import tempfile
 import time
 from pathlib import Path
 
+STAGES = """
+import resource, sys, time
+from servoelastic.case.load import load_case
+from servoelastic.pipeline import run_pipeline
+
+vehicle = load_case(None, sys.argv[1:])
+seen = []
+start = time.process_time()
+
+
+def line(text):
+    peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+    print(f"  {time.process_time() - start:7.1f} s CPU, peak RSS {peak:5.0f} MB: {text}")
+
+
+def progress(task, done, total):
+    if task not in seen:
+        seen.append(task)
+        line(f"start {task}")
+
+
+line("case loaded")
+run_pipeline(vehicle, progress)
+line("end")
+"""
+
+
+def stages(modes: int, points: int, env: dict[str, str]) -> None:
+    """Print the pipeline's CPU time and peak RSS as each stage starts (child process)."""
+    print("stages (run_pipeline alone, in a child process):", flush=True)
+    subprocess.run(
+        [
+            sys.executable,
+            "-c",
+            STAGES,
+            f"analysis.bending_modes={modes}",
+            f"analysis.dynamic_pressure.points={points}",
+        ],
+        check=True,
+        env=env,
+    )
+
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--modes", type=int, default=30)
     parser.add_argument("--points", type=int, default=6401)
+    parser.add_argument("--stages", action="store_true", help="also print the stages' peaks")
     args = parser.parse_args()
     env = dict(os.environ)
     src = str(Path(__file__).resolve().parents[1] / "src")
@@ -55,6 +102,8 @@ def main() -> None:
         f"{peak_mb:.0f} MB (target < 250 MB), CPU {usage.ru_utime + usage.ru_stime:.1f} s, "
         f"wall {wall:.1f} s"
     )
+    if args.stages:
+        stages(args.modes, args.points, env)
 
 
 if __name__ == "__main__":
