@@ -23,8 +23,7 @@ BoolArray = NDArray[np.bool_]
 #: (809 points at 18 states); a longer one streams through in blocks
 #: (:func:`.tracking.track_in_blocks`), so the eigenvectors of the whole grid are never
 #: held (6,401 points at 66 states would be 446 MB). The tracking's temporaries are a few
-#: times one block: a 66-state sweep of 6,401 points peaks at 28 MB of arrays with 4 MiB
-#: blocks (88 MB with 16 MiB), at the same speed.
+#: times one block (``benchmarks/bench_memory.py --stages``, docs/performance.md).
 TRACK_BYTES = 4 * 2**20
 
 #: Suffix of the negative-imaginary member of a pair at the first grid point.
