@@ -3,11 +3,12 @@
 The schema rejects what is certainly wrong (``case/base.py``: positive, finite, within wide
 plausibility ranges); what remains can still be numerically hopeless (a stiffness ratio of
 1e20 along the body, a loop gain that overflows the closed loop). Each numerical stage
-(modes, aerodynamics, model, sweep, margins) runs inside :func:`stage`, which turns the
-failure (``LinAlgError``, ``ZeroDivisionError``, ``OverflowError``, ``FloatingPointError``,
-a ``ValueError`` from numpy or scipy, or a non-finite result found by :func:`check_finite`)
-into a :class:`~servoelastic.case.errors.CaseError` naming the case fields the stage reads
-and what to check, so that the CLI prints one line and exits with status 2. This is what
+(modes, aerodynamics, model, sweep, margins, envelope, trajectory) runs inside
+:func:`stage`, which turns the failure (``LinAlgError``, ``ZeroDivisionError``,
+``OverflowError``, ``FloatingPointError``, a ``ValueError`` from numpy or scipy, or a
+non-finite result found by :func:`check_finite`) into a
+:class:`~servoelastic.case.errors.CaseError` naming the case fields the stage reads and
+what to check, so that the CLI prints one line and exits with status 2. This is what
 well-kept solvers do with input they cannot handle (LAPACK's ``info``, scipy's
 ``LinAlgError``): stop and say which input, never a traceback.
 """
@@ -62,6 +63,17 @@ STAGES: dict[str, Stage] = {
         "control",
         "the loop margins could not be computed",
         "each control loop's gain and transfer functions, and the dynamic pressure (Pa)",
+    ),
+    "envelope": Stage(
+        "analysis.envelope",
+        "the matched-point envelope could not be computed",
+        "analysis.envelope (Mach numbers, altitudes in m) and each fin set's Mach range",
+    ),
+    "trajectory": Stage(
+        "trajectory",
+        "the analysis along the trajectory could not be computed",
+        "trajectory.time (s), trajectory.altitude (m), trajectory.speed (m/s) and the "
+        "propellant and thrust tables",
     ),
 }
 

@@ -45,7 +45,10 @@ def user_errors() -> Iterator[None]:
 
 
 def load_vehicle(case: Path | None, overrides: Sequence[str] = ()) -> Vehicle:
-    """Load ``case`` (or the bundled example), exiting cleanly on bad input."""
+    """Load ``case`` (or the bundled example), exiting cleanly on bad input or on a count
+    above its work limit (:func:`servoelastic.case.budget.check_limits`)."""
+    from servoelastic.case.budget import check_limits
+
     with user_errors():
         if case is not None and case.suffix.lower() == ".ork":  # import in memory
             from servoelastic.case.load import load_case_document
@@ -55,8 +58,11 @@ def load_vehicle(case: Path | None, overrides: Sequence[str] = ()) -> Vehicle:
             imported = import_ork(case)
             for note in imported.notes:
                 err_console.print(note, markup=False, soft_wrap=True)
-            return load_case_document(case_document(imported), case.stem, overrides)
-        return load_case(case, overrides)
+            vehicle = load_case_document(case_document(imported), case.stem, overrides)
+        else:
+            vehicle = load_case(case, overrides)
+        check_limits(vehicle)
+    return vehicle
 
 
 def _default(obj: Any) -> Any:

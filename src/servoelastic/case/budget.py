@@ -1,0 +1,236 @@
+"""Bounded work: the cost of a request, estimated from the case before any computation.
+
+Every count a case sets (mesh elements, modes per kind, sweep points, gains, envelope Mach
+numbers, trajectory points, the loop order that adds states) multiplies the work of
+``servoelastic run``. :func:`check_limits` refuses a count above its documented limit
+(:data:`LIMITS`), naming the field and what to reduce; :func:`check_budget` also adds the
+counts up into one estimate, in eigen-solve units (an ``n`` x ``n`` eigenvalue problem
+counts ``n**3``; a frequency-response point of a Hessenberg loop ``n**2``), and refuses a
+request above :data:`MAX_WORK`, naming its biggest contributors. The limits are in
+docs/case-file.md, "Limits"; ``benchmarks/bench_budget.py`` measures the seconds per unit.
+
+The estimate is an operation count, not a timing: it only has to rank requests and stop
+the ones that would take hours (what well-kept solvers do with an oversized request:
+NASTRAN and ANSYS estimate memory and time before the solution starts).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from servoelastic.case.errors import CaseError
+from servoelastic.vehicle import ControlLoop, TransferFunction, Vehicle
+
+#: Most elastic modes per kind (``analysis.bending_modes``, ``analysis.torsion_modes``).
+MAX_MODES = 100
+#: Most dynamic pressures of the sweep (``analysis.dynamic_pressure.points``).
+MAX_SWEEP_POINTS = 20_001
+#: Most gains of the gain study (``analysis.gain_sweep``).
+MAX_GAINS = 1_000
+#: Most analysed trajectory points (``trajectory.time`` entries in flight over ``every``).
+MAX_TRAJECTORY_POINTS = 5_000
+#: Largest estimated work of one ``run``, in eigen-solve units (``n**3`` each). At the
+#: measured ~1.5e-9 s per unit on one core (benchmarks/bench_budget.py) it is about
+#: 10 minutes; the bundled example is ~6e8.
+MAX_WORK = 4.0e11
+
+#: Per limited field: (case field path, limit, what the count is).
+LIMITS: tuple[tuple[str, int, str], ...] = (
+    ("analysis.bending_modes", MAX_MODES, "bending modes"),
+    ("analysis.torsion_modes", MAX_MODES, "torsion modes"),
+    ("analysis.dynamic_pressure.points", MAX_SWEEP_POINTS, "sweep points"),
+    ("analysis.gain_sweep", MAX_GAINS, "gains"),
+    ("trajectory.time", MAX_TRAJECTORY_POINTS, "analysed trajectory points"),
+)
+
+#: Frequencies per margin evaluation (order of the margins' adaptive grid).
+_FREQUENCIES = 2_000
+#: Dynamic pressures at which ``run`` evaluates the margins (``run_channel.MARGIN_POINTS``).
+_MARGIN_POINTS = 21
+#: Fixed-point iterations per matched-point crossing of the envelope (typical).
+_ENVELOPE_ITERATIONS = 4
+#: Smallest state count an eigen-solve is charged for: below ~30 states the call's fixed
+#: overhead (checks, workspace, Python) outweighs the n^3 arithmetic.
+_FLOOR_STATES = 30
+#: Default mesh (``structure.fem.DEFAULT_ELEMENTS``; imported lazily would pull numpy in).
+_DEFAULT_ELEMENTS = 200
+
+
+@dataclass(frozen=True)
+class Estimate:
+    """The estimated work of a request, by contributor.
+
+    Attributes
+    ----------
+    parts : tuple of (str, float)
+        ``(what, units)`` per contributor (e.g. ``("pitch gain study: 11 gains x 401
+        points x 16 states", 1.8e7)``), in eigen-solve units.
+    """
+
+    parts: tuple[tuple[str, float], ...]
+
+    @property
+    def total(self) -> float:
+        """The whole request, eigen-solve units."""
+        return math.fsum(units for _, units in self.parts)
+
+    def biggest(self, count: int = 3) -> tuple[tuple[str, float], ...]:
+        """The ``count`` largest contributors, largest first."""
+        return tuple(sorted(self.parts, key=lambda part: -part[1])[:count])
+
+
+def counts(vehicle: Vehicle) -> dict[str, int]:
+    """The counts :data:`LIMITS` bounds, by field path (absent ones left out)."""
+    analysis = vehicle.analysis
+    out = {
+        "analysis.bending_modes": analysis.bending_modes,
+        "analysis.torsion_modes": analysis.torsion_modes,
+    }
+    if analysis.dynamic_pressure is not None:
+        out["analysis.dynamic_pressure.points"] = analysis.dynamic_pressure.points
+    if analysis.gain_sweep is not None:
+        out["analysis.gain_sweep"] = len(analysis.gain_sweep.values)
+    if vehicle.trajectory is not None:
+        out["trajectory.time"] = trajectory_points(vehicle)
+    return out
+
+
+def trajectory_points(vehicle: Vehicle) -> int:
+    """How many trajectory points ``run`` analyses (every ``every``-th, plus the last)."""
+    trajectory = vehicle.trajectory
+    if trajectory is None:
+        return 0
+    return -(-int(trajectory.time.size) // max(1, trajectory.every)) + 1
+
+
+def check_limits(vehicle: Vehicle) -> None:
+    """Raise :class:`CaseError` for the first count above its limit, naming what to reduce.
+
+    E.g. ``analysis.dynamic_pressure.points = 100000: more than 20001 sweep points; reduce
+    analysis.dynamic_pressure.points``.
+    """
+    found = counts(vehicle)
+    for path, limit, what in LIMITS:
+        value = found.get(path)
+        if value is not None and value > limit:
+            advice = _advice(path)
+            raise CaseError(f"{path} = {value}: more than {limit} {what}; {advice}")
+
+
+def _advice(path: str) -> str:
+    if path == "analysis.gain_sweep":
+        return "reduce analysis.gain_sweep.points (or the values list)"
+    if path == "trajectory.time":
+        return "raise trajectory.every or give fewer trajectory.time points"
+    return f"reduce {path}"
+
+
+def loop_order(loop: ControlLoop) -> int:
+    """States a control loop adds: the degrees of its actuator, sensor and compensators."""
+    parts: list[TransferFunction] = [loop.actuator, loop.sensor, *loop.compensator]
+    return sum(max(0, len(tf.denominator) - 1) for tf in parts)
+
+
+def _cube(n: int) -> float:
+    # an eigen-solve of n states, with the call's overhead as a floor (see _FLOOR_STATES)
+    return float(max(n, _FLOOR_STATES)) ** 3
+
+
+def estimate(vehicle: Vehicle) -> Estimate:
+    """The estimated work of ``servoelastic run`` on ``vehicle``, by contributor.
+
+    Per channel (the planes once, mirrored; roll with torsion modes or a roll loop; one
+    coupled plane pair when spinning) with ``n`` states (2 rigid + 2 per bending mode +
+    the loop's order for a plane, 1 + 2 per torsion mode + loop order for roll): the sweep
+    ``P n^3``, the gain study ``G P n^3``, the mode convergence ``sum_k P n_k^3``, the margins
+    ``21 x 2000 n^2``; the free-free modes ``(2E)^3`` twice; the envelope ``M x 4 P n^3``;
+    the trajectory ``T x`` (modes + sweep) per point.
+    """
+    analysis = vehicle.analysis
+    points = analysis.dynamic_pressure.points if analysis.dynamic_pressure is not None else 0
+    elements = vehicle.structure.elements or _DEFAULT_ELEMENTS
+    parts: list[tuple[str, float]] = [
+        (f"free-free modes: {elements} elements", 2.0 * float(2 * elements + 2) ** 3)
+    ]
+    spin = vehicle.flight is not None and vehicle.flight.roll_rate != 0.0
+    channels: list[tuple[str, int, int]] = []  # (name, states, modes of its kind)
+    plane_loop = max(
+        (loop_order(vehicle.control[c]) for c in ("pitch", "yaw") if c in vehicle.control),
+        default=0,
+    )
+    plane = 2 + 2 * analysis.bending_modes + plane_loop
+    channels.append(("pitch_yaw" if spin else "pitch", 2 * plane if spin else plane, 0))
+    if analysis.torsion_modes > 0 or "roll" in vehicle.control:
+        roll_loop = loop_order(vehicle.control["roll"]) if "roll" in vehicle.control else 0
+        channels.append(("roll", 1 + 2 * analysis.torsion_modes + roll_loop, 0))
+    sweep = analysis.gain_sweep
+    studied = None if sweep is None or not vehicle.control else sweep.channel
+    sweep_work = 0.0
+    for name, n, _ in channels:
+        modes = analysis.torsion_modes if name == "roll" else analysis.bending_modes
+        per = 2 if name != "pitch_yaw" else 4
+        one = points * _cube(n)
+        sweep_work += one
+        parts.append((f"{name} sweep: {points} points x {n} states", one))
+        if studied is not None and (studied == "roll") == (name == "roll"):
+            gains = len(sweep.values) if sweep is not None else 0
+            parts.append(
+                (f"{name} gain study: {gains} gains x {points} points x {n} states", gains * one)
+            )
+        convergence = math.fsum(points * _cube(n - per * (modes - k)) for k in range(1, modes + 1))
+        parts.append(
+            (f"{name} mode convergence: {modes} mode counts x {points} points", convergence)
+        )
+        if vehicle.control:
+            margins = _MARGIN_POINTS * (_FREQUENCIES * float(n) ** 2 + _cube(n))
+            parts.append((f"{name} loop margins: {_MARGIN_POINTS} dynamic pressures", margins))
+    envelope = analysis.envelope
+    if envelope is not None:
+        mach = len(envelope.mach)
+        parts.append(
+            (
+                f"envelope: {mach} Mach numbers x {points} points",
+                mach * _ENVELOPE_ITERATIONS * sweep_work,
+            )
+        )
+    trajectory = trajectory_points(vehicle)
+    if trajectory:
+        parts.append(
+            (
+                f"trajectory: {trajectory} points x {points} points",
+                trajectory * (sweep_work + parts[0][1]),
+            )
+        )
+    return Estimate(tuple(parts))
+
+
+def check_budget(vehicle: Vehicle) -> None:
+    """Raise :class:`CaseError` when a count is above its limit (:func:`check_limits`) or the
+    whole request is above :data:`MAX_WORK`, naming its biggest contributors."""
+    check_limits(vehicle)
+    found = estimate(vehicle)
+    if found.total > MAX_WORK:
+        biggest = "; ".join(f"{what} ({units:.2g})" for what, units in found.biggest())
+        raise CaseError(
+            f"analysis: the run would take about {found.total:.2g} eigen-solve units, more "
+            f"than the limit {MAX_WORK:.2g} (about 10 minutes); the biggest parts: {biggest}; "
+            "reduce those counts (docs/case-file.md, Limits)"
+        )
+
+
+__all__ = [
+    "LIMITS",
+    "MAX_GAINS",
+    "MAX_MODES",
+    "MAX_SWEEP_POINTS",
+    "MAX_TRAJECTORY_POINTS",
+    "MAX_WORK",
+    "Estimate",
+    "check_budget",
+    "check_limits",
+    "counts",
+    "estimate",
+    "loop_order",
+    "trajectory_points",
+]
