@@ -24,6 +24,7 @@ REQUESTS: dict[str, list[str]] = {
     "example": [],
     "example, 2001 points": ["analysis.dynamic_pressure.points=2001"],
     "example, 20 bending modes": ["analysis.bending_modes=20"],
+    "example, 1000 gains (the gain limit)": ["analysis.gain_sweep.points=1000"],
     "60 bending modes, 201 points, no gain study": [
         "analysis.bending_modes=60",
         "analysis.dynamic_pressure.points=201",

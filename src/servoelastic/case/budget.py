@@ -30,10 +30,11 @@ MAX_SWEEP_POINTS = 20_001
 MAX_GAINS = 1_000
 #: Most analysed trajectory points (``trajectory.time`` entries in flight over ``every``).
 MAX_TRAJECTORY_POINTS = 5_000
-#: Largest estimated work of one ``run``, in eigen-solve units (``n**3`` each). At the
-#: measured ~1.5e-9 s per unit on one core (benchmarks/bench_budget.py) it is about
-#: 10 minutes; the bundled example is ~6e8.
-MAX_WORK = 4.0e11
+#: Largest estimated work of one ``run``, in eigen-solve units. At the ~4e-9 s per unit
+#: measured on the shared 2-core machine (benchmarks/bench_budget.py; the example is
+#: ~9e8 units, 4 s) it is about 10 minutes; issue 16's memory benchmark (30 bending modes,
+#: 6,401 points) is ~9e10.
+MAX_WORK = 1.5e11
 
 #: Per limited field: (case field path, limit, what the count is).
 LIMITS: tuple[tuple[str, int, str], ...] = (
@@ -101,7 +102,9 @@ def trajectory_points(vehicle: Vehicle) -> int:
     trajectory = vehicle.trajectory
     if trajectory is None:
         return 0
-    return -(-int(trajectory.time.size) // max(1, trajectory.every)) + 1
+    size, every = int(trajectory.time.size), max(1, trajectory.every)
+    # as trajectory.analysed_indices (points at rest are counted too: an upper bound)
+    return -(-size // every) + (1 if size and (size - 1) % every else 0)
 
 
 def check_limits(vehicle: Vehicle) -> None:
