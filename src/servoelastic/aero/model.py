@@ -13,6 +13,7 @@ from servoelastic.aero.body import (
     nose_face_lift,
     reference_diameter,
 )
+from servoelastic.aero.failures import check_fin_set, fin_set_failure
 from servoelastic.aero.fin_set import fin_set_aero, projection_factor
 from servoelastic.aero.piecewise import from_table, sum_piecewise
 from servoelastic.aero.result import (
@@ -82,10 +83,14 @@ def aerodynamics(aero: Aerodynamics, flight: Flight, cg_station: float) -> AeroR
     parts.extend(from_table(d.station, d.normal_force_slope_per_length) for d in aero.distributed)
 
     fin_summaries = []
-    for fin in aero.fin_sets:
+    for i, fin in enumerate(aero.fin_sets):
         mid_root = fin.root_leading_edge + 0.5 * fin.root_chord
         radius = 0.0 if body is None else body_radius_at(body, mid_root)
-        contribution = fin_set_aero(fin, flight.mach, radius)
+        try:
+            contribution = fin_set_aero(fin, flight.mach, radius)
+        except (ValueError, ArithmeticError) as exc:  # named in the case's terms
+            raise fin_set_failure(i, fin, flight.mach, radius, exc) from None
+        check_fin_set(i, fin, flight.mach, contribution)
         fin_summaries.append(contribution.summary)
         points.append(contribution.point)
         controls.extend(contribution.controls)
