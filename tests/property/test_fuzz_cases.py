@@ -4,10 +4,12 @@ Hypothesis mutates the bundled example (``src/servoelastic/cases/example.toml``)
 table entry is deleted, zeroed, negated, made huge (1e308) or tiny (1e-308), NaN, or given
 the wrong type; tables are resized, shifted and unsorted; loops are made absurd (huge gains,
 long chains of lags). Each mutant runs through the real commands in-process (``modes``,
-``aero``, ``model``, ``margins``; the margins on a coarse frequency range so an example
-costs well under a second). The property (issue 17): the command ends either with exit 0
-and finite numbers in its JSON, or with exit 2 and exactly one line
-``error: <field path> ...``; never a traceback, never a second line, never a file written.
+``aero``, ``model``, ``margins``, ``run --no-plots``; the margins on a coarse frequency
+range, ``run`` on an 11-point grid with 3 gains, 3 bending modes and a 2-Mach envelope, so
+an example costs about a second). The property (issue 17): the command ends either with exit 0
+and finite numbers in its JSON (``run``: in its results.json), or with exit 2 and exactly
+one line ``error: <field path> ...``; never a traceback, never a second line, never a file
+written (``run``: no output folder, not even a partial one).
 
 With ``CI`` set the suite's conftest loads a derandomised profile, so the same mutants run
 every time; ``max_examples`` keeps the test within about a minute on two cores.
@@ -19,6 +21,7 @@ import copy
 import json
 import math
 import re
+import shutil
 import tomllib
 from importlib import resources
 from pathlib import Path
@@ -38,12 +41,14 @@ EXAMPLE: dict[str, Any] = tomllib.loads(
     resources.files("servoelastic").joinpath("cases/example.toml").read_text()
 )
 
-#: Keeps each mutant cheap: fewer modes, a short sweep, no gain study (the commands under
-#: test do not use the sweep grid beyond the margins' naming path).
+#: Keeps each mutant cheap: fewer modes, a short sweep, a 3-gain study and a 2-Mach
+#: envelope (``run`` uses them all; the other commands only the margins' naming path).
 CHEAP: dict[str, Any] = {
     "bending_modes": 3,
     "torsion_modes": 1,
     "dynamic_pressure": {"start": 0.0, "stop": 1.0e5, "points": 11},
+    "gain_sweep": {"channel": "pitch", "start": 0.01, "stop": 0.06, "points": 3},
+    "envelope": {"mach": {"start": 2.0, "stop": 5.0, "points": 2}},
 }
 
 #: The first line of a clean rejection: ``error: <dotted field path>`` then `` = `` or ``:``.
@@ -54,13 +59,13 @@ COMMANDS = (
     ("aero", "--json"),
     ("model", "--json", "--dynamic-pressure", "60000"),
     ("margins", "--json", "-q", "60000", "--frequency-range", "1", "3000"),
+    ("run", "--quiet", "--no-plots"),
 )
 
 
 def _base() -> dict[str, Any]:
     case = copy.deepcopy(EXAMPLE)
     case["analysis"].update(copy.deepcopy(CHEAP))
-    case["analysis"].pop("gain_sweep", None)
     return case
 
 
@@ -170,13 +175,21 @@ def mutants(draw: st.DrawFn) -> tuple[dict[str, Any], list[str]]:
 
 
 def check_outcome(result: Any, out_dir: Path, before: set[Path]) -> None:
-    """The property: exit 0 with finite JSON, or exit 2 and one ``error: <field>`` line."""
+    """The property: exit 0 with finite JSON, or exit 2 and one ``error: <field>`` line.
+
+    ``run`` writes into ``out_dir / "out"``: on exit 0 its results.json must be finite
+    (and the folder is then removed for the next example); on exit 2 it must not exist.
+    """
     text = result.output
     assert "Traceback" not in text, text
     assert result.exc_info is None or isinstance(result.exc_info[1], SystemExit), text
+    run_out = out_dir / "out"
     if result.exit_code == 0:
-        data = json.loads(result.stdout)
-        _assert_finite(data)
+        if run_out.exists():
+            _assert_finite(json.loads((run_out / "results.json").read_text()))
+            shutil.rmtree(run_out)
+        else:
+            _assert_finite(json.loads(result.stdout))
     else:
         assert result.exit_code == 2, text
         lines = [line for line in result.stderr.splitlines() if line.strip()]
@@ -202,7 +215,8 @@ def run_case(case: dict[str, Any], directory: Path, command: tuple[str, ...]) ->
     """Write ``case`` and run ``command`` on it in-process (stderr apart from stdout)."""
     path = directory / "case.toml"
     path.write_text(tomli_w.dumps(case))
-    return CliRunner().invoke(cli.app, [command[0], str(path), *command[1:]])
+    out = ("--out", str(directory / "out")) if command[0] == "run" else ()
+    return CliRunner().invoke(cli.app, [command[0], str(path), *command[1:], *out])
 
 
 @pytest.mark.parametrize("command", COMMANDS, ids=[c[0] for c in COMMANDS])
@@ -224,6 +238,8 @@ def test_mutated_case_runs_or_names_a_field(
 def test_the_unmutated_base_runs(tmp_path: Path) -> None:
     """The base of the mutants runs cleanly through every command (else every mutant fails
     for the same reason and the fuzz explores nothing)."""
+    before = set(tmp_path.iterdir()) | {tmp_path / "case.toml"}
     for command in COMMANDS:
         result = run_case(_base(), tmp_path, command)
         assert result.exit_code == 0, result.output
+        check_outcome(result, tmp_path, before)
