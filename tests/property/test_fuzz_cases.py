@@ -163,8 +163,11 @@ def mutants(draw: st.DrawFn) -> tuple[dict[str, Any], list[str]]:
     for _ in range(draw(st.integers(1, 2))):
         if draw(st.integers(0, 9)) == 0:
             *path, value = draw(absurd_loops)
-            case[path[0]][path[1]][path[2]] = value
-            done.append(f"{'.'.join(path)} = {value!r:.60}")
+            loop = case.get(path[0], {})
+            loop = loop.get(path[1]) if isinstance(loop, dict) else None
+            if isinstance(loop, dict):  # an earlier mutation may have removed the loop
+                loop[path[2]] = value
+                done.append(f"{'.'.join(path)} = {value!r:.60}")
             continue
         paths = _leaves(case)
         path = draw(st.sampled_from(paths))

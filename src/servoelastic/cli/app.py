@@ -32,7 +32,11 @@ def _root(
 
 def _register() -> None:
     # Each subcommand module defines ``command``; importing them here (not at package
-    # import) keeps ``import servoelastic`` free of CLI and plotting imports.
+    # import) keeps ``import servoelastic`` free of CLI and plotting imports. Once only:
+    # each call would add every command again (and each invocation would then search a
+    # longer command table; the tests call it once per module).
+    if app.registered_commands:
+        return
     from servoelastic.cli import (
         aero,
         atmosphere,
