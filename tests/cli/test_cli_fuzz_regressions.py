@@ -238,6 +238,29 @@ REJECTED = [
         "structure.torsional_stiffness=[]",
         ["structure.torsional_stiffness"],
     ),
+    # the exhaustive sweep (benchmarks/fuzz_corpus.py): a coefficient of 1e-308 ended in
+    # "array must not contain infs or NaNs" (model, margins) or a RuntimeError (run)
+    (
+        "actuator coefficient 1e-308",
+        "model",
+        "control.pitch.actuator.denominator=[0.002, 1.0, 1e-308]",
+        ["control.pitch.actuator.denominator[2] = 1e-308", "at least 1e-150"],
+    ),
+    (
+        "sensor leading coefficient 1e-308",
+        "model",
+        "control.roll.sensor.denominator=[1e-308, 0.023333333333333334, 1.0]",
+        ["control.roll.sensor.denominator[0] = 1e-308"],
+    ),
+    # a gain-sweep end of 1e308 overflowed the gain study (run)
+    ("gain sweep 1e308", "modes", "analysis.gain_sweep.stop=1e308", ["gain_sweep.stop = 1e+308"]),
+    # a repeated fin-set channel was named by the fin's name, not its index
+    (
+        "fin channel twice",
+        "modes",
+        "aerodynamics.fin_set.0.control=['pitch', 'yaw', 'roll', 'roll']",
+        ["aerodynamics.fin_set[0].control[3] = 'roll'", "listed twice"],
+    ),
 ]
 
 
@@ -258,3 +281,18 @@ def test_deeply_nested_array_is_one_line(tmp_path: Any) -> None:
     case.write_text("a = " + "[" * 100_000 + "]" * 100_000 + "\n")
     result = _invoke("modes", str(case))
     _assert_field_error(result, "nested")
+
+
+def test_a_tiny_coefficient_stops_run_before_any_output(tmp_path: Any) -> None:
+    out = tmp_path / "out"
+    result = _invoke(
+        "run",
+        "--quiet",
+        "--no-plots",
+        "--out",
+        str(out),
+        "--set",
+        "control.pitch.actuator.denominator=[0.002, 1.0, 1e-308]",
+    )
+    _assert_field_error(result, "control.pitch.actuator.denominator[2] = 1e-308")
+    assert not out.exists()

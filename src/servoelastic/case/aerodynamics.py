@@ -161,11 +161,6 @@ class FinSetSection(CaseModel):
             )
         return value
 
-    @model_validator(mode="after")
-    def _channels_once(self) -> FinSetSection:
-        _check_unique(f"aerodynamics.fin_set[{self.name!r}].control", self.control)
-        return self
-
 
 class DistributedSection(CaseModel):
     """``[[aerodynamics.distributed]]``: normal-force slope per length, m^2/(m rad)."""
@@ -211,11 +206,6 @@ class ControlSurfaceSection(CaseModel):
     station: Finite
     effectiveness: Finite
 
-    @model_validator(mode="after")
-    def _channels_once(self) -> ControlSurfaceSection:
-        _check_unique("aerodynamics.control_surface.channels", self.channels)
-        return self
-
 
 def _check_unique(path: str, channels: Sequence[str]) -> None:
     for i, channel in enumerate(channels):
@@ -231,6 +221,15 @@ class AerodynamicsSection(CaseModel):
     distributed: list[DistributedSection] = []
     point: list[PointSection] = []
     control_surface: list[ControlSurfaceSection] = []
+
+    @model_validator(mode="after")
+    def _channels_once(self) -> AerodynamicsSection:
+        # here, not on each entry: the message names the entry's index
+        for i, fin in enumerate(self.fin_set):
+            _check_unique(f"aerodynamics.fin_set[{i}].control", fin.control)
+        for i, surface in enumerate(self.control_surface):
+            _check_unique(f"aerodynamics.control_surface[{i}].channels", surface.channels)
+        return self
 
     def to_aerodynamics(self) -> Aerodynamics:
         """The core's :class:`~servoelastic.vehicle.Aerodynamics`."""

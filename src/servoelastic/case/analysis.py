@@ -8,7 +8,7 @@ from typing import TYPE_CHECKING, Annotated, Literal
 import numpy as np
 from pydantic import Field, model_validator
 
-from servoelastic.case.base import CaseModel, Count, Finite, NonNegative
+from servoelastic.case.base import CaseModel, Count, Gain, NonNegative
 from servoelastic.case.envelope import EnvelopeSection
 from servoelastic.vehicle import Analysis, GainSweep, SweepRange
 
@@ -35,9 +35,10 @@ class GainSweepSection(CaseModel):
     points }``."""
 
     channel: Literal["pitch", "yaw", "roll"] = "pitch"
-    values: Annotated[list[Finite], Field(min_length=1)] | None = None
-    start: Finite | None = None
-    stop: Finite | None = None
+    # the gains are loop gains: the same plausibility bound as control.*.gain
+    values: Annotated[list[Gain], Field(min_length=1)] | None = None
+    start: Gain | None = None
+    stop: Gain | None = None
     points: Annotated[int, Field(ge=1, le=10_000, strict=True)] | None = None
 
     @model_validator(mode="after")

@@ -41,6 +41,7 @@ SPEED = (1.0e-2, 1.0e4)
 MAX_GAIN = 1.0e6
 #: Largest |coefficient| of a transfer function, and smallest nonzero one.
 MAX_COEFFICIENT = 1.0e30
+MIN_COEFFICIENT = 1.0e-150
 
 
 def _between(low: float, high: float) -> Any:

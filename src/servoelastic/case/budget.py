@@ -30,11 +30,12 @@ MAX_SWEEP_POINTS = 20_001
 MAX_GAINS = 1_000
 #: Most analysed trajectory points (``trajectory.time`` entries in flight over ``every``).
 MAX_TRAJECTORY_POINTS = 5_000
-#: Largest estimated work of one ``run``, in eigen-solve units. At the ~4e-9 s per unit
-#: measured on the shared 2-core machine (benchmarks/bench_budget.py; the example is
-#: ~9e8 units, 4 s) it is about 10 minutes; issue 16's memory benchmark (30 bending modes,
-#: 6,401 points) is ~9e10.
-MAX_WORK = 1.5e11
+#: Largest estimated work of one ``run``, in eigen-solve units. Measured on the shared
+#: 2-core machine (load average ~6): the bundled example, ~9e8 units, in 4 s (4e-9 s per
+#: unit); issue 16's memory benchmark (30 bending modes, 6,401 points, ~9e10 units) had
+#: used more than 16 min of CPU unfinished (>1.1e-8 s per unit), so a request at the limit
+#: takes tens of minutes, not hours. The memory benchmark stays below it.
+MAX_WORK = 1.0e11
 
 #: Per limited field: (case field path, limit, what the count is).
 LIMITS: tuple[tuple[str, int, str], ...] = (
@@ -217,7 +218,7 @@ def check_budget(vehicle: Vehicle) -> None:
         biggest = "; ".join(f"{what} ({units:.2g})" for what, units in found.biggest())
         raise CaseError(
             f"analysis: the run would take about {found.total:.2g} eigen-solve units, more "
-            f"than the limit {MAX_WORK:.2g} (about 10 minutes); the biggest parts: {biggest}; "
+            f"than the limit {MAX_WORK:.2g}; the biggest parts: {biggest}; "
             "reduce those counts (docs/case-file.md, Limits)"
         )
 

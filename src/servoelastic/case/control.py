@@ -11,7 +11,7 @@ from typing import TYPE_CHECKING, Annotated
 
 from pydantic import Field, model_validator
 
-from servoelastic.case.base import CaseModel, Coefficient, Gain, Station
+from servoelastic.case.base import MIN_COEFFICIENT, CaseModel, Coefficient, Gain, Station
 from servoelastic.case.errors import format_value
 from servoelastic.vehicle import ControlLoop, TransferFunction
 
@@ -46,6 +46,14 @@ def transfer_function_problem(
                 f"{path}.{side} = {format_value(coefficients)}: {len(coefficients)} "
                 f"coefficients; at most {MAX_COEFFICIENTS} (order {MAX_COEFFICIENTS - 1})"
             )
+    for side in ("numerator", "denominator"):
+        for k, c in enumerate(getattr(tf, side)):
+            if 0.0 < abs(c) < MIN_COEFFICIENT:
+                return (
+                    f"{path}.{side}[{k}] = {c:g}: a nonzero coefficient must be at least "
+                    f"{MIN_COEFFICIENT:g} in magnitude (below it the realisation overflows); "
+                    "write 0 or rescale the time unit"
+                )
     if tf.denominator[0] == 0.0:
         return (
             f"{path}.denominator = {format_value(tf.denominator)}: the leading coefficient "

@@ -94,9 +94,24 @@ _FIELD_MESSAGE = re.compile(
 )
 
 
+#: numpy / scipy / LAPACK wording a user cannot act on, and what it means for the case.
+_PLAIN: tuple[tuple[re.Pattern[str], str], ...] = (
+    (re.compile(r"array must not contain infs or nans", re.I), "a matrix came out infinite or NaN"),
+    (
+        re.compile(r"\d+-th leading minor( of the array)? (is )?not positive definite", re.I),
+        "a mass or stiffness matrix is not positive definite",
+    ),
+    (re.compile(r"failed to converge", re.I), "an iterative solution did not converge"),
+)
+
+
 def stage_error(name: str, exc: BaseException) -> CaseError:
     """The :class:`CaseError` for stage ``name`` failing with ``exc``."""
     text = " ".join(str(exc).split()) or type(exc).__name__
+    for pattern, plain in _PLAIN:
+        if pattern.search(text):
+            text = plain
+            break
     if _FIELD_MESSAGE.match(text):
         return CaseError(text)
     info = STAGES[name]
@@ -112,6 +127,12 @@ def stage(name: str) -> Iterator[None]:
     except CaseError:
         raise
     except NUMERICAL_ERRORS as exc:
+        raise stage_error(name, exc) from None
+    except RuntimeError as exc:
+        # scipy's iterative solvers report non-convergence as a bare RuntimeError; its
+        # subclasses (NotImplementedError, RecursionError) are bugs or limits, not input
+        if type(exc) is not RuntimeError:
+            raise
         raise stage_error(name, exc) from None
 
 
