@@ -93,7 +93,7 @@ def run_pipeline(vehicle: Vehicle, progress: Progress | None = None) -> RunResul
     from threadpoolctl import threadpool_limits
 
     from servoelastic.aero.model import aerodynamics
-    from servoelastic.case.guards import check_result, stage
+    from servoelastic.case.guards import AERO_UNDEFINED, check_result, stage
     from servoelastic.model.build import channel_models
     from servoelastic.structure.modes import free_free_modes
 
@@ -117,7 +117,7 @@ def run_pipeline(vehicle: Vehicle, progress: Progress | None = None) -> RunResul
             aero, aero_warnings = aerodynamics_with_warnings(
                 lambda: aerodynamics(aero_input, flight, modes.cg_station)
             )
-            check_result("aerodynamics", "an aerodynamic coefficient", aero)
+            check_result("aerodynamics", "an aerodynamic coefficient", aero, AERO_UNDEFINED)
         with stage("model"):
             models = channel_models(vehicle, modes, aero)
             for model in models.values():

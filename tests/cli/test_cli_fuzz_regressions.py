@@ -296,3 +296,26 @@ def test_a_tiny_coefficient_stops_run_before_any_output(tmp_path: Any) -> None:
     )
     _assert_field_error(result, "control.pitch.actuator.denominator[2] = 1e-308")
     assert not out.exists()
+
+
+def test_a_case_without_a_body_runs(tmp_path: Any) -> None:
+    """Fins and no ``[aerodynamics.body]``: the reference diameter and the centres of
+    pressure are undefined (NaN by definition, null in the JSON), not a failed stage; the
+    exhaustive sweep found ``aero`` and ``run`` refusing it."""
+    import tomllib
+
+    import tomli_w
+
+    case = tomllib.loads(bundled_case_path().read_text())
+    del case["aerodynamics"]["body"]
+    case["analysis"].update(dynamic_pressure={"start": 0.0, "stop": 6e5, "points": 21})
+    del case["analysis"]["envelope"], case["analysis"]["gain_sweep"]
+    path = tmp_path / "bodyless.toml"
+    path.write_text(tomli_w.dumps(case))
+    aero = _invoke("aero", str(path), "--json")
+    assert aero.exit_code == 0, aero.output
+    assert json.loads(aero.stdout)["reference_diameter"] is None
+    out = tmp_path / "out"
+    run = _invoke("run", str(path), "--quiet", "--no-plots", "--out", str(out))
+    assert run.exit_code == 0, run.output
+    assert (out / "results.json").is_file()

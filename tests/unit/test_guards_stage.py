@@ -24,6 +24,13 @@ def test_numpy_wording_becomes_plain_words() -> None:
     assert "leading minor" not in minor
 
 
+def test_overflow_wording_becomes_plain_words() -> None:
+    overflow = _message(OverflowError(34, "Numerical result out of range"), "margins")
+    assert "(a number overflowed)" in overflow and "34" not in overflow
+    nan = _message(ValueError("cannot convert float NaN to integer"), "margins")
+    assert "(a number came out NaN)" in nan
+
+
 def test_a_solver_that_does_not_converge_is_a_field_named_line() -> None:
     # scipy's iterative solvers raise a bare RuntimeError
     message = _message(RuntimeError("Failed to converge after 100 iterations."))

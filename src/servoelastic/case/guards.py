@@ -102,6 +102,8 @@ _PLAIN: tuple[tuple[re.Pattern[str], str], ...] = (
         "a mass or stiffness matrix is not positive definite",
     ),
     (re.compile(r"failed to converge", re.I), "an iterative solution did not converge"),
+    (re.compile(r"numerical result out of range", re.I), "a number overflowed"),
+    (re.compile(r"cannot convert float nan", re.I), "a number came out NaN"),
 )
 
 
@@ -144,9 +146,27 @@ def check_finite(name: str, what: str, *arrays: object) -> None:
             raise stage_error(name, FloatingPointError(f"{what} came out infinite or NaN"))
 
 
-def check_result(name: str, what: str, result: object) -> None:
+#: Fields of :class:`~servoelastic.aero.result.AeroResult` that are NaN by definition in
+#: some valid cases (no body: no reference diameter, no body centre of pressure; no lift:
+#: no centre of pressure), so the finiteness check skips them.
+AERO_UNDEFINED = (
+    "reference_diameter",
+    "static_margin_calibers",
+    "center_of_pressure_station",
+    "body_center_of_pressure_station",
+)
+
+
+def check_result(name: str, what: str, result: object, undefined: tuple[str, ...] = ()) -> None:
     """Raise the stage's CaseError if any float or array field of the dataclass ``result``
-    (nested dataclasses, tuples and dicts of them included) is NaN or inf."""
+    (nested dataclasses, tuples and dicts of them included) is NaN or inf; the top-level
+    fields named in ``undefined`` may be NaN (quantities undefined for that input)."""
+    if is_dataclass(result) and not isinstance(result, type) and undefined:
+        for item in fields(result):
+            if item.name not in undefined:
+                for value in _numbers(getattr(result, item.name), depth=1):
+                    check_finite(name, what, value)
+        return
     for value in _numbers(result, depth=0):
         check_finite(name, what, value)
 
@@ -168,6 +188,7 @@ def _numbers(value: object, depth: int) -> Iterator[object]:
 
 
 __all__ = [
+    "AERO_UNDEFINED",
     "NUMERICAL_ERRORS",
     "STAGES",
     "Stage",

@@ -94,7 +94,7 @@ def _aero(case: Path | None, json_output: bool, plot: Path | None, overrides: li
     from servoelastic.aero.ranges import AeroRangeWarning
     from servoelastic.aero.summary import aero_summary
     from servoelastic.case.errors import CaseError
-    from servoelastic.case.guards import check_result, stage
+    from servoelastic.case.guards import AERO_UNDEFINED, check_result, stage
 
     vehicle = load_vehicle(case, overrides)
     if vehicle.aerodynamics is None:
@@ -114,7 +114,7 @@ def _aero(case: Path | None, json_output: bool, plot: Path | None, overrides: li
         try:
             with stage("aerodynamics"):
                 result = aerodynamics(vehicle.aerodynamics, vehicle.flight, cg)
-                check_result("aerodynamics", "an aerodynamic coefficient", result)
+                check_result("aerodynamics", "an aerodynamic coefficient", result, AERO_UNDEFINED)
         except CaseError as exc:
             fail(str(exc))
     messages = list(dict.fromkeys(str(w.message) for w in caught))
@@ -124,7 +124,9 @@ def _aero(case: Path | None, json_output: bool, plot: Path | None, overrides: li
 
     summary = aero_summary(result)
     summary["warnings"] = messages
-    bad = non_finite_fields(summary)
+    # undefined for this input (no body, no lift): null in the JSON, not an error
+    undefined = {name.removeprefix("body_") for name in AERO_UNDEFINED}
+    bad = [f for f in non_finite_fields(summary) if f.rsplit(".", 1)[-1] not in undefined]
     if bad:
         fail(
             f"aerodynamics: {', '.join(bad[:6])}{' ...' if len(bad) > 6 else ''} "

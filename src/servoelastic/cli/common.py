@@ -183,7 +183,7 @@ def build_channel_models(vehicle: Vehicle, purpose: str) -> dict[str, ChannelMod
 
     ``purpose`` names the command in the error for a case without ``[flight]``.
     """
-    from servoelastic.case.guards import check_result, stage
+    from servoelastic.case.guards import AERO_UNDEFINED, check_result, stage
     from servoelastic.model.build import channel_models
     from servoelastic.structure.modes import free_free_modes
 
@@ -199,7 +199,7 @@ def build_channel_models(vehicle: Vehicle, purpose: str) -> dict[str, ChannelMod
 
         with stage("aerodynamics"):
             aero = aerodynamics(vehicle.aerodynamics, vehicle.flight, modes.cg_station)
-            check_result("aerodynamics", "an aerodynamic coefficient", aero)
+            check_result("aerodynamics", "an aerodynamic coefficient", aero, AERO_UNDEFINED)
     with stage("model"):
         models = channel_models(vehicle, modes, aero)
         for model in models.values():
