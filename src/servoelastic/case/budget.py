@@ -31,10 +31,9 @@ MAX_GAINS = 1_000
 #: Most analysed trajectory points (``trajectory.time`` entries in flight over ``every``).
 MAX_TRAJECTORY_POINTS = 5_000
 #: Largest estimated work of one ``run``, in eigen-solve units. Measured on the shared
-#: 2-core machine (load average ~6): the bundled example, ~9e8 units, in 4 s (4e-9 s per
-#: unit); issue 16's memory benchmark (30 bending modes, 6,401 points, ~9e10 units) had
-#: used more than 16 min of CPU unfinished (>1.1e-8 s per unit), so a request at the limit
-#: takes tens of minutes, not hours. The memory benchmark stays below it.
+#: 2-core machine (``benchmarks/bench_budget.py --quick``, load average ~4.5): 1e-8 to
+#: 1.8e-8 s per unit, so the limit is some 17 to 29 minutes; issue 16's memory benchmark
+#: (30 bending modes, 6,401 points, ~9e10 units) stays below it.
 MAX_WORK = 1.0e11
 
 #: Per limited field: (case field path, limit, what the count is).
