@@ -238,6 +238,29 @@ REJECTED = [
         "structure.torsional_stiffness=[]",
         ["structure.torsional_stiffness"],
     ),
+    # the exhaustive sweep (benchmarks/fuzz_corpus.py): a coefficient of 1e-308 ended in
+    # "array must not contain infs or NaNs" (model, margins) or a RuntimeError (run)
+    (
+        "actuator coefficient 1e-308",
+        "model",
+        "control.pitch.actuator.denominator=[0.002, 1.0, 1e-308]",
+        ["control.pitch.actuator.denominator[2] = 1e-308", "at least 1e-150"],
+    ),
+    (
+        "sensor leading coefficient 1e-308",
+        "model",
+        "control.roll.sensor.denominator=[1e-308, 0.023333333333333334, 1.0]",
+        ["control.roll.sensor.denominator[0] = 1e-308"],
+    ),
+    # a gain-sweep end of 1e308 overflowed the gain study (run)
+    ("gain sweep 1e308", "modes", "analysis.gain_sweep.stop=1e308", ["gain_sweep.stop = 1e+308"]),
+    # a repeated fin-set channel was named by the fin's name, not its index
+    (
+        "fin channel twice",
+        "modes",
+        "aerodynamics.fin_set.0.control=['pitch', 'yaw', 'roll', 'roll']",
+        ["aerodynamics.fin_set[0].control[3] = 'roll'", "listed twice"],
+    ),
 ]
 
 
@@ -258,3 +281,41 @@ def test_deeply_nested_array_is_one_line(tmp_path: Any) -> None:
     case.write_text("a = " + "[" * 100_000 + "]" * 100_000 + "\n")
     result = _invoke("modes", str(case))
     _assert_field_error(result, "nested")
+
+
+def test_a_tiny_coefficient_stops_run_before_any_output(tmp_path: Any) -> None:
+    out = tmp_path / "out"
+    result = _invoke(
+        "run",
+        "--quiet",
+        "--no-plots",
+        "--out",
+        str(out),
+        "--set",
+        "control.pitch.actuator.denominator=[0.002, 1.0, 1e-308]",
+    )
+    _assert_field_error(result, "control.pitch.actuator.denominator[2] = 1e-308")
+    assert not out.exists()
+
+
+def test_a_case_without_a_body_runs(tmp_path: Any) -> None:
+    """Fins and no ``[aerodynamics.body]``: the reference diameter and the centres of
+    pressure are undefined (NaN by definition, null in the JSON), not a failed stage; the
+    exhaustive sweep found ``aero`` and ``run`` refusing it."""
+    import tomllib
+
+    import tomli_w
+
+    case = tomllib.loads(bundled_case_path().read_text())
+    del case["aerodynamics"]["body"]
+    case["analysis"].update(dynamic_pressure={"start": 0.0, "stop": 6e5, "points": 21})
+    del case["analysis"]["envelope"], case["analysis"]["gain_sweep"]
+    path = tmp_path / "bodyless.toml"
+    path.write_text(tomli_w.dumps(case))
+    aero = _invoke("aero", str(path), "--json")
+    assert aero.exit_code == 0, aero.output
+    assert json.loads(aero.stdout)["reference_diameter"] is None
+    out = tmp_path / "out"
+    run = _invoke("run", str(path), "--quiet", "--no-plots", "--out", str(out))
+    assert run.exit_code == 0, run.output
+    assert (out / "results.json").is_file()

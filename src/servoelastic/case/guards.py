@@ -3,11 +3,12 @@
 The schema rejects what is certainly wrong (``case/base.py``: positive, finite, within wide
 plausibility ranges); what remains can still be numerically hopeless (a stiffness ratio of
 1e20 along the body, a loop gain that overflows the closed loop). Each numerical stage
-(modes, aerodynamics, model, sweep, margins) runs inside :func:`stage`, which turns the
-failure (``LinAlgError``, ``ZeroDivisionError``, ``OverflowError``, ``FloatingPointError``,
-a ``ValueError`` from numpy or scipy, or a non-finite result found by :func:`check_finite`)
-into a :class:`~servoelastic.case.errors.CaseError` naming the case fields the stage reads
-and what to check, so that the CLI prints one line and exits with status 2. This is what
+(modes, aerodynamics, model, sweep, margins, envelope, trajectory) runs inside
+:func:`stage`, which turns the failure (``LinAlgError``, ``ZeroDivisionError``,
+``OverflowError``, ``FloatingPointError``, a ``ValueError`` from numpy or scipy, or a
+non-finite result found by :func:`check_finite`) into a
+:class:`~servoelastic.case.errors.CaseError` naming the case fields the stage reads and
+what to check, so that the CLI prints one line and exits with status 2. This is what
 well-kept solvers do with input they cannot handle (LAPACK's ``info``, scipy's
 ``LinAlgError``): stop and say which input, never a traceback.
 """
@@ -63,6 +64,17 @@ STAGES: dict[str, Stage] = {
         "the loop margins could not be computed",
         "each control loop's gain and transfer functions, and the dynamic pressure (Pa)",
     ),
+    "envelope": Stage(
+        "analysis.envelope",
+        "the matched-point envelope could not be computed",
+        "analysis.envelope (Mach numbers, altitudes in m) and each fin set's Mach range",
+    ),
+    "trajectory": Stage(
+        "trajectory",
+        "the analysis along the trajectory could not be computed",
+        "trajectory.time (s), trajectory.altitude (m), trajectory.speed (m/s) and the "
+        "propellant and thrust tables",
+    ),
 }
 
 #: Failures a numerical stage turns into a field-named error. ``ArithmeticError`` covers
@@ -82,9 +94,26 @@ _FIELD_MESSAGE = re.compile(
 )
 
 
+#: numpy / scipy / LAPACK wording a user cannot act on, and what it means for the case.
+_PLAIN: tuple[tuple[re.Pattern[str], str], ...] = (
+    (re.compile(r"array must not contain infs or nans", re.I), "a matrix came out infinite or NaN"),
+    (
+        re.compile(r"\d+-th leading minor( of the array)? (is )?not positive definite", re.I),
+        "a mass or stiffness matrix is not positive definite",
+    ),
+    (re.compile(r"failed to converge", re.I), "an iterative solution did not converge"),
+    (re.compile(r"numerical result out of range", re.I), "a number overflowed"),
+    (re.compile(r"cannot convert float nan", re.I), "a number came out NaN"),
+)
+
+
 def stage_error(name: str, exc: BaseException) -> CaseError:
     """The :class:`CaseError` for stage ``name`` failing with ``exc``."""
     text = " ".join(str(exc).split()) or type(exc).__name__
+    for pattern, plain in _PLAIN:
+        if pattern.search(text):
+            text = plain
+            break
     if _FIELD_MESSAGE.match(text):
         return CaseError(text)
     info = STAGES[name]
@@ -101,6 +130,12 @@ def stage(name: str) -> Iterator[None]:
         raise
     except NUMERICAL_ERRORS as exc:
         raise stage_error(name, exc) from None
+    except RuntimeError as exc:
+        # scipy's iterative solvers report non-convergence as a bare RuntimeError; its
+        # subclasses (NotImplementedError, RecursionError) are bugs or limits, not input
+        if type(exc) is not RuntimeError:
+            raise
+        raise stage_error(name, exc) from None
 
 
 def check_finite(name: str, what: str, *arrays: object) -> None:
@@ -111,9 +146,27 @@ def check_finite(name: str, what: str, *arrays: object) -> None:
             raise stage_error(name, FloatingPointError(f"{what} came out infinite or NaN"))
 
 
-def check_result(name: str, what: str, result: object) -> None:
+#: Fields of :class:`~servoelastic.aero.result.AeroResult` that are NaN by definition in
+#: some valid cases (no body: no reference diameter, no body centre of pressure; no lift:
+#: no centre of pressure), so the finiteness check skips them.
+AERO_UNDEFINED = (
+    "reference_diameter",
+    "static_margin_calibers",
+    "center_of_pressure_station",
+    "body_center_of_pressure_station",
+)
+
+
+def check_result(name: str, what: str, result: object, undefined: tuple[str, ...] = ()) -> None:
     """Raise the stage's CaseError if any float or array field of the dataclass ``result``
-    (nested dataclasses, tuples and dicts of them included) is NaN or inf."""
+    (nested dataclasses, tuples and dicts of them included) is NaN or inf; the top-level
+    fields named in ``undefined`` may be NaN (quantities undefined for that input)."""
+    if is_dataclass(result) and not isinstance(result, type) and undefined:
+        for item in fields(result):
+            if item.name not in undefined:
+                for value in _numbers(getattr(result, item.name), depth=1):
+                    check_finite(name, what, value)
+        return
     for value in _numbers(result, depth=0):
         check_finite(name, what, value)
 
@@ -135,6 +188,7 @@ def _numbers(value: object, depth: int) -> Iterator[object]:
 
 
 __all__ = [
+    "AERO_UNDEFINED",
     "NUMERICAL_ERRORS",
     "STAGES",
     "Stage",
