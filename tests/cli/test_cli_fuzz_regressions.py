@@ -261,6 +261,44 @@ REJECTED = [
         "aerodynamics.fin_set.0.control=['pitch', 'yaw', 'roll', 'roll']",
         ["aerodynamics.fin_set[0].control[3] = 'roll'", "listed twice"],
     ),
+    # the sweep's last section-named lines: the loop margins overflowed ("control: the loop
+    # margins could not be computed") for a gain or a dynamic pressure at the float limits
+    (
+        "roll gain 1e-308",
+        "modes",
+        "control.roll.gain=1e-308",
+        ["control.roll.gain = 1e-308", "at least 1e-09"],
+    ),
+    (
+        "gain-sweep value 1e-300",
+        "modes",
+        "analysis.gain_sweep.values=[0.0, 1e-300]",
+        ["analysis.gain_sweep.values[1] = 1e-300"],
+    ),
+    (
+        "sweep start 1e-308",
+        "modes",
+        "analysis.dynamic_pressure.start=1e-308",
+        ["analysis.dynamic_pressure.start = 1e-308", "0.001 .. 1e+09 Pa"],
+    ),
+    (
+        "sweep stop 1e308",
+        "modes",
+        "analysis.dynamic_pressure.stop=1e308",
+        ["analysis.dynamic_pressure.stop = 1e+308"],
+    ),
+    (
+        "operating dynamic pressure 1e-308",
+        "modes",
+        "requirements.operating_dynamic_pressure=1e-308",
+        ["requirements.operating_dynamic_pressure = 1e-308"],
+    ),
+    (
+        "limit dynamic pressure 1e308",
+        "modes",
+        "requirements.limit_dynamic_pressure=1e308",
+        ["requirements.limit_dynamic_pressure = 1e+308"],
+    ),
 ]
 
 
@@ -296,6 +334,30 @@ def test_a_tiny_coefficient_stops_run_before_any_output(tmp_path: Any) -> None:
     )
     _assert_field_error(result, "control.pitch.actuator.denominator[2] = 1e-308")
     assert not out.exists()
+
+
+@pytest.mark.parametrize(
+    "override",
+    [
+        "control.roll.gain=1e-9",
+        "requirements.operating_dynamic_pressure=1e-3",
+        "analysis.dynamic_pressure.start=1e-3",
+    ],
+)
+def test_values_at_the_lower_bounds_run(tmp_path: Any, override: str) -> None:
+    """The bounds refuse only what overflows: a gain of 1e-9 and a dynamic pressure of a
+    millipascal run to finite results (coarse grid, no figures)."""
+    out = tmp_path / "out"
+    result = _invoke(
+        "run", "--quiet", "--no-plots", "--out", str(out),
+        "--set", "analysis.bending_modes=3", "--set", "analysis.torsion_modes=1",
+        "--set", "analysis.dynamic_pressure.points=11", "--set", "analysis.gain_sweep.points=3",
+        "--set", override,
+    )  # fmt: skip
+    assert result.exit_code == 0, result.output
+    results = json.loads((out / "results.json").read_text())
+    assert isinstance(results["verdict"]["pass"], bool)
+    assert "NaN" not in (out / "results.json").read_text()
 
 
 def test_a_case_without_a_body_runs(tmp_path: Any) -> None:

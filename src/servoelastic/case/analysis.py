@@ -8,7 +8,13 @@ from typing import TYPE_CHECKING, Annotated, Literal
 import numpy as np
 from pydantic import Field, model_validator
 
-from servoelastic.case.base import CaseModel, Count, Gain, NonNegative
+from servoelastic.case.base import (
+    CaseModel,
+    Count,
+    DynamicPressure,
+    Gain,
+    PositiveDynamicPressure,
+)
 from servoelastic.case.envelope import EnvelopeSection
 from servoelastic.vehicle import Analysis, GainSweep, SweepRange
 
@@ -16,8 +22,8 @@ from servoelastic.vehicle import Analysis, GainSweep, SweepRange
 class DynamicPressureRange(CaseModel):
     """``analysis.dynamic_pressure = { start, stop, points }`` in Pa."""
 
-    start: NonNegative = 0.0
-    stop: Annotated[float, Field(gt=0.0, allow_inf_nan=False)]
+    start: DynamicPressure = 0.0
+    stop: PositiveDynamicPressure
     points: Annotated[int, Field(ge=2, le=100_000, strict=True)] = 201
 
     @model_validator(mode="after")

@@ -5,7 +5,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from typing import Annotated, Any
 
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import AfterValidator, BaseModel, ConfigDict, Field
 
 #: A finite float (pydantic rejects NaN and inf through ``allow_inf_nan=False``).
 Finite = Annotated[float, Field(allow_inf_nan=False)]
@@ -39,6 +39,12 @@ SPEED = (1.0e-2, 1.0e4)
 #: Largest |loop gain| (rad of deflection per rad/s of sensed rate, or per unit of the
 #: compensated signal).
 MAX_GAIN = 1.0e6
+#: Smallest nonzero |loop gain|: below it the margins (tens of thousands of dB) overflow.
+MIN_GAIN = 1.0e-9
+#: Range of a nonzero dynamic pressure (sweep ends, requirements), Pa: a millipascal (a
+#: flight at the edge of space) to 1 GPa (a thousand times any flight's); near the
+#: floating-point limits the loop margins overflow.
+DYNAMIC_PRESSURE = (1.0e-3, 1.0e9)
 #: Largest |coefficient| of a transfer function, and smallest nonzero one.
 MAX_COEFFICIENT = 1.0e30
 MIN_COEFFICIENT = 1.0e-150
@@ -60,7 +66,35 @@ PointMassValue = Annotated[float, Field(gt=0.0, le=MAX_POINT_MASS, allow_inf_nan
 PointInertia = Annotated[float, Field(ge=0.0, le=MAX_POINT_INERTIA, allow_inf_nan=False)]
 Mach = Annotated[float, _between(*MACH)]
 Speed = Annotated[float, _between(*SPEED)]
-Gain = Annotated[float, Field(ge=-MAX_GAIN, le=MAX_GAIN, allow_inf_nan=False)]
+
+
+def _gain_zero_or_plausible(value: float) -> float:
+    if 0.0 < abs(value) < MIN_GAIN:
+        raise ValueError(
+            f"a nonzero loop gain must be at least {MIN_GAIN:g} in magnitude (below it the "
+            "loop margins overflow); give 0 to open the loop"
+        )
+    return value
+
+
+def _pressure_zero_or_plausible(value: float) -> float:
+    low, high = DYNAMIC_PRESSURE
+    if value != 0.0 and not low <= value <= high:
+        raise ValueError(f"a nonzero dynamic pressure must lie within {low:g} .. {high:g} Pa")
+    return value
+
+
+Gain = Annotated[
+    float,
+    Field(ge=-MAX_GAIN, le=MAX_GAIN, allow_inf_nan=False),
+    AfterValidator(_gain_zero_or_plausible),
+]
+#: A dynamic pressure, Pa: 0, or within :data:`DYNAMIC_PRESSURE`.
+DynamicPressure = Annotated[
+    float, Field(ge=0.0, allow_inf_nan=False), AfterValidator(_pressure_zero_or_plausible)
+]
+#: A positive dynamic pressure, Pa, within :data:`DYNAMIC_PRESSURE`.
+PositiveDynamicPressure = Annotated[float, _between(*DYNAMIC_PRESSURE)]
 Coefficient = Annotated[float, Field(ge=-MAX_COEFFICIENT, le=MAX_COEFFICIENT, allow_inf_nan=False)]
 
 

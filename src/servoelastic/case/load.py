@@ -128,7 +128,13 @@ def format_validation_error(error: ValidationError) -> str:
         kind = item["type"]
         msg = str(item["msg"])
         if msg.startswith("Value error, "):
-            lines.append(msg.removeprefix("Value error, "))
+            msg = msg.removeprefix("Value error, ")
+            value = item.get("input")
+            # a field's own validator (a scalar's bound) says why, not where: add the path
+            # and the value; a section's validator names its fields itself
+            if loc and not isinstance(value, dict | list) and not msg.startswith(path):
+                msg = f"{path} = {format_value(value)}: {msg}"
+            lines.append(msg)
             continue
         if kind == "missing":
             lines.append(f"{path}: required key is missing")

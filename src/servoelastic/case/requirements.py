@@ -7,7 +7,7 @@ from typing import TYPE_CHECKING, Annotated
 
 from pydantic import Field, model_validator
 
-from servoelastic.case.base import CaseModel, NonNegative, Positive
+from servoelastic.case.base import CaseModel, NonNegative, Positive, PositiveDynamicPressure
 from servoelastic.vehicle import MarginRequirement, Requirements
 
 
@@ -28,8 +28,8 @@ class RequirementsSection(CaseModel):
     ``[flight]`` gives an altitude.
     """
 
-    operating_dynamic_pressure: Positive | None = None
-    limit_dynamic_pressure: Positive
+    operating_dynamic_pressure: PositiveDynamicPressure | None = None
+    limit_dynamic_pressure: PositiveDynamicPressure
     operating_rigid: MarginSection | None = None
     operating_aeroelastic: MarginSection | None = None
     limit_rigid: MarginSection | None = None
