@@ -14,9 +14,15 @@ That root is the one that goes unstable, and the row is named after it. The name
 eigenvalue analysis's own (:func:`servoelastic.stability.sweep.sweep_roots`), so that a
 crossing found both by the margins and by a sweep or a gain study carries one name:
 
-- gain rows: the loop is closed at the scaled gain and its roots are tracked in dynamic
-  pressure from the first point of the naming grid (the case's sweep grid) to the row's
-  ``qbar``; the branch reaching ``j omega_c`` is named as a sweep at that gain names it;
+- gain rows: the name is the branch of the loop closed at the scaled gain, tracked in
+  dynamic pressure from the first point of the naming grid (the case's sweep grid) to the
+  row's ``qbar``, that reaches ``j omega_c`` (as a sweep at that gain names it,
+  :func:`gain_row_branch`). It is computed the cheaper way round the same rectangle of
+  (``qbar``, gain): the roots of the nominal loop at the row's ``qbar`` (named by the
+  nominal sweep, shared with the phase rows) are continued in the gain factor from 1 to
+  ``10^(GM/20)`` (:func:`gain_continued_root`), a few tens of eigenvalue problems instead of
+  a sweep of the grid; the row takes the name of the root the continuation starts from. The
+  two agree on every gain row checked (docs/margins.md);
 - phase rows: no real gain reproduces a phase rotation, so the roots of the nominal loop at
   the row's ``qbar`` (named by the nominal sweep) are continued in the rotation ``phi`` from
   0 to ``PM`` (:func:`phase_continued_root`) and the row takes the name of the root the
@@ -53,6 +59,13 @@ if TYPE_CHECKING:
 #: ``tests/validation/test_margins_branch_names.py`` checks the names against a 0.1 deg
 #: nearest-neighbour continuation.
 PHASE_STEP_DEG = 2.0
+
+#: Largest step of the gain continuation, dB: ``10^(0.3/20) - 1`` = 3.5 %, the change of the
+#: loop term ``factor * gain * B C`` per step that :data:`PHASE_STEP_DEG` allows. On the 944
+#: gain rows of the bundled example's pitch and roll loops at 118 dynamic pressures (and of
+#: the boost case and four variants of the example's gains, modes and spin), 0.3 dB and
+#: 1 dB steps give the names of :func:`gain_row_branch`.
+GAIN_STEP_DB = 0.3
 
 #: Points of the default naming grid, from 0 Pa to the row's dynamic pressure, when no
 #: sweep grid is given (the ``margins`` command on a case without ``analysis.dynamic_pressure``).
@@ -98,6 +111,33 @@ def root_label(loop: OpenLoop, factor: complex, omega: float) -> str:
     return max(totals, key=lambda name: totals[name])
 
 
+def _continued_root(loop: OpenLoop, factors: np.ndarray, omega: float) -> complex:
+    """The root of ``A + factors[0] gain B C`` that the tracker follows, through the loops
+    ``A + factors[k] gain B C``, to the root nearest ``j omega`` (rad/s) at the last factor."""
+    from servoelastic.stability.tracking import track
+
+    loop_product = loop.gain * np.outer(loop.B, loop.C)
+    stack = loop.A[None] + factors[:, None, None] * loop_product[None]
+    values = np.linalg.eigvals(stack).astype(complex)
+    order = track(values)
+    tracked = np.take_along_axis(values, order, axis=-1)
+    j = int(np.argmin(np.abs(tracked[-1] - 1j * omega)))
+    return complex(tracked[0, j])
+
+
+def gain_continued_root(loop: OpenLoop, db: float, omega: float) -> complex:
+    """The nominal closed-loop root (1/s) that reaches ``j omega`` when the loop gain is
+    raised from its nominal value to ``10^(db/20)`` times it.
+
+    The roots of ``A + f gain B C`` are followed from ``f = 1`` (the nominal closed loop at
+    the loop's ``qbar``) to ``f = 10^(GM/20)`` in equal steps of at most
+    :data:`GAIN_STEP_DB` in ``20 log10 f`` by the sweep's tracker on eigenvalues alone, as
+    :func:`phase_continued_root` follows a rotation.
+    """
+    steps = max(int(np.ceil(abs(db) / GAIN_STEP_DB)), 2) + 1
+    return _continued_root(loop, 10.0 ** (np.linspace(0.0, db, steps) / 20.0), omega)
+
+
 def phase_continued_root(loop: OpenLoop, phase_margin_deg: float, omega: float) -> complex:
     """The nominal closed-loop root (1/s) that reaches ``j omega`` when the phase lag grows
     from 0 to ``phase_margin_deg``.
@@ -111,17 +151,9 @@ def phase_continued_root(loop: OpenLoop, phase_margin_deg: float, omega: float) 
     margins near 180 deg), and its eigenvector turns with it, while along a fine path each
     step is a small perturbation that the tracker follows without ambiguity.
     """
-    from servoelastic.stability.tracking import track
-
     steps = max(int(np.ceil(abs(phase_margin_deg) / PHASE_STEP_DEG)), 2) + 1
     factors = np.array([phase_factor(d) for d in np.linspace(0.0, phase_margin_deg, steps)])
-    loop_product = loop.gain * np.outer(loop.B, loop.C)
-    stack = loop.A[None] + factors[:, None, None] * loop_product[None]
-    values = np.linalg.eigvals(stack).astype(complex)
-    order = track(values)
-    tracked = np.take_along_axis(values, order, axis=-1)
-    j = int(np.argmin(np.abs(tracked[-1] - 1j * omega)))
-    return complex(tracked[0, j])
+    return _continued_root(loop, factors, omega)
 
 
 def naming_path(grid: FloatArray | None, dynamic_pressure: float) -> tuple[FloatArray, int]:
@@ -154,11 +186,15 @@ def _name_at(sweep: RootSweep, index: int, root: complex) -> str:
 def gain_row_branch(
     model: ChannelModel, dynamic_pressure: float, db: float, omega: float, path: FloatArray
 ) -> str:
-    """Branch name of a gain-margin row: the roots at ``gain * 10^(GM/20)`` tracked along
-    ``path`` (ending at ``dynamic_pressure``, Pa) and named as a gain study names them
-    (:func:`servoelastic.stability.sweep.start_labels`, the names
-    :func:`~servoelastic.stability.sweep.sweep_roots` gives), the branch nearest
-    ``j omega`` (rad/s) there."""
+    """Branch name of a gain-margin row by its definition: the roots at
+    ``gain * 10^(GM/20)`` tracked along ``path`` (ending at ``dynamic_pressure``, Pa) and
+    named as a gain study names them (:func:`servoelastic.stability.sweep.start_labels`, the
+    names :func:`~servoelastic.stability.sweep.sweep_roots` gives), the branch nearest
+    ``j omega`` (rad/s) there.
+
+    One tracked sweep of the path per row: :func:`name_crossings` gets the same name from
+    the nominal sweep and :func:`gain_continued_root` instead (the reference it is checked
+    against, ``tests/unit/test_margins_gain_continuation.py``)."""
     from servoelastic.stability.crossings import mode_name
     from servoelastic.stability.structural import deflate_structural
     from servoelastic.stability.sweep import start_labels, tracked_roots, with_structural
@@ -201,30 +237,33 @@ def name_crossings(
     """
     from servoelastic.stability.sweep import sweep_roots
 
+    if not margins.gain_margins and not margins.phase_margins:
+        return margins
     q = loop.dynamic_pressure
     path, index = naming_path(grid, q)
+    # one nominal sweep names the starting roots of every row's continuation
+    sweep = sweep_roots(model, path) if nominal is None else nominal.sweep_to(path)
     gain_rows = tuple(
-        replace(g, branch=gain_row_branch(model, q, g.db, g.frequency, path))
+        replace(g, branch=_name_at(sweep, index, gain_continued_root(loop, g.db, g.frequency)))
         for g in margins.gain_margins
     )
-    phase_rows = margins.phase_margins
-    if phase_rows:
-        sweep = sweep_roots(model, path) if nominal is None else nominal.sweep_to(path)
-        phase_rows = tuple(
-            replace(
-                p,
-                branch=_name_at(sweep, index, phase_continued_root(loop, p.deg, p.frequency)),
-            )
-            for p in margins.phase_margins
+    phase_rows = tuple(
+        replace(
+            p,
+            branch=_name_at(sweep, index, phase_continued_root(loop, p.deg, p.frequency)),
         )
+        for p in margins.phase_margins
+    )
     return replace(margins, gain_margins=gain_rows, phase_margins=phase_rows)
 
 
 __all__ = [
     "DEFAULT_NAMING_POINTS",
+    "GAIN_STEP_DB",
     "PHASE_STEP_DEG",
     "axis_root",
     "closed_loop_with_factor",
+    "gain_continued_root",
     "gain_factor",
     "gain_row_branch",
     "name_crossings",

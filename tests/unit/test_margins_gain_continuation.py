@@ -1,0 +1,79 @@
+"""Gain rows are named by a continuation in the gain at the row's qbar: the same names as the
+definition (a tracked sweep at the scaled gain, ``gain_row_branch``).
+
+Independent model: :func:`servoelastic.margins.crossing_roots.gain_row_branch`, one tracked
+eigenvalue sweep of the loop closed at ``gain * 10^(GM/20)`` from the grid's start to the
+row's ``qbar`` (the sweep ``servoelastic run --set control.<ch>.gain=...`` makes), against
+``name_crossings``, which continues the nominal loop's roots at the row's ``qbar`` in the
+gain factor from 1 to ``10^(GM/20)``: two paths round the same rectangle of (qbar, gain).
+The names are strings, compared exactly, on every gain row of the margin study
+``servoelastic run`` makes of the bundled example (21 dynamic pressures and the operating
+and limit points, pitch and roll).
+"""
+
+import numpy as np
+import pytest
+
+
+@pytest.fixture(scope="module")
+def example():
+    from servoelastic.case.load import load_case
+    from servoelastic.cli.margins import build_loop_models
+    from servoelastic.pipeline import margin_dynamic_pressures
+
+    vehicle = load_case(None)
+    grid = vehicle.analysis.dynamic_pressure.values()
+    r = vehicle.requirements
+    qbars = [
+        *margin_dynamic_pressures(grid),
+        r.operating_dynamic_pressure,
+        r.limit_dynamic_pressure,
+    ]
+    return build_loop_models(vehicle), grid, qbars
+
+
+@pytest.mark.parametrize("channel", ["pitch", "roll"])
+def test_gain_rows_of_the_run_margin_study_keep_the_sweep_names(example, channel):
+    from servoelastic.margins.crossing_roots import gain_row_branch, naming_path
+    from servoelastic.margins.nominal_naming import NominalRoots
+    from servoelastic.margins.study import analyse_loop
+
+    models, grid, qbars = example
+    model = models[channel]
+    nominal = NominalRoots.on_grid(model, grid)
+    rows = 0
+    names = set()
+    for q in qbars:
+        path, _ = naming_path(grid, q)
+        for row in analyse_loop(model, q, naming_grid=grid, nominal=nominal).margins.gain_margins:
+            assert row.branch == gain_row_branch(model, q, row.db, row.frequency, path), (q, row)
+            rows += 1
+            names.add(row.branch)
+    # the check covers many rows and more than one name (a constant name cannot pass)
+    assert rows >= 40 and len(names) >= 2
+
+
+def test_gain_continuation_starts_at_a_nominal_root_and_ends_on_the_axis():
+    """The continued root is an eigenvalue of the nominal closed loop; continuing it to the
+    scaled gain puts it at j omega_c (1e-6 relative, as in the branch-name validation);
+    stopping the continuation at the wrong end (the scaled loop's root) would fail the first
+    check, a flipped dB sign the second."""
+    from servoelastic.margins.crossing_roots import gain_continued_root, gain_factor
+    from servoelastic.margins.frequency_response import open_loop
+    from servoelastic.margins.margins import loop_margins
+    from servoelastic.margins.synthetic import synthetic_pitch_channel
+
+    loop = open_loop(synthetic_pitch_channel(), 1e5)
+    nominal = np.linalg.eigvals(loop.closed_loop_matrix())
+    rows = loop_margins(loop).gain_margins
+    assert rows
+    product = loop.gain * np.outer(loop.B, loop.C)
+    for g in rows:
+        start = gain_continued_root(loop, g.db, g.frequency)
+        assert np.min(np.abs(nominal - start)) < 1e-9 * max(abs(start), 1.0)
+        # an independent fine nearest-neighbour continuation from that root (0.01 dB steps)
+        root = start
+        for f in gain_factor(1.0) ** np.linspace(0.0, g.db, int(abs(g.db) / 0.01) + 2):
+            values = np.linalg.eigvals(loop.A + f * product)
+            root = values[int(np.argmin(np.abs(values - root)))]
+        assert abs(root - 1j * g.frequency) < 1e-6 * g.frequency
