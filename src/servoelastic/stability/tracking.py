@@ -59,20 +59,31 @@ def _assign(cost: np.ndarray) -> IntArray:
 
 def _compose(match: IntArray, previous: IntArray | None) -> IntArray:
     """Chain step matches into an order. ``match[b, k, i]`` is the raw index at ``k+1`` of
-    the branch that is ``previous``'s branch ``i`` at ``k`` (raw index ``i`` if None)."""
+    the branch that is ``previous``'s branch ``i`` at ``k`` (raw index ``i`` if None).
+
+    ``order[k+1] = M_k[order[k]]`` is a prefix composition of index maps, computed by a
+    log-depth (Hillis-Steele) scan, ``ceil(log2(nq))`` vectorised passes instead of a Python
+    loop over the grid; integer indexing, so the order is exactly the loop's.
+    """
     nb, steps, n = match.shape
-    order = np.empty((nb, steps + 1, n), dtype=np.intp)
-    order[:, 0] = np.arange(n) if previous is None else previous[:, 0]
-    idx = np.arange(nb)[:, None]
     if previous is None:
-        for k in range(steps):
-            order[:, k + 1] = match[idx, k, order[:, k]]
-        return order
-    # position of each new branch among the previous order's branches at k
-    inverse = np.argsort(previous, axis=-1)
-    for k in range(steps):
-        where = inverse[idx, k, order[:, k]]
-        order[:, k + 1] = match[idx, k, where]
+        start = np.broadcast_to(np.arange(n), (nb, n))
+        maps = match
+    else:
+        # position of each new branch among the previous order's branches at k
+        inverse = np.argsort(previous, axis=-1)
+        start = previous[:, 0]
+        maps = np.take_along_axis(match, inverse[:, :steps], axis=-1)
+    order = np.concatenate([start[:, None, :], maps], axis=1).astype(np.intp)
+    # row offsets into the flattened maps: f[g[i]] for every row at once by one np.take
+    offsets = (np.arange(steps + 1) * n)[None, :, None] + (np.arange(nb) * (steps + 1) * n)[
+        :, None, None
+    ]
+    shift = 1
+    while shift <= steps:
+        # prefix[j] = prefix[j] o prefix[j - shift]: (f o g)[i] = f[g[i]]
+        order[:, shift:] = np.take(order, order[:, :-shift] + offsets[:, shift:])
+        shift *= 2
     return order
 
 
