@@ -109,7 +109,8 @@ class MatchedCrossing:
     point : MatchedPoint
         Altitude (m) and speed (m/s) of the crossing.
     iterations : int
-        Fixed-speed analyses the fixed point took after the first sweep.
+        Fixed-speed sweeps the fixed point took after the first sweep (not counting the
+        local analyses that start it, :func:`servoelastic.envelope_fixed_point.local_start`).
     converged : bool
         The iteration met :data:`QBAR_RTOL` within :data:`MAX_ITERATIONS`.
     """
@@ -277,6 +278,7 @@ def envelope_analysis(
 def _matched_channels(
     vehicle: Vehicle, modes: ModalResult, aero: AeroResult, mach: float, grid: FloatArray
 ) -> dict[str, tuple[MatchedCrossing, ...]]:
+    from servoelastic.envelope_fixed_point import matched_crossings
     from servoelastic.model.build import channel_model, channel_models
 
     offset = vehicle.temperature_offset
@@ -312,101 +314,6 @@ def fixed_speed_crossings(model: ChannelModel, grid: FloatArray) -> tuple[Instab
     return find_instabilities(model, sweep_roots(model, grid))
 
 
-def matched_crossings(
-    build: Callable[[float], ChannelModel],
-    first: ChannelModel,
-    mach: float,
-    grid: FloatArray,
-    temperature_offset: float = 0.0,
-) -> tuple[MatchedCrossing, ...]:
-    """The crossings of one channel on the matched sweep at ``mach``, each a fixed point.
-
-    Parameters
-    ----------
-    build : callable(speed) -> ChannelModel
-        The channel's model at this Mach and a speed (m/s).
-    first : ChannelModel
-        ``build`` at a first speed; its crossings seed the iterations.
-    mach : float
-    grid : FloatArray
-        Ascending dynamic pressures, Pa.
-    temperature_offset : float
-        K, the day of the atmosphere.
-    """
-    found = []
-    for seed in fixed_speed_crossings(first, grid):
-        found.append(_fixed_point(build, seed, mach, grid, temperature_offset))
-    return tuple(sorted(found, key=lambda c: (c.dynamic_pressure, c.branch)))
-
-
-def _fixed_point(
-    build: Callable[[float], ChannelModel],
-    seed: Instability,
-    mach: float,
-    grid: FloatArray,
-    temperature_offset: float,
-) -> MatchedCrossing:
-    # Solve q = q_c(u(q)), q_c(u) the fixed-speed crossing at speed u, u(q) the matched
-    # speed: plain fixed-point steps, then secant steps on g(q) = q_c(u(q)) - q once two
-    # are known (the plain iteration is linear and slow where q_c depends strongly on u).
-    scale_floor = float(grid[-1]) * 1e-12
-    trial = seed.dynamic_pressure
-    crossing, point = seed, matched_point(mach, trial, temperature_offset)
-    history: list[tuple[float, float]] = []
-    iterations, converged = 0, False
-    while iterations < MAX_ITERATIONS:
-        iterations += 1
-        point = matched_point(mach, trial, temperature_offset)
-        match = _crossing_at_speed(build(point.speed), grid, crossing)
-        if match is None:
-            break  # the crossing left the range at the matched speed: keep the last one
-        crossing = match
-        residual = crossing.dynamic_pressure - trial
-        if abs(residual) <= QBAR_RTOL * max(abs(crossing.dynamic_pressure), scale_floor):
-            converged = True
-            break
-        history.append((trial, residual))
-        trial = crossing.dynamic_pressure
-        if len(history) >= 2:
-            (q0, g0), (q1, g1) = history[-2], history[-1]
-            if g1 != g0:
-                secant = q1 - g1 * (q1 - q0) / (g1 - g0)
-                if grid[0] <= secant <= grid[-1]:
-                    trial = secant
-    return MatchedCrossing(
-        kind=crossing.kind,
-        onset=crossing.onset,
-        dynamic_pressure=crossing.dynamic_pressure,
-        frequency_hz=crossing.frequency_hz,
-        branch=crossing.branch,
-        point=point,
-        iterations=iterations,
-        converged=converged,
-    )
-
-
-def _crossing_at_speed(
-    model: ChannelModel, grid: FloatArray, previous: Instability
-) -> Instability | None:
-    # the sweep up to just past the crossing: the same start (and so the same branch
-    # labels) at a fraction of the cost of the whole range
-    stop = max(int(np.searchsorted(grid, previous.dynamic_pressure * 1.5)) + 2, 3)
-    match = _nearest(fixed_speed_crossings(model, grid[:stop]), previous)
-    if match is None and stop < grid.size:
-        match = _nearest(fixed_speed_crossings(model, grid), previous)
-    return match
-
-
-def _nearest(candidates: tuple[Instability, ...], previous: Instability) -> Instability | None:
-    same = [c for c in candidates if c.kind == previous.kind and c.onset == previous.onset]
-    labelled = [c for c in same if c.branch == previous.branch] or same
-    return min(
-        labelled,
-        key=lambda c: abs(c.dynamic_pressure - previous.dynamic_pressure),
-        default=None,
-    )
-
-
 __all__ = [
     "Envelope",
     "EnvelopeMach",
@@ -415,6 +322,5 @@ __all__ = [
     "envelope_analysis",
     "envelope_grid",
     "fixed_speed_crossings",
-    "matched_crossings",
     "matched_point",
 ]

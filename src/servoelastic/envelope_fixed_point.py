@@ -1,0 +1,222 @@
+"""The fixed point on the speed of one matched-envelope crossing (:mod:`servoelastic.envelope`).
+
+A crossing of the matched sweep at one Mach solves ``q = q_c(u(q))``: ``q_c(u)`` the
+crossing of the fixed-speed model ``A0 + qbar A1(u)``, ``u(q)`` the matched speed. Each
+``q_c(u)`` the iteration accepts is a labelled sweep's (:func:`~servoelastic.envelope.
+fixed_speed_crossings` up to just past the crossing): its value refined by the stability
+core and its branch named as a sweep names it.
+
+The iteration is started close to its fixed point by a cheap local one
+(:func:`local_start`): the same steps, each ``q_c(u)`` followed from the previous crossing
+by Newton's method on the root on the axis (flutter) or taken from the real generalised
+eigenvalues of ``(A0, -A1)`` nearest it (divergence), a few eigenproblems instead of a
+sweep. The sweep-based iteration then runs from there exactly as from the seed, so its
+first step usually meets :data:`~servoelastic.envelope.QBAR_RTOL` at once: the reported
+crossing is a sweep's at the converged speed as before, with one sweep per crossing
+instead of two or more.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import replace
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from servoelastic.envelope import (
+    MAX_ITERATIONS,
+    QBAR_RTOL,
+    MatchedCrossing,
+    fixed_speed_crossings,
+    matched_point,
+)
+from servoelastic.vehicle import FloatArray
+
+if TYPE_CHECKING:
+    from servoelastic.model.channel import ChannelModel
+    from servoelastic.stability.crossings import Instability
+
+#: Newton passes (each :data:`servoelastic.stability.exact.NEWTON_STEPS` steps) of a local
+#: flutter crossing; it stops earlier once the crossing moves by less than 1e-13 relative.
+LOCAL_PASSES = 4
+
+
+def matched_crossings(
+    build: Callable[[float], ChannelModel],
+    first: ChannelModel,
+    mach: float,
+    grid: FloatArray,
+    temperature_offset: float = 0.0,
+) -> tuple[MatchedCrossing, ...]:
+    """The crossings of one channel on the matched sweep at ``mach``, each a fixed point.
+
+    Parameters
+    ----------
+    build : callable(speed) -> ChannelModel
+        The channel's model at this Mach and a speed (m/s).
+    first : ChannelModel
+        ``build`` at a first speed; its crossings seed the iterations.
+    mach : float
+    grid : FloatArray
+        Ascending dynamic pressures, Pa.
+    temperature_offset : float
+        K, the day of the atmosphere.
+    """
+    found = []
+    for seed in fixed_speed_crossings(first, grid):
+        found.append(_fixed_point(build, seed, mach, grid, temperature_offset))
+    return tuple(sorted(found, key=lambda c: (c.dynamic_pressure, c.branch)))
+
+
+def _fixed_point(
+    build: Callable[[float], ChannelModel],
+    seed: Instability,
+    mach: float,
+    grid: FloatArray,
+    temperature_offset: float,
+) -> MatchedCrossing:
+    # Solve q = q_c(u(q)), q_c(u) the fixed-speed crossing at speed u, u(q) the matched
+    # speed: plain fixed-point steps, then secant steps on g(q) = q_c(u(q)) - q once two
+    # are known (the plain iteration is linear and slow where q_c depends strongly on u).
+    scale_floor = float(grid[-1]) * 1e-12
+    # a start near the fixed point (its local analyses are not counted): the first sweep
+    # usually converges
+    trial, _ = local_start(build, seed, mach, grid, temperature_offset)
+    crossing, point = seed, matched_point(mach, trial, temperature_offset)
+    history: list[tuple[float, float]] = []
+    iterations, converged = 0, False
+    while iterations < MAX_ITERATIONS:
+        iterations += 1
+        point = matched_point(mach, trial, temperature_offset)
+        match = _crossing_at_speed(build(point.speed), grid, crossing)
+        if match is None:
+            break  # the crossing left the range at the matched speed: keep the last one
+        crossing = match
+        residual = crossing.dynamic_pressure - trial
+        if abs(residual) <= QBAR_RTOL * max(abs(crossing.dynamic_pressure), scale_floor):
+            converged = True
+            break
+        history.append((trial, residual))
+        trial = crossing.dynamic_pressure
+        trial = _secant(history, trial, grid)
+    return MatchedCrossing(
+        kind=crossing.kind,
+        onset=crossing.onset,
+        dynamic_pressure=crossing.dynamic_pressure,
+        frequency_hz=crossing.frequency_hz,
+        branch=crossing.branch,
+        point=point,
+        iterations=iterations,
+        converged=converged,
+    )
+
+
+def _crossing_at_speed(
+    model: ChannelModel, grid: FloatArray, previous: Instability
+) -> Instability | None:
+    # the sweep up to just past the crossing: the same start (and so the same branch
+    # labels) at a fraction of the cost of the whole range
+    stop = max(int(np.searchsorted(grid, previous.dynamic_pressure * 1.5)) + 2, 3)
+    match = _nearest(fixed_speed_crossings(model, grid[:stop]), previous)
+    if match is None and stop < grid.size:
+        match = _nearest(fixed_speed_crossings(model, grid), previous)
+    return match
+
+
+def _nearest(candidates: tuple[Instability, ...], previous: Instability) -> Instability | None:
+    same = [c for c in candidates if c.kind == previous.kind and c.onset == previous.onset]
+    labelled = [c for c in same if c.branch == previous.branch] or same
+    return min(
+        labelled,
+        key=lambda c: abs(c.dynamic_pressure - previous.dynamic_pressure),
+        default=None,
+    )
+
+
+def _secant(history: list[tuple[float, float]], trial: float, grid: FloatArray) -> float:
+    # a secant step on g(q) = q_c(u(q)) - q once two residuals are known, inside the grid
+    if len(history) >= 2:
+        (q0, g0), (q1, g1) = history[-2], history[-1]
+        if g1 != g0:
+            secant = q1 - g1 * (q1 - q0) / (g1 - g0)
+            if grid[0] <= secant <= grid[-1]:
+                return secant
+    return trial
+
+
+def local_start(
+    build: Callable[[float], ChannelModel],
+    seed: Instability,
+    mach: float,
+    grid: FloatArray,
+    temperature_offset: float,
+) -> tuple[float, int]:
+    """A start for the fixed point of ``seed`` (Pa) from local crossings, and the
+    fixed-speed analyses it took.
+
+    The fixed-point and secant steps of the sweep-based iteration, each ``q_c(u)``
+    :func:`local_crossing` from the previous crossing; it stops at convergence
+    (:data:`~servoelastic.envelope.QBAR_RTOL`) or where the local crossing is lost
+    (leaves the grid's range), returning the last trial it reached.
+    """
+    scale_floor = float(grid[-1]) * 1e-12
+    crossing = seed
+    trial = seed.dynamic_pressure
+    history: list[tuple[float, float]] = []
+    iterations = 0
+    while iterations < MAX_ITERATIONS:
+        speed = matched_point(mach, trial, temperature_offset).speed
+        found = local_crossing(build(speed), crossing)
+        iterations += 1
+        if found is None or not grid[0] <= found.dynamic_pressure <= grid[-1]:
+            break
+        crossing = found
+        residual = crossing.dynamic_pressure - trial
+        if abs(residual) <= QBAR_RTOL * max(abs(crossing.dynamic_pressure), scale_floor):
+            return crossing.dynamic_pressure, iterations
+        history.append((trial, residual))
+        trial = _secant(history, crossing.dynamic_pressure, grid)
+    return trial, iterations
+
+
+def local_crossing(model: ChannelModel, previous: Instability) -> Instability | None:
+    """The crossing of ``model`` of ``previous``'s kind nearest ``previous`` (Pa, Hz), found
+    locally; ``None`` where there is none near.
+
+    Flutter: Newton's method on ``Re lambda(qbar) = 0`` from the root ``j 2 pi f`` at
+    ``previous``'s dynamic pressure (:func:`servoelastic.stability.exact._newton`, the
+    exact crossings' polish), kept when the root ends on the axis at a positive frequency.
+    Divergence: the real finite generalised eigenvalue of ``(A0, -A1)`` nearest
+    ``previous`` (:func:`servoelastic.stability.real_crossings.pencil_roots`). The branch is
+    ``previous``'s: the sweep that follows names the crossing again.
+    """
+    from servoelastic.stability.exact import _newton
+    from servoelastic.stability.real_crossings import pencil_roots
+    from servoelastic.stability.structural import ZERO_RTOL, deflate_structural
+
+    deflation = deflate_structural(model.A0, model.A1)
+    if deflation.A0.shape[0] == 0:
+        return None
+    q = previous.dynamic_pressure
+    if previous.kind == "divergence":
+        mu, _ = pencil_roots(deflation.A0, deflation.A1)
+        if mu.size == 0:
+            return None
+        return replace(previous, dynamic_pressure=float(mu[np.argmin(np.abs(mu - q))]))
+    root = complex(0.0, 2.0 * np.pi * previous.frequency_hz)
+    for _ in range(LOCAL_PASSES):
+        moved, root, _slope = _newton(deflation.A0, deflation.A1, q, root)
+        if moved is None or not np.isfinite(moved):
+            return None
+        done = abs(moved - q) <= 1e-13 * max(abs(moved), 1.0)
+        q = moved
+        if done:
+            break
+    scale = float(np.max(np.abs(np.linalg.eigvals(deflation.A0 + q * deflation.A1))))
+    if abs(root.real) > ZERO_RTOL * scale or root.imag <= ZERO_RTOL * scale:
+        return None
+    return replace(previous, dynamic_pressure=q, frequency_hz=root.imag / (2.0 * np.pi))
+
+
+__all__ = ["LOCAL_PASSES", "local_crossing", "local_start", "matched_crossings"]

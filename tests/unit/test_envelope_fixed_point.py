@@ -1,0 +1,83 @@
+"""The envelope's local start: local crossings equal the sweep's, and the fixed point then
+needs one sweep.
+
+Independent model: the labelled sweep's refined crossings
+(:func:`servoelastic.envelope.fixed_speed_crossings`, refined to 1e-10 relative by the
+stability core) of the same fixed-speed model; the local crossing (Newton's method on the
+root on the axis, or the real generalised eigenvalue of the pencil) must land on each to
+1e-8 relative (the exact-crossing tolerance of ``tests/unit/test_stability_exact.py``),
+started 2 % away from it.
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import pytest
+
+
+@pytest.fixture(scope="module")
+def pitch_at_mach_4_2():
+    from servoelastic.aero.model import aerodynamics
+    from servoelastic.case.load import load_case
+    from servoelastic.model.build import channel_model
+    from servoelastic.structure.modes import free_free_modes
+    from servoelastic.vehicle import Flight
+
+    vehicle = load_case(None)
+    modes = free_free_modes(vehicle.structure, vehicle.analysis.bending_modes, 0)
+    aero = aerodynamics(vehicle.aerodynamics, Flight(mach=4.2, speed=1.0), modes.cg_station)
+    flight = Flight(mach=4.2, speed=1300.0)
+    model = channel_model(replace(vehicle, flight=flight), modes, aero, "pitch")
+    return model, vehicle.analysis.dynamic_pressure.values()
+
+
+def test_local_crossing_lands_on_each_sweep_crossing(pitch_at_mach_4_2):
+    from servoelastic.envelope import fixed_speed_crossings
+    from servoelastic.envelope_fixed_point import local_crossing
+
+    model, grid = pitch_at_mach_4_2
+    crossings = fixed_speed_crossings(model, grid)
+    kinds = {c.kind for c in crossings}
+    assert kinds == {"flutter", "divergence"}
+    for c in crossings:
+        start = replace(c, dynamic_pressure=1.02 * c.dynamic_pressure)
+        found = local_crossing(model, start)
+        assert found is not None
+        assert found.dynamic_pressure == pytest.approx(c.dynamic_pressure, rel=1e-8)
+        assert found.frequency_hz == pytest.approx(c.frequency_hz, rel=1e-8, abs=1e-9)
+        assert (found.kind, found.onset, found.branch) == (c.kind, c.onset, c.branch)
+
+
+def test_the_local_start_leaves_one_sweep_per_crossing():
+    """Bundled example, pitch at Mach 4.2 (flutter onset and recovery, divergence): each
+    fixed point converges, on its first sweep after the seed (without the local start the
+    sweep-based iteration took two or three, as ``iterations`` then reported)."""
+    from servoelastic.aero.model import aerodynamics
+    from servoelastic.case.load import load_case
+    from servoelastic.envelope import envelope_grid, matched_point
+    from servoelastic.envelope_fixed_point import local_crossing, matched_crossings
+    from servoelastic.model.build import channel_model
+    from servoelastic.stability.crossings import Instability
+    from servoelastic.structure.modes import free_free_modes
+    from servoelastic.vehicle import Flight
+
+    vehicle = load_case(None)
+    modes = free_free_modes(vehicle.structure, vehicle.analysis.bending_modes, 0)
+    aero = aerodynamics(vehicle.aerodynamics, Flight(mach=4.2, speed=1.0), modes.cg_station)
+    grid = envelope_grid(vehicle, 4.2)
+
+    def build(speed):
+        flight = Flight(mach=4.2, speed=speed)
+        return channel_model(replace(vehicle, flight=flight), modes, aero, "pitch")
+
+    first = build(matched_point(4.2, float(grid[len(grid) // 2])).speed)
+    found = matched_crossings(build, first, 4.2, grid)
+    assert {(c.kind, c.onset) for c in found} >= {("flutter", True), ("divergence", True)}
+    for c in found:
+        assert c.converged and c.iterations == 1
+        own = build(c.point.speed)  # the fixed point: the crossing of its own speed's model
+        seed = Instability(c.kind, c.onset, c.dynamic_pressure, c.frequency_hz, c.branch)
+        again = local_crossing(own, seed)
+        assert again is not None
+        assert again.dynamic_pressure == pytest.approx(c.dynamic_pressure, rel=1e-8)
