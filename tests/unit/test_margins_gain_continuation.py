@@ -77,3 +77,17 @@ def test_gain_continuation_starts_at_a_nominal_root_and_ends_on_the_axis():
             values = np.linalg.eigvals(loop.A + f * product)
             root = values[int(np.argmin(np.abs(values - root)))]
         assert abs(root - 1j * g.frequency) < 1e-6 * g.frequency
+
+
+def test_a_label_with_siblings_takes_the_sweep():
+    """Where a mode has several branches (the two planes of a spinning vehicle, the
+    actuators) the continuation does not decide which sibling a row is: those names fall
+    back to the definition's sweep (on the example with a roll rate of 20 rad/s, 612 gain
+    rows, 181 would otherwise differ)."""
+    from servoelastic.margins.crossing_roots import _siblings
+
+    labels = ("rigid", "rigid (conj)", "bending-1", "bending-1 (conj)", "actuator")
+    assert not _siblings(labels, "bending-1") and not _siblings(labels, "rigid")
+    spin = (*labels, "bending-1 #2", "bending-1 #2 (conj)", "actuator #2")
+    assert _siblings(spin, "bending-1") and _siblings(spin, "bending-1 #2")
+    assert _siblings(spin, "actuator") and not _siblings(spin, "rigid")

@@ -211,6 +211,32 @@ def gain_row_branch(
     return mode_name(labels[int(np.argmin(np.abs(roots[index] - 1j * omega)))])
 
 
+def _gain_row_name(
+    model: ChannelModel,
+    sweep: RootSweep,
+    index: int,
+    loop: OpenLoop,
+    db: float,
+    omega: float,
+    path: FloatArray,
+) -> str:
+    # the continuation's name where its label is the only branch of its mode; a label with
+    # siblings ("bending-1" and "bending-1 #2": the two planes of a spinning vehicle, the
+    # actuators) is told apart by the path taken, so those rows take the definition's sweep
+    name = _name_at(sweep, index, gain_continued_root(loop, db, omega))
+    if _siblings(sweep.branch_labels, name):
+        return gain_row_branch(model, loop.dynamic_pressure, db, omega, path)
+    return name
+
+
+def _siblings(labels: tuple[str, ...], name: str) -> bool:
+    from servoelastic.stability.crossings import mode_name
+
+    base = name.split(" #", 1)[0]
+    modes = {mode_name(label) for label in labels}
+    return any(m != name and m.split(" #", 1)[0] == base for m in modes) or " #" in name
+
+
 def name_crossings(
     model: ChannelModel,
     loop: OpenLoop,
@@ -244,7 +270,7 @@ def name_crossings(
     # one nominal sweep names the starting roots of every row's continuation
     sweep = sweep_roots(model, path) if nominal is None else nominal.sweep_to(path)
     gain_rows = tuple(
-        replace(g, branch=_name_at(sweep, index, gain_continued_root(loop, g.db, g.frequency)))
+        replace(g, branch=_gain_row_name(model, sweep, index, loop, g.db, g.frequency, path))
         for g in margins.gain_margins
     )
     phase_rows = tuple(
