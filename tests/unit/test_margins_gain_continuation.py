@@ -91,3 +91,33 @@ def test_a_label_with_siblings_takes_the_sweep():
     spin = (*labels, "bending-1 #2", "bending-1 #2 (conj)", "actuator #2")
     assert _siblings(spin, "bending-1") and _siblings(spin, "bending-1 #2")
     assert _siblings(spin, "actuator") and not _siblings(spin, "rigid")
+
+
+@pytest.mark.parametrize("q", [5e4, 1e5, 3e5])
+def test_coarse_continuation_starts_from_the_fine_ones_root(q, monkeypatch):
+    """Synthetic channel: every gain and phase row's continued root is the same whether the
+    coarse steps are tried first or not (COARSE = 1: the fine steps only)."""
+    from servoelastic.margins import crossing_roots as cr
+    from servoelastic.margins.frequency_response import open_loop
+    from servoelastic.margins.margins import loop_margins
+    from servoelastic.margins.synthetic import synthetic_pitch_channel
+
+    loop = open_loop(synthetic_pitch_channel(), q)
+    margins = loop_margins(loop)
+    rows = [(cr.gain_continued_root, g.db, g.frequency) for g in margins.gain_margins]
+    rows += [(cr.phase_continued_root, p.deg, p.frequency) for p in margins.phase_margins]
+    assert rows
+    coarse = [f(loop, m, w) for f, m, w in rows]
+    monkeypatch.setattr(cr, "COARSE", 1)
+    assert [f(loop, m, w) for f, m, w in rows] == coarse
+
+
+def test_a_step_that_passes_close_to_another_root_is_not_clear():
+    """Two roots 1 apart; branch 0 moves by 0.3 (clear at CLEAR_RATIO 0.25 only if
+    0.3 < 0.25 * distance to the other root): not clear at distance 1, clear at 10."""
+    from servoelastic.margins.crossing_roots import _clear
+
+    near = np.array([[0.0 + 0j, 1.0], [0.3, 1.0]])
+    far = np.array([[0.0 + 0j, 10.0], [0.3, 10.0]])
+    assert not _clear(near, 0)
+    assert _clear(far, 0)

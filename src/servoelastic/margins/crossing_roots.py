@@ -36,6 +36,7 @@ it for a gain row.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import replace
 from typing import TYPE_CHECKING
 
@@ -66,6 +67,12 @@ PHASE_STEP_DEG = 2.0
 #: the boost case and four variants of the example's gains, modes and spin), 0.3 dB and
 #: 1 dB steps give the names of :func:`gain_row_branch`.
 GAIN_STEP_DB = 0.3
+
+#: A continuation is first tried on steps this many times longer (:func:`_continued_root`)
+#: and kept where every step of the followed root is clear of the others by
+#: 1 / :data:`CLEAR_RATIO` times its move.
+COARSE = 4
+CLEAR_RATIO = 0.25
 
 #: Points of the default naming grid, from 0 Pa to the row's dynamic pressure, when no
 #: sweep grid is given (the ``margins`` command on a case without ``analysis.dynamic_pressure``).
@@ -111,18 +118,63 @@ def root_label(loop: OpenLoop, factor: complex, omega: float) -> str:
     return max(totals, key=lambda name: totals[name])
 
 
-def _continued_root(loop: OpenLoop, factors: np.ndarray, omega: float) -> complex:
-    """The root of ``A + factors[0] gain B C`` that the tracker follows, through the loops
-    ``A + factors[k] gain B C``, to the root nearest ``j omega`` (rad/s) at the last factor."""
+def _tracked(loop: OpenLoop, factors: np.ndarray) -> np.ndarray:
+    """Roots (1/s) of ``A + factors[k] gain B C`` in branch order (sweep tracker)."""
     from servoelastic.stability.tracking import track
 
     loop_product = loop.gain * np.outer(loop.B, loop.C)
     stack = loop.A[None] + factors[:, None, None] * loop_product[None]
     values = np.linalg.eigvals(stack).astype(complex)
-    order = track(values)
-    tracked = np.take_along_axis(values, order, axis=-1)
+    return np.asarray(np.take_along_axis(values, track(values), axis=-1))
+
+
+def _clear(tracked: np.ndarray, j: int) -> bool:
+    """Every step of branch ``j`` is unambiguous: it moves by less than :data:`CLEAR_RATIO`
+    of the distance from its last root to every other root of the next point, and from its
+    new root to every other root of the last point."""
+    if tracked.shape[1] < 2:
+        return True
+    old, new = tracked[:-1], tracked[1:]
+    move = np.abs(new[:, j] - old[:, j])
+    others = np.delete(np.arange(tracked.shape[1]), j)
+    ahead = np.min(np.abs(new[:, others] - old[:, j, None]), axis=1)
+    behind = np.min(np.abs(old[:, others] - new[:, j, None]), axis=1)
+    return bool(np.all(move < CLEAR_RATIO * np.minimum(ahead, behind)))
+
+
+def _continued_root(
+    loop: OpenLoop,
+    factor_of: Callable[[np.ndarray], np.ndarray],
+    span: float,
+    step: float,
+    omega: float,
+) -> complex:
+    """The root of ``A + factor_of(0) gain B C`` that the tracker follows, through the loops
+    ``A + factor_of(t) gain B C`` for ``t`` from 0 to ``span`` in steps of at most ``step``,
+    to the root nearest ``j omega`` (rad/s) at ``factor_of(span)``.
+
+    Tried first on steps :data:`COARSE` times longer: kept when every step of the followed
+    branch is unambiguous (:func:`_clear`), else the continuation is redone on the fine steps
+    (the cost of a continuation is its eigenproblems).
+    """
+    fine = max(int(np.ceil(abs(span) / step)), 2) + 1
+    coarse = max(int(np.ceil(abs(span) / (COARSE * step))), 2) + 1
+    if coarse < fine:
+        tracked = _tracked(loop, factor_of(np.linspace(0.0, span, coarse)))
+        j = int(np.argmin(np.abs(tracked[-1] - 1j * omega)))
+        if _clear(tracked, j):
+            return complex(tracked[0, j])
+    tracked = _tracked(loop, factor_of(np.linspace(0.0, span, fine)))
     j = int(np.argmin(np.abs(tracked[-1] - 1j * omega)))
     return complex(tracked[0, j])
+
+
+def _gain_factors(db: np.ndarray) -> np.ndarray:
+    return np.asarray(10.0 ** (db / 20.0))
+
+
+def _phase_factors(deg: np.ndarray) -> np.ndarray:
+    return np.asarray(np.exp(-1j * np.radians(deg)))
 
 
 def gain_continued_root(loop: OpenLoop, db: float, omega: float) -> complex:
@@ -134,8 +186,7 @@ def gain_continued_root(loop: OpenLoop, db: float, omega: float) -> complex:
     :data:`GAIN_STEP_DB` in ``20 log10 f`` by the sweep's tracker on eigenvalues alone, as
     :func:`phase_continued_root` follows a rotation.
     """
-    steps = max(int(np.ceil(abs(db) / GAIN_STEP_DB)), 2) + 1
-    return _continued_root(loop, 10.0 ** (np.linspace(0.0, db, steps) / 20.0), omega)
+    return _continued_root(loop, _gain_factors, db, GAIN_STEP_DB, omega)
 
 
 def phase_continued_root(loop: OpenLoop, phase_margin_deg: float, omega: float) -> complex:
@@ -151,9 +202,7 @@ def phase_continued_root(loop: OpenLoop, phase_margin_deg: float, omega: float) 
     margins near 180 deg), and its eigenvector turns with it, while along a fine path each
     step is a small perturbation that the tracker follows without ambiguity.
     """
-    steps = max(int(np.ceil(abs(phase_margin_deg) / PHASE_STEP_DEG)), 2) + 1
-    factors = np.array([phase_factor(d) for d in np.linspace(0.0, phase_margin_deg, steps)])
-    return _continued_root(loop, factors, omega)
+    return _continued_root(loop, _phase_factors, phase_margin_deg, PHASE_STEP_DEG, omega)
 
 
 def naming_path(grid: FloatArray | None, dynamic_pressure: float) -> tuple[FloatArray, int]:
