@@ -5,8 +5,8 @@ study ``servoelastic run`` makes (21 dynamic pressures over the case's grid):
 
 - the crossings alone (``loop_margins``: frequency response and Brent refinement) and the
   Nyquist count, summed over the points;
-- the naming (``crossing_roots.name_crossings``: one tracked eigenvalue sweep per gain row
-  at its scaled gain, one nominal sweep and one phase continuation per phase row);
+- the naming (``crossing_roots.name_crossings``: one nominal sweep per dynamic pressure, a
+  gain continuation per gain row and a phase continuation per phase row);
 - the number of rows and the naming's share of the total.
 
 Run: ``python benchmarks/bench_margin_names.py`` (``--repeats N``, best of N, default 2).
