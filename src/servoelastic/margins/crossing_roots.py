@@ -14,9 +14,15 @@ That root is the one that goes unstable, and the row is named after it. The name
 eigenvalue analysis's own (:func:`servoelastic.stability.sweep.sweep_roots`), so that a
 crossing found both by the margins and by a sweep or a gain study carries one name:
 
-- gain rows: the loop is closed at the scaled gain and its roots are tracked in dynamic
-  pressure from the first point of the naming grid (the case's sweep grid) to the row's
-  ``qbar``; the branch reaching ``j omega_c`` is named as a sweep at that gain names it;
+- gain rows: the name is the branch of the loop closed at the scaled gain, tracked in
+  dynamic pressure from the first point of the naming grid (the case's sweep grid) to the
+  row's ``qbar``, that reaches ``j omega_c`` (as a sweep at that gain names it,
+  :func:`gain_row_branch`). It is computed the cheaper way round the same rectangle of
+  (``qbar``, gain): the roots of the nominal loop at the row's ``qbar`` (named by the
+  nominal sweep, shared with the phase rows) are continued in the gain factor from 1 to
+  ``10^(GM/20)`` (:func:`gain_continued_root`), a few tens of eigenvalue problems instead of
+  a sweep of the grid; the row takes the name of the root the continuation starts from. The
+  two agree on every gain row checked (docs/margins.md);
 - phase rows: no real gain reproduces a phase rotation, so the roots of the nominal loop at
   the row's ``qbar`` (named by the nominal sweep) are continued in the rotation ``phi`` from
   0 to ``PM`` (:func:`phase_continued_root`) and the row takes the name of the root the
@@ -30,6 +36,7 @@ it for a gain row.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import replace
 from typing import TYPE_CHECKING
 
@@ -53,6 +60,19 @@ if TYPE_CHECKING:
 #: ``tests/validation/test_margins_branch_names.py`` checks the names against a 0.1 deg
 #: nearest-neighbour continuation.
 PHASE_STEP_DEG = 2.0
+
+#: Largest step of the gain continuation, dB: ``10^(0.3/20) - 1`` = 3.5 %, the change of the
+#: loop term ``factor * gain * B C`` per step that :data:`PHASE_STEP_DEG` allows. On the 944
+#: gain rows of the bundled example's pitch and roll loops at 118 dynamic pressures (and of
+#: the boost case and four variants of the example's gains, modes and spin), 0.3 dB and
+#: 1 dB steps give the names of :func:`gain_row_branch`.
+GAIN_STEP_DB = 0.3
+
+#: A continuation is first tried on steps this many times longer (:func:`_continued_root`)
+#: and kept where every step of the followed root is clear of the others by
+#: 1 / :data:`CLEAR_RATIO` times its move.
+COARSE = 4
+CLEAR_RATIO = 0.25
 
 #: Points of the default naming grid, from 0 Pa to the row's dynamic pressure, when no
 #: sweep grid is given (the ``margins`` command on a case without ``analysis.dynamic_pressure``).
@@ -98,6 +118,77 @@ def root_label(loop: OpenLoop, factor: complex, omega: float) -> str:
     return max(totals, key=lambda name: totals[name])
 
 
+def _tracked(loop: OpenLoop, factors: np.ndarray) -> np.ndarray:
+    """Roots (1/s) of ``A + factors[k] gain B C`` in branch order (sweep tracker)."""
+    from servoelastic.stability.tracking import track
+
+    loop_product = loop.gain * np.outer(loop.B, loop.C)
+    stack = loop.A[None] + factors[:, None, None] * loop_product[None]
+    values = np.linalg.eigvals(stack).astype(complex)
+    return np.asarray(np.take_along_axis(values, track(values), axis=-1))
+
+
+def _clear(tracked: np.ndarray, j: int) -> bool:
+    """Every step of branch ``j`` is unambiguous: it moves by less than :data:`CLEAR_RATIO`
+    of the distance from its last root to every other root of the next point, and from its
+    new root to every other root of the last point."""
+    if tracked.shape[1] < 2:
+        return True
+    old, new = tracked[:-1], tracked[1:]
+    move = np.abs(new[:, j] - old[:, j])
+    others = np.delete(np.arange(tracked.shape[1]), j)
+    ahead = np.min(np.abs(new[:, others] - old[:, j, None]), axis=1)
+    behind = np.min(np.abs(old[:, others] - new[:, j, None]), axis=1)
+    return bool(np.all(move < CLEAR_RATIO * np.minimum(ahead, behind)))
+
+
+def _continued_root(
+    loop: OpenLoop,
+    factor_of: Callable[[np.ndarray], np.ndarray],
+    span: float,
+    step: float,
+    omega: float,
+) -> complex:
+    """The root of ``A + factor_of(0) gain B C`` that the tracker follows, through the loops
+    ``A + factor_of(t) gain B C`` for ``t`` from 0 to ``span`` in steps of at most ``step``,
+    to the root nearest ``j omega`` (rad/s) at ``factor_of(span)``.
+
+    Tried first on steps :data:`COARSE` times longer: kept when every step of the followed
+    branch is unambiguous (:func:`_clear`), else the continuation is redone on the fine steps
+    (the cost of a continuation is its eigenproblems).
+    """
+    fine = max(int(np.ceil(abs(span) / step)), 2) + 1
+    coarse = max(int(np.ceil(abs(span) / (COARSE * step))), 2) + 1
+    if coarse < fine:
+        tracked = _tracked(loop, factor_of(np.linspace(0.0, span, coarse)))
+        j = int(np.argmin(np.abs(tracked[-1] - 1j * omega)))
+        if _clear(tracked, j):
+            return complex(tracked[0, j])
+    tracked = _tracked(loop, factor_of(np.linspace(0.0, span, fine)))
+    j = int(np.argmin(np.abs(tracked[-1] - 1j * omega)))
+    return complex(tracked[0, j])
+
+
+def _gain_factors(db: np.ndarray) -> np.ndarray:
+    return np.asarray(10.0 ** (db / 20.0))
+
+
+def _phase_factors(deg: np.ndarray) -> np.ndarray:
+    return np.asarray(np.exp(-1j * np.radians(deg)))
+
+
+def gain_continued_root(loop: OpenLoop, db: float, omega: float) -> complex:
+    """The nominal closed-loop root (1/s) that reaches ``j omega`` when the loop gain is
+    raised from its nominal value to ``10^(db/20)`` times it.
+
+    The roots of ``A + f gain B C`` are followed from ``f = 1`` (the nominal closed loop at
+    the loop's ``qbar``) to ``f = 10^(GM/20)`` in equal steps of at most
+    :data:`GAIN_STEP_DB` in ``20 log10 f`` by the sweep's tracker on eigenvalues alone, as
+    :func:`phase_continued_root` follows a rotation.
+    """
+    return _continued_root(loop, _gain_factors, db, GAIN_STEP_DB, omega)
+
+
 def phase_continued_root(loop: OpenLoop, phase_margin_deg: float, omega: float) -> complex:
     """The nominal closed-loop root (1/s) that reaches ``j omega`` when the phase lag grows
     from 0 to ``phase_margin_deg``.
@@ -111,17 +202,7 @@ def phase_continued_root(loop: OpenLoop, phase_margin_deg: float, omega: float) 
     margins near 180 deg), and its eigenvector turns with it, while along a fine path each
     step is a small perturbation that the tracker follows without ambiguity.
     """
-    from servoelastic.stability.tracking import track
-
-    steps = max(int(np.ceil(abs(phase_margin_deg) / PHASE_STEP_DEG)), 2) + 1
-    factors = np.array([phase_factor(d) for d in np.linspace(0.0, phase_margin_deg, steps)])
-    loop_product = loop.gain * np.outer(loop.B, loop.C)
-    stack = loop.A[None] + factors[:, None, None] * loop_product[None]
-    values = np.linalg.eigvals(stack).astype(complex)
-    order = track(values)
-    tracked = np.take_along_axis(values, order, axis=-1)
-    j = int(np.argmin(np.abs(tracked[-1] - 1j * omega)))
-    return complex(tracked[0, j])
+    return _continued_root(loop, _phase_factors, phase_margin_deg, PHASE_STEP_DEG, omega)
 
 
 def naming_path(grid: FloatArray | None, dynamic_pressure: float) -> tuple[FloatArray, int]:
@@ -154,11 +235,15 @@ def _name_at(sweep: RootSweep, index: int, root: complex) -> str:
 def gain_row_branch(
     model: ChannelModel, dynamic_pressure: float, db: float, omega: float, path: FloatArray
 ) -> str:
-    """Branch name of a gain-margin row: the roots at ``gain * 10^(GM/20)`` tracked along
-    ``path`` (ending at ``dynamic_pressure``, Pa) and named as a gain study names them
-    (:func:`servoelastic.stability.sweep.start_labels`, the names
-    :func:`~servoelastic.stability.sweep.sweep_roots` gives), the branch nearest
-    ``j omega`` (rad/s) there."""
+    """Branch name of a gain-margin row by its definition: the roots at
+    ``gain * 10^(GM/20)`` tracked along ``path`` (ending at ``dynamic_pressure``, Pa) and
+    named as a gain study names them (:func:`servoelastic.stability.sweep.start_labels`, the
+    names :func:`~servoelastic.stability.sweep.sweep_roots` gives), the branch nearest
+    ``j omega`` (rad/s) there.
+
+    One tracked sweep of the path per row: :func:`name_crossings` gets the same name from
+    the nominal sweep and :func:`gain_continued_root` instead (the reference it is checked
+    against, ``tests/unit/test_margins_gain_continuation.py``)."""
     from servoelastic.stability.crossings import mode_name
     from servoelastic.stability.structural import deflate_structural
     from servoelastic.stability.sweep import start_labels, tracked_roots, with_structural
@@ -173,6 +258,32 @@ def gain_row_branch(
     labels = start_labels(deflation, path, roots, structural, scaled.state_labels)
     index = int(np.argmin(np.abs(path - dynamic_pressure)))
     return mode_name(labels[int(np.argmin(np.abs(roots[index] - 1j * omega)))])
+
+
+def _gain_row_name(
+    model: ChannelModel,
+    sweep: RootSweep,
+    index: int,
+    loop: OpenLoop,
+    db: float,
+    omega: float,
+    path: FloatArray,
+) -> str:
+    # the continuation's name where its label is the only branch of its mode; a label with
+    # siblings ("bending-1" and "bending-1 #2": the two planes of a spinning vehicle, the
+    # actuators) is told apart by the path taken, so those rows take the definition's sweep
+    name = _name_at(sweep, index, gain_continued_root(loop, db, omega))
+    if _siblings(sweep.branch_labels, name):
+        return gain_row_branch(model, loop.dynamic_pressure, db, omega, path)
+    return name
+
+
+def _siblings(labels: tuple[str, ...], name: str) -> bool:
+    from servoelastic.stability.crossings import mode_name
+
+    base = name.split(" #", 1)[0]
+    modes = {mode_name(label) for label in labels}
+    return any(m != name and m.split(" #", 1)[0] == base for m in modes) or " #" in name
 
 
 def name_crossings(
@@ -201,30 +312,33 @@ def name_crossings(
     """
     from servoelastic.stability.sweep import sweep_roots
 
+    if not margins.gain_margins and not margins.phase_margins:
+        return margins
     q = loop.dynamic_pressure
     path, index = naming_path(grid, q)
+    # one nominal sweep names the starting roots of every row's continuation
+    sweep = sweep_roots(model, path) if nominal is None else nominal.sweep_to(path)
     gain_rows = tuple(
-        replace(g, branch=gain_row_branch(model, q, g.db, g.frequency, path))
+        replace(g, branch=_gain_row_name(model, sweep, index, loop, g.db, g.frequency, path))
         for g in margins.gain_margins
     )
-    phase_rows = margins.phase_margins
-    if phase_rows:
-        sweep = sweep_roots(model, path) if nominal is None else nominal.sweep_to(path)
-        phase_rows = tuple(
-            replace(
-                p,
-                branch=_name_at(sweep, index, phase_continued_root(loop, p.deg, p.frequency)),
-            )
-            for p in margins.phase_margins
+    phase_rows = tuple(
+        replace(
+            p,
+            branch=_name_at(sweep, index, phase_continued_root(loop, p.deg, p.frequency)),
         )
+        for p in margins.phase_margins
+    )
     return replace(margins, gain_margins=gain_rows, phase_margins=phase_rows)
 
 
 __all__ = [
     "DEFAULT_NAMING_POINTS",
+    "GAIN_STEP_DB",
     "PHASE_STEP_DEG",
     "axis_root",
     "closed_loop_with_factor",
+    "gain_continued_root",
     "gain_factor",
     "gain_row_branch",
     "name_crossings",
