@@ -5,7 +5,7 @@ Built without ``pyplot``; the caller saves the returned figure.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -81,35 +81,37 @@ def envelope_figure(envelope: Envelope, requirements: Requirements | None = None
                     continue
                 label = f"{kind} {'onset' if onset else 'recovery'}"
                 face = color if onset else "none"
-                m = [mp for mp, _ in pts]
-                q_ax.scatter(
-                    m,
+                # marker-only lines, not scatter collections: the same markers, and a
+                # Line2D is cheaper to build and draw than a PathCollection
+                marks: dict[str, Any] = {
+                    "linestyle": "none",
+                    "marker": marker,
+                    "color": color,
+                    "markerfacecolor": face,
+                    "markersize": 6.0,  # scatter's default size (36 pt^2)
+                    "zorder": 3,
+                }
+                q_ax.plot(
+                    [mp for mp, _ in pts],
                     [c.dynamic_pressure * KPA for _, c in pts],
-                    marker=marker,
-                    facecolors=face,
-                    edgecolors=color,
                     label=label,
-                    zorder=3,
+                    **marks,
                 )
                 inside = [(mp, c) for mp, c in pts if c.point.altitude is not None]
                 below = [mp for mp, c in pts if c.point.below_sea_level]
-                h_ax.scatter(
-                    [mp for mp, _ in inside],
-                    [(c.point.altitude or 0.0) * KM for _, c in inside],
-                    marker=marker,
-                    facecolors=face,
-                    edgecolors=color,
-                    label=label,
-                    zorder=3,
-                )
+                if inside:
+                    h_ax.plot(
+                        [mp for mp, _ in inside],
+                        [(c.point.altitude or 0.0) * KM for _, c in inside],
+                        label=label,
+                        **marks,
+                    )
                 if below:
-                    h_ax.scatter(
+                    h_ax.plot(
                         below,
                         [0.0] * len(below),
-                        marker="v",
-                        color=color,
-                        zorder=3,
                         label=f"{kind} below sea level",
+                        **{**marks, "marker": "v", "markerfacecolor": color},
                     )
         q_ax.set_ylim(0.0, top)
         q_ax.set_xlabel("Mach number")

@@ -22,10 +22,25 @@ from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from types import MappingProxyType
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-#: Dots per inch of the PNG figures.
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+
+#: Dots per inch of the PNG figures: a 7.5 in figure is 900 px wide, about the report
+#: page's 60 rem column, so it is shown at its own size. Drawing costs about the same at
+#: 100 dpi (text layout, not rasterising, is most of it: ``benchmarks/bench_figures.py``).
 DPI = 120
+
+#: PNG encoding options: zlib level 1 instead of Pillow's 6 compresses each figure in about
+#: half the CPU time (``benchmarks/bench_figures.py``) for files about 10 % larger.
+PNG_OPTIONS: Mapping[str, Any] = MappingProxyType({"pil_kwargs": {"compress_level": 1}})
+
+#: rcParams for the figures :func:`render` draws. ``axes.titley`` fixed at 1 (matplotlib's
+#: own default position) turns off the title's automatic placement, which measures every
+#: axes' tick labels once more per draw to lift a title above ticks on top; the figures
+#: have none there.
+RC_PARAMS: Mapping[str, Any] = MappingProxyType({"axes.titley": 1.0})
 
 #: Worker processes for :func:`render_all` by default: one, i.e. in-process. Measured on
 #: the bundled example (docs/performance.md) two workers shorten the wall time but cost
@@ -68,10 +83,23 @@ class FigureJob:
 
 def render(job: FigureJob, directory: str | Path) -> str:
     """Build ``job``'s figure, save it as ``directory / job.file`` and return the file name."""
+    from matplotlib import rc_context
+
     module, name = job.builder.split(":")
-    figure = getattr(importlib.import_module(module), name)(*job.args, **dict(job.kwargs))
-    figure.savefig(Path(directory) / job.file, dpi=DPI)
+    with rc_context(dict(RC_PARAMS)):  # type: ignore[arg-type]  # keys: rcParams names
+        figure = getattr(importlib.import_module(module), name)(*job.args, **dict(job.kwargs))
+        save(figure, Path(directory) / job.file)
     return job.file
+
+
+def save(figure: Figure, path: str | Path) -> None:
+    """Write ``figure`` as a PNG at :data:`DPI` with :data:`PNG_OPTIONS`, on an Agg canvas
+    attached directly (no pyplot, no backend switch inside ``savefig``)."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    if not isinstance(figure.canvas, FigureCanvasAgg):
+        FigureCanvasAgg(figure)
+    figure.savefig(path, dpi=DPI, **PNG_OPTIONS)
 
 
 def usable_cpus() -> int:
@@ -138,4 +166,15 @@ def _quiet() -> None:
     signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
-__all__ = ["DPI", "PRELOAD", "WORKERS", "FigureJob", "render", "render_all", "usable_cpus"]
+__all__ = [
+    "DPI",
+    "PNG_OPTIONS",
+    "PRELOAD",
+    "RC_PARAMS",
+    "WORKERS",
+    "FigureJob",
+    "render",
+    "render_all",
+    "save",
+    "usable_cpus",
+]

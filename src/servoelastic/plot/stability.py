@@ -96,6 +96,8 @@ def frequency_damping_figure(
     """
     from matplotlib.lines import Line2D
 
+    from servoelastic.plot.ticks import PlainLogFormatter
+
     fig, (top, bottom) = _figure(rows=2, height=3.7)
     # room below the damping panel for the legend: inside, it hides the curves
     fig.subplots_adjust(bottom=0.16, hspace=0.25)
@@ -146,6 +148,9 @@ def frequency_damping_figure(
         ax.grid(True, alpha=0.3)
     if top.get_lines():
         top.set_yscale("log")
+        # plain numbers (0.5, 10, 200 Hz) rather than matplotlib's 10^n mathtext labels
+        top.yaxis.set_major_formatter(PlainLogFormatter())
+        top.yaxis.set_minor_formatter(PlainLogFormatter())
     top.set_ylabel("frequency (Hz)")
     bottom.set_ylim(*limits)
     focused = limits != DAMPING_LIMITS
@@ -233,14 +238,27 @@ def root_locus_figure(sweep: RootSweep, title: str = "") -> Figure:
     """
     fig, (whole, zoom) = _figure(rows=2, height=3.6)
     shown = shown_branches(sweep)
+    colors = [_color(k) for k in range(len(shown))]
     for ax in (whole, zoom):
-        ax.set_prop_cycle(None)
-        for j in shown:
+        for k, j in enumerate(shown):
             roots = sweep.roots[:, j]
             imag = np.abs(roots.imag)  # a pair is drawn by its upper member
-            (line,) = ax.plot(roots.real, imag, label=sweep.branch_labels[j])
-            ax.plot(roots.real[0], imag[0], "o", color=line.get_color(), markersize=4)
-            ax.plot(roots.real[-1], imag[-1], "x", color=line.get_color(), markersize=5)
+            ax.plot(roots.real, imag, color=colors[k], label=sweep.branch_labels[j])
+        if shown:
+            # the first (o) and last (x) point of every branch: one collection each, in
+            # the branches' colours, instead of two marker lines per branch
+            ends = sweep.roots[:, shown]
+            for row, marker, size in ((0, "o", 4), (-1, "x", 5)):
+                ax.scatter(
+                    ends[row].real,
+                    np.abs(ends[row].imag),
+                    s=size**2,
+                    marker=marker,
+                    c=colors,
+                    linewidths=1.0 if marker == "x" else 0.0,
+                    label=f"_{'first' if row == 0 else 'last'} point",
+                    zorder=2.5,
+                )
         ax.axvline(0.0, color="black", linewidth=0.8)
         ax.axhline(0.0, color="black", linewidth=0.5)
         ax.set_ylabel("imaginary part (rad/s)")
