@@ -115,3 +115,46 @@ def test_envelope_markers_carry_every_crossing() -> None:
     below = high["divergence below sea level"]
     assert below.get_marker() == "v"
     np.testing.assert_allclose(below.get_xydata(), [[4.0, 0.0]])
+
+
+def test_render_all_unfreezes_the_garbage_collector(tmp_path: Path) -> None:
+    """The in-process path freezes the objects alive before it only while it draws, also
+    when a job fails."""
+    import gc
+
+    import pytest
+
+    from servoelastic.plot.render import render_all
+
+    job = FigureJob("locus.png", "servoelastic.plot.stability:root_locus_figure", (SWEEP,))
+    before = gc.get_freeze_count()
+    seen: list[int] = []
+    real = render_module.render
+
+    def spy(job: FigureJob, directory: str | Path) -> str:
+        seen.append(gc.get_freeze_count())
+        return real(job, directory)
+
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setattr(render_module, "render", spy)
+        assert render_all([job, job], tmp_path, workers=1) == ["locus.png", "locus.png"]
+    assert seen and min(seen) > before  # frozen while drawing
+    assert gc.get_freeze_count() == before
+    bad = FigureJob("x.png", "servoelastic.plot.stability:no_such_figure")
+    with pytest.raises(AttributeError):
+        render_all([bad], tmp_path, workers=1)
+    assert gc.get_freeze_count() == before
+
+
+def test_unstable_points_are_shaded_as_one_span_per_run() -> None:
+    """Consecutive unstable points are one interval, from halfway to the stable
+    neighbour before the run to halfway to the one after it (the grid's end at an end);
+    the union is the same as one half-way span per point."""
+    from servoelastic.plot.margins import unstable_spans
+
+    q = np.array([0.0, 10.0, 20.0, 30.0, 40.0, 50.0, 60.0])
+    stable = np.array([True, False, False, True, False, False, False])
+    assert unstable_spans(q, stable) == [(5.0, 25.0), (35.0, 60.0)]
+    assert unstable_spans(q, ~stable) == [(0.0, 5.0), (25.0, 35.0)]
+    assert unstable_spans(q, np.ones(7, dtype=bool)) == []
+    assert unstable_spans(q[:1], np.array([False])) == [(0.0, 0.0)]

@@ -171,6 +171,22 @@ def nearest_margins(
     return np.array(gm, dtype=float), np.array(pm, dtype=float)
 
 
+def unstable_spans(q: np.ndarray, stable: np.ndarray) -> list[tuple[float, float]]:
+    """The shaded ``(left, right)`` intervals of the closed-loop unstable points: each point
+    reaches halfway to its neighbours (to the end of the grid at either end), and a run of
+    consecutive unstable points is one interval (one patch, not one per point)."""
+    spans: list[tuple[float, float]] = []
+    last = q.size - 1
+    for i in (int(j) for j in np.flatnonzero(~np.asarray(stable, dtype=bool))):
+        left = 0.5 * (q[max(i - 1, 0)] + q[i])
+        right = 0.5 * (q[i] + q[min(i + 1, last)])
+        if spans and i > 0 and not stable[i - 1]:
+            spans[-1] = (spans[-1][0], float(right))
+        else:
+            spans.append((float(left), float(right)))
+    return spans
+
+
 def margin_study_figure(study: MarginStudy, requirements: Requirements | None = None) -> Figure:
     """Signed gain margin (dB) and phase margin (deg) nearest zero versus dynamic pressure
     (kPa), rigid and structural crossings apart (:func:`nearest_margins`); closed-loop
@@ -201,13 +217,11 @@ def margin_study_figure(study: MarginStudy, requirements: Requirements | None = 
                 va="center",
                 color="0.4",
             )
-    stable = study.closed_loop_stable()
+    spans = unstable_spans(q, study.closed_loop_stable())
     for ax in (gm_ax, pm_ax):
         ax.axhline(0.0, color="0.2", lw=0.8)
-        for i in (int(j) for j in np.flatnonzero(~stable)):
-            left = q[max(i - 1, 0)]
-            right = q[min(i + 1, q.size - 1)]
-            ax.axvspan(0.5 * (left + q[i]), 0.5 * (q[i] + right), color="C3", alpha=0.15, lw=0)
+        for left, right in spans:
+            ax.axvspan(left, right, color="C3", alpha=0.15, lw=0)
         if requirements is not None:
             ax.axvline(requirements.operating_dynamic_pressure * KPA, color="0.3", lw=0.8)
             ax.axvline(requirements.limit_dynamic_pressure * KPA, color="0.3", lw=0.8, ls="--")
@@ -240,4 +254,5 @@ __all__ = [
     "nearest_margins",
     "nichols_figure",
     "nyquist_figure",
+    "unstable_spans",
 ]

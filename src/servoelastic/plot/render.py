@@ -122,7 +122,7 @@ def render_all(
     """
     workers = min(WORKERS if workers is None else workers, len(jobs), usable_cpus())
     if workers <= 1:
-        return [render(job, directory) for job in jobs]
+        return _render_here(jobs, directory)
     import multiprocessing
     from concurrent.futures import ProcessPoolExecutor
     from multiprocessing.reduction import ForkingPickler
@@ -140,12 +140,27 @@ def render_all(
         names = [future.result() for future in futures]
     except BrokenProcessPool:  # a worker could not start or died: draw them here instead
         pool.shutdown(wait=True, cancel_futures=True)
-        return [render(job, directory) for job in jobs]
+        return _render_here(jobs, directory)
     except BaseException:
         pool.shutdown(wait=True, cancel_futures=True)
         raise
     pool.shutdown(wait=True)
     return names
+
+
+def _render_here(jobs: Sequence[FigureJob], directory: str | Path) -> list[str]:
+    """Render the jobs in this process, the objects alive before them frozen out of the
+    garbage collector meanwhile (``gc.freeze``): a figure leaves cyclic garbage that calls
+    for full collections, and each would traverse the run's results and every imported
+    module again (about 0.2 s CPU of the bundled example's figures,
+    ``benchmarks/bench_figures.py``). They are unfrozen afterwards, whatever happens."""
+    import gc
+
+    gc.freeze()
+    try:
+        return [render(job, directory) for job in jobs]
+    finally:
+        gc.unfreeze()
 
 
 def _reduce_mapping_proxy(
