@@ -5,15 +5,22 @@ Prints (no assertions, not a test), for the bundled example (or ``--example boos
 - the CPU time (s) of importing ``matplotlib.figure`` and the Agg backend in a fresh
   interpreter (a child process, so this process's own imports do not hide it), and of
   the pyplot import for comparison;
-- per figure job of the run, the CPU time of its first render in this process (``cold``:
-  what ``servoelastic run`` pays, the first figure also the font cache and the plot
-  modules' imports), then (``servoelastic.report.output.figure_jobs``), best of
-  ``--repeats``: building the figure (the plot function), drawing it (``canvas.draw``),
-  writing the PNG (``draw``: the save less the PNG encoding; ``png``: the drawn canvas
-  encoded once more with the options ``render`` uses, compression only), the
-  PNG's size, and the number of artists (lines, collections, texts) it holds;
-- the total over the figures, and the same total through :func:`plot.render.render`
-  (the path ``servoelastic run`` takes: build and save in one call).
+- the CPU time of ``report.output.write_plots`` inside a real ``servoelastic run --quiet``
+  of the bundled example (child process; matplotlib's import, every figure and the
+  in-process ``render_all`` with its garbage-collector freeze), best of ``--repeats``;
+- per figure job of the run (``servoelastic.report.output.figure_jobs``): the CPU time of
+  its first render in this process (``cold``: what ``servoelastic run`` pays; the first
+  figure also the font cache and the plot modules' imports), then, best of ``--repeats``,
+  building the figure (``build``: the plot function), drawing it (``draw``: the save less
+  the PNG encoding) and encoding the PNG (``png``: the drawn canvas encoded once more with
+  the options ``render`` uses), the PNG's size and its lines, collections and texts;
+- the full garbage collections during the cold pass and their CPU time (with the objects
+  alive before it frozen, as ``render_all`` does, on trees that do);
+- the sums, and all the figures once more through :func:`plot.render.render` (build and
+  save in one call, as a run does).
+
+Old trees (before ``plot.render.save``) are measured too: ``savefig`` at the default PNG
+compression, so the script can compare a ``git archive`` of an earlier commit.
 
 The pipeline runs once before the timings (not timed). The breakdown is of a warm process
 (text layouts cached by matplotlib), so its sum is below the cold pass.
@@ -24,6 +31,7 @@ Run: ``python benchmarks/bench_figures.py [--repeats N] [--example boost]``.
 from __future__ import annotations
 
 import argparse
+import gc
 import importlib
 import io
 import os
@@ -32,6 +40,25 @@ import sys
 import tempfile
 import time
 from pathlib import Path
+
+RUN_SNIPPET = """
+import runpy, sys, time
+import servoelastic.report.output as output
+
+real = output.write_plots
+
+
+def timed(result, directory):
+    start = time.process_time()
+    names = real(result, directory)
+    print(f"{time.process_time() - start:.3f}", file=sys.__stderr__)
+    return names
+
+
+output.write_plots = timed
+sys.argv = ["servoelastic", "run", "--quiet", "--out", sys.argv[1]]
+runpy.run_module("servoelastic", run_name="__main__")
+"""
 
 IMPORT_SNIPPET = """
 import time
@@ -51,6 +78,20 @@ def import_cpu(modules: str, env: dict[str, str]) -> float:
         env=env,
     )
     return float(out.stdout.strip().splitlines()[-1])
+
+
+def run_plots_cpu(env: dict[str, str]) -> float:
+    """CPU time (s) of ``write_plots`` (matplotlib's import, every figure, ``render_all``)
+    inside ``servoelastic run --quiet`` on the bundled example, in a child process."""
+    with tempfile.TemporaryDirectory() as tmp:
+        out = subprocess.run(
+            [sys.executable, "-c", RUN_SNIPPET, str(Path(tmp) / "out")],
+            capture_output=True,
+            text=True,
+            check=True,
+            env=env,
+        )
+    return float(out.stderr.strip().splitlines()[-1])
 
 
 def artist_count(figure: object) -> tuple[int, int, int]:
@@ -80,6 +121,9 @@ def main() -> None:
     pyplot = min(import_cpu("matplotlib.pyplot", env) for _ in range(args.repeats))
     print(f"import matplotlib.figure + backend_agg: {agg:.3f} s CPU (fresh interpreter)")
     print(f"import matplotlib.pyplot (for comparison): {pyplot:.3f} s CPU")
+    if args.example is None:
+        plots = min(run_plots_cpu(env) for _ in range(args.repeats))
+        print(f"write_plots inside `servoelastic run` (import and all figures): {plots:.3f} s CPU")
 
     from matplotlib import image, rc_context
 
@@ -108,16 +152,39 @@ def main() -> None:
     else:
         from servoelastic.case.load import bundled_case_path
 
-        vehicle = load_case(bundled_case_path(args.example), overrides)
+        vehicle = load_case(bundled_case_path(f"{args.example}.toml"), overrides)
     jobs = figure_jobs(run_pipeline(vehicle))
 
     with tempfile.TemporaryDirectory() as tmp:
         cold: dict[str, float] = {}
-        for job in jobs:  # first pass, as in a run: fonts, caches, the plot modules' imports
+        collections = [0, 0.0]  # full collections and their CPU time (s)
+        begun = [0.0]
+
+        def watch(phase: str, info: dict[str, int]) -> None:
+            if info["generation"] == 2 and phase == "start":
+                begun[0] = time.process_time()
+            elif info["generation"] == 2:
+                collections[0] += 1
+                collections[1] += time.process_time() - begun[0]
+
+        # first pass, as in a run: fonts, caches, the plot modules' imports; frozen out of
+        # the garbage collector as render_all does it, where it does (plot.render._render_here)
+        frozen = hasattr(render_module, "_render_here")
+        if frozen:
+            gc.freeze()
+        gc.callbacks.append(watch)
+        for job in jobs:
             start = time.process_time()
             render(job, tmp)
             cold[job.file] = time.process_time() - start
-        print(f"first (cold) pass of the {len(jobs)} figures: {sum(cold.values()):.3f} s CPU\n")
+        gc.callbacks.remove(watch)
+        if frozen:
+            gc.unfreeze()
+        print(f"first (cold) pass of the {len(jobs)} figures: {sum(cold.values()):.3f} s CPU")
+        print(
+            f"  of which {collections[0]} full garbage collections: {collections[1]:.3f} s CPU"
+            f" ({'objects alive before frozen' if frozen else 'no gc.freeze'})\n"
+        )
         header = (
             f"{'figure':32s} {'cold':>7s} {'build':>7s} {'draw':>7s} {'png':>7s} {'total':>7s}"
             f" {'kB':>6s} {'lines':>5s} {'coll':>4s} {'text':>4s}"

@@ -12,6 +12,7 @@ from pathlib import Path
 HERE = Path(__file__).resolve().parent
 BENCHMARKS = (
     ["bench_run.py", "--repeats", "1"],
+    ["bench_figures.py", "--repeats", "1"],
     ["bench_exact.py", "--repeats", "1"],
     ["bench_sweep.py", "--repeats", "1"],
     ["bench_margin_names.py", "--repeats", "1"],

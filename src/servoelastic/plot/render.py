@@ -32,8 +32,9 @@ if TYPE_CHECKING:
 #: 100 dpi (text layout, not rasterising, is most of it: ``benchmarks/bench_figures.py``).
 DPI = 120
 
-#: PNG encoding options: zlib level 1 instead of Pillow's 6 compresses each figure in about
-#: half the CPU time (``benchmarks/bench_figures.py``) for files about 10 % larger.
+#: PNG encoding options: zlib level 1 instead of Pillow's 6 (matplotlib copies the dict):
+#: the encoding of a run's figures takes about a quarter less CPU for files about 9 %
+#: larger (``benchmarks/bench_figures.py``).
 PNG_OPTIONS: Mapping[str, Any] = MappingProxyType({"pil_kwargs": {"compress_level": 1}})
 
 #: rcParams for the figures :func:`render` draws. ``axes.titley`` fixed at 1 (matplotlib's
@@ -152,8 +153,8 @@ def _render_here(jobs: Sequence[FigureJob], directory: str | Path) -> list[str]:
     """Render the jobs in this process, the objects alive before them frozen out of the
     garbage collector meanwhile (``gc.freeze``): a figure leaves cyclic garbage that calls
     for full collections, and each would traverse the run's results and every imported
-    module again (about 0.2 s CPU of the bundled example's figures,
-    ``benchmarks/bench_figures.py``). They are unfrozen afterwards, whatever happens."""
+    module again (``benchmarks/bench_figures.py`` prints the collections' CPU). They are
+    unfrozen afterwards, whatever happens."""
     import gc
 
     gc.freeze()
