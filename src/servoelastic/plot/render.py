@@ -22,10 +22,26 @@ from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from types import MappingProxyType
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-#: Dots per inch of the PNG figures.
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+
+#: Dots per inch of the PNG figures: a 7.5 in figure is 900 px wide, about the report
+#: page's 60 rem column, so it is shown at its own size. Drawing costs about the same at
+#: 100 dpi (text layout, not rasterising, is most of it: ``benchmarks/bench_figures.py``).
 DPI = 120
+
+#: PNG encoding options: zlib level 1 instead of Pillow's 6 (matplotlib copies the dict):
+#: the encoding of a run's figures takes about a quarter less CPU for files about 9 %
+#: larger (``benchmarks/bench_figures.py``).
+PNG_OPTIONS: Mapping[str, Any] = MappingProxyType({"pil_kwargs": {"compress_level": 1}})
+
+#: rcParams for the figures :func:`render` draws. ``axes.titley`` fixed at 1 (matplotlib's
+#: own default position) turns off the title's automatic placement, which measures every
+#: axes' tick labels once more per draw to lift a title above ticks on top; the figures
+#: have none there.
+RC_PARAMS: Mapping[str, Any] = MappingProxyType({"axes.titley": 1.0})
 
 #: Worker processes for :func:`render_all` by default: one, i.e. in-process. Measured on
 #: the bundled example (docs/performance.md) two workers shorten the wall time but cost
@@ -68,10 +84,23 @@ class FigureJob:
 
 def render(job: FigureJob, directory: str | Path) -> str:
     """Build ``job``'s figure, save it as ``directory / job.file`` and return the file name."""
+    from matplotlib import rc_context
+
     module, name = job.builder.split(":")
-    figure = getattr(importlib.import_module(module), name)(*job.args, **dict(job.kwargs))
-    figure.savefig(Path(directory) / job.file, dpi=DPI)
+    with rc_context(dict(RC_PARAMS)):  # type: ignore[arg-type]  # keys: rcParams names
+        figure = getattr(importlib.import_module(module), name)(*job.args, **dict(job.kwargs))
+        save(figure, Path(directory) / job.file)
     return job.file
+
+
+def save(figure: Figure, path: str | Path) -> None:
+    """Write ``figure`` as a PNG at :data:`DPI` with :data:`PNG_OPTIONS`, on an Agg canvas
+    attached directly (no pyplot, no backend switch inside ``savefig``)."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    if not isinstance(figure.canvas, FigureCanvasAgg):
+        FigureCanvasAgg(figure)
+    figure.savefig(path, dpi=DPI, **PNG_OPTIONS)
 
 
 def usable_cpus() -> int:
@@ -94,7 +123,7 @@ def render_all(
     """
     workers = min(WORKERS if workers is None else workers, len(jobs), usable_cpus())
     if workers <= 1:
-        return [render(job, directory) for job in jobs]
+        return _render_here(jobs, directory)
     import multiprocessing
     from concurrent.futures import ProcessPoolExecutor
     from multiprocessing.reduction import ForkingPickler
@@ -112,12 +141,27 @@ def render_all(
         names = [future.result() for future in futures]
     except BrokenProcessPool:  # a worker could not start or died: draw them here instead
         pool.shutdown(wait=True, cancel_futures=True)
-        return [render(job, directory) for job in jobs]
+        return _render_here(jobs, directory)
     except BaseException:
         pool.shutdown(wait=True, cancel_futures=True)
         raise
     pool.shutdown(wait=True)
     return names
+
+
+def _render_here(jobs: Sequence[FigureJob], directory: str | Path) -> list[str]:
+    """Render the jobs in this process, the objects alive before them frozen out of the
+    garbage collector meanwhile (``gc.freeze``): a figure leaves cyclic garbage that calls
+    for full collections, and each would traverse the run's results and every imported
+    module again (``benchmarks/bench_figures.py`` prints the collections' CPU). They are
+    unfrozen afterwards, whatever happens."""
+    import gc
+
+    gc.freeze()
+    try:
+        return [render(job, directory) for job in jobs]
+    finally:
+        gc.unfreeze()
 
 
 def _reduce_mapping_proxy(
@@ -138,4 +182,15 @@ def _quiet() -> None:
     signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
-__all__ = ["DPI", "PRELOAD", "WORKERS", "FigureJob", "render", "render_all", "usable_cpus"]
+__all__ = [
+    "DPI",
+    "PNG_OPTIONS",
+    "PRELOAD",
+    "RC_PARAMS",
+    "WORKERS",
+    "FigureJob",
+    "render",
+    "render_all",
+    "save",
+    "usable_cpus",
+]

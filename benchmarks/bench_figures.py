@@ -1,0 +1,235 @@
+"""Benchmark: CPU time of each figure ``servoelastic run`` draws, and of matplotlib's import.
+
+Prints (no assertions, not a test), for the bundled example (or ``--example boost``):
+
+- the CPU time (s) of importing ``matplotlib.figure`` and the Agg backend in a fresh
+  interpreter (a child process, so this process's own imports do not hide it), and of
+  the pyplot import for comparison;
+- the CPU time of ``report.output.write_plots`` inside a real ``servoelastic run --quiet``
+  of the bundled example (child process; matplotlib's import, every figure and the
+  in-process ``render_all`` with its garbage-collector freeze), best of ``--repeats``;
+- per figure job of the run (``servoelastic.report.output.figure_jobs``): the CPU time of
+  its first render in this process (``cold``: what ``servoelastic run`` pays; the first
+  figure also the font cache and the plot modules' imports), then, best of ``--repeats``,
+  building the figure (``build``: the plot function), drawing it (``draw``: the save less
+  the PNG encoding) and encoding the PNG (``png``: the drawn canvas encoded once more with
+  the options ``render`` uses), the PNG's size and its lines, collections and texts;
+- the full garbage collections during the cold pass and their CPU time (with the objects
+  alive before it frozen, as ``render_all`` does, on trees that do);
+- the sums, and all the figures once more through :func:`plot.render.render` (build and
+  save in one call, as a run does).
+
+Old trees (before ``plot.render.save``) are measured too: ``savefig`` at the default PNG
+compression, so the script can compare a ``git archive`` of an earlier commit.
+
+The pipeline runs once before the timings (not timed). The breakdown is of a warm process
+(text layouts cached by matplotlib), so its sum is below the cold pass.
+
+Run: ``python benchmarks/bench_figures.py [--repeats N] [--example boost]``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import gc
+import importlib
+import io
+import os
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+RUN_SNIPPET = """
+import runpy, sys, time
+import servoelastic.report.output as output
+
+real = output.write_plots
+
+
+def timed(result, directory):
+    start = time.process_time()
+    names = real(result, directory)
+    print(f"{time.process_time() - start:.3f}", file=sys.__stderr__)
+    return names
+
+
+output.write_plots = timed
+sys.argv = ["servoelastic", "run", "--quiet", "--out", sys.argv[1]]
+runpy.run_module("servoelastic", run_name="__main__")
+"""
+
+IMPORT_SNIPPET = """
+import time
+start = time.process_time()
+import {modules}
+print(time.process_time() - start)
+"""
+
+
+def import_cpu(modules: str, env: dict[str, str]) -> float:
+    """CPU time (s) of ``import MODULES`` in a fresh interpreter (after numpy)."""
+    out = subprocess.run(
+        [sys.executable, "-c", "import numpy\n" + IMPORT_SNIPPET.format(modules=modules)],
+        capture_output=True,
+        text=True,
+        check=True,
+        env=env,
+    )
+    return float(out.stdout.strip().splitlines()[-1])
+
+
+def run_plots_cpu(env: dict[str, str]) -> float:
+    """CPU time (s) of ``write_plots`` (matplotlib's import, every figure, ``render_all``)
+    inside ``servoelastic run --quiet`` on the bundled example, in a child process."""
+    with tempfile.TemporaryDirectory() as tmp:
+        out = subprocess.run(
+            [sys.executable, "-c", RUN_SNIPPET, str(Path(tmp) / "out")],
+            capture_output=True,
+            text=True,
+            check=True,
+            env=env,
+        )
+    return float(out.stderr.strip().splitlines()[-1])
+
+
+def artist_count(figure: object) -> tuple[int, int, int]:
+    """Lines, collections and texts over every axes of ``figure``."""
+    axes = figure.axes  # type: ignore[attr-defined]
+    lines = sum(len(ax.lines) for ax in axes)
+    collections = sum(len(ax.collections) for ax in axes)
+    texts = sum(len(ax.texts) for ax in axes)
+    return lines, collections, texts
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--example", default=None, help="bundled example name (default: main)")
+    args = parser.parse_args()
+    env = dict(os.environ)
+    src = str(Path(__file__).resolve().parents[1] / "src")
+    env["PYTHONPATH"] = src + os.pathsep + env.get("PYTHONPATH", "")
+    sys.path.insert(0, src)
+
+    print(f"load average: {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
+    agg = min(
+        import_cpu("matplotlib.figure, matplotlib.backends.backend_agg", env)
+        for _ in range(args.repeats)
+    )
+    pyplot = min(import_cpu("matplotlib.pyplot", env) for _ in range(args.repeats))
+    print(f"import matplotlib.figure + backend_agg: {agg:.3f} s CPU (fresh interpreter)")
+    print(f"import matplotlib.pyplot (for comparison): {pyplot:.3f} s CPU")
+    if args.example is None:
+        plots = min(run_plots_cpu(env) for _ in range(args.repeats))
+        print(f"write_plots inside `servoelastic run` (import and all figures): {plots:.3f} s CPU")
+
+    from matplotlib import image, rc_context
+
+    from servoelastic.case.load import load_case
+    from servoelastic.pipeline import run_pipeline
+    from servoelastic.plot import render as render_module
+    from servoelastic.plot.render import render
+
+    rc_params = dict(getattr(render_module, "RC_PARAMS", {}))
+    png_options = {"format": "png", **getattr(render_module, "PNG_OPTIONS", {})}
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    def save(figure: object, path: Path) -> None:
+        saver = getattr(render_module, "save", None)
+        if saver is None:  # before the PNG options: savefig at the default compression
+            FigureCanvasAgg(figure)  # kept after savefig, for the encoding below
+            figure.savefig(path, dpi=render_module.DPI)  # type: ignore[attr-defined]
+        else:
+            saver(figure, path)
+
+    from servoelastic.report.output import figure_jobs
+
+    overrides: list[str] = []
+    if args.example is None:
+        vehicle = load_case(None, overrides)
+    else:
+        from servoelastic.case.load import bundled_case_path
+
+        vehicle = load_case(bundled_case_path(f"{args.example}.toml"), overrides)
+    jobs = figure_jobs(run_pipeline(vehicle))
+
+    with tempfile.TemporaryDirectory() as tmp:
+        cold: dict[str, float] = {}
+        collections = [0, 0.0]  # full collections and their CPU time (s)
+        begun = [0.0]
+
+        def watch(phase: str, info: dict[str, int]) -> None:
+            if info["generation"] == 2 and phase == "start":
+                begun[0] = time.process_time()
+            elif info["generation"] == 2:
+                collections[0] += 1
+                collections[1] += time.process_time() - begun[0]
+
+        # first pass, as in a run: fonts, caches, the plot modules' imports; frozen out of
+        # the garbage collector as render_all does it, where it does (plot.render._render_here)
+        frozen = hasattr(render_module, "_render_here")
+        if frozen:
+            gc.freeze()
+        gc.callbacks.append(watch)
+        for job in jobs:
+            start = time.process_time()
+            render(job, tmp)
+            cold[job.file] = time.process_time() - start
+        gc.callbacks.remove(watch)
+        if frozen:
+            gc.unfreeze()
+        print(f"first (cold) pass of the {len(jobs)} figures: {sum(cold.values()):.3f} s CPU")
+        print(
+            f"  of which {collections[0]} full garbage collections: {collections[1]:.3f} s CPU"
+            f" ({'objects alive before frozen' if frozen else 'no gc.freeze'})\n"
+        )
+        header = (
+            f"{'figure':32s} {'cold':>7s} {'build':>7s} {'draw':>7s} {'png':>7s} {'total':>7s}"
+            f" {'kB':>6s} {'lines':>5s} {'coll':>4s} {'text':>4s}"
+        )
+        print(header)
+        print("-" * len(header))
+        sums = [0.0, 0.0, 0.0]
+        for job in jobs:
+            module, name = job.builder.split(":")
+            builder = getattr(importlib.import_module(module), name)
+            best = [float("inf")] * 3
+            path = Path(tmp) / job.file
+            for _ in range(args.repeats):
+                with rc_context(rc_params):  # as render() draws
+                    t0 = time.process_time()
+                    figure = builder(*job.args, **dict(job.kwargs))
+                    t1 = time.process_time()
+                    save(figure, path)  # one draw, then the PNG
+                    t2 = time.process_time()
+                # the PNG alone: the drawn canvas encoded again, as render() encodes it
+                image.imsave(io.BytesIO(), figure.canvas.buffer_rgba(), **png_options)
+                t3 = time.process_time()
+                encode = t3 - t2
+                best = [min(best[0], t1 - t0), min(best[1], t2 - t1 - encode), min(best[2], encode)]
+            lines, collections, texts = artist_count(figure)
+            size = path.stat().st_size / 1024
+            sums = [s + b for s, b in zip(sums, best, strict=True)]
+            print(
+                f"{job.file:32s} {cold[job.file]:7.3f} "
+                + " ".join(f"{b:7.3f}" for b in (*best, sum(best)))
+                + f" {size:6.0f} {lines:5d} {collections:4d} {texts:4d}"
+            )
+        print("-" * len(header))
+        print(
+            f"{'sum':32s} {sum(cold.values()):7.3f} "
+            + " ".join(f"{b:7.3f}" for b in (*sums, sum(sums)))
+        )
+        best_total = float("inf")
+        for _ in range(args.repeats):
+            start = time.process_time()
+            for job in jobs:
+                render(job, tmp)
+            best_total = min(best_total, time.process_time() - start)
+        print(f"\nall {len(jobs)} figures through plot.render.render: {best_total:.3f} s CPU")
+
+
+if __name__ == "__main__":
+    main()
