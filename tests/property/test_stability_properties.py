@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from servoelastic.stability import find_instabilities, sweep_roots
@@ -115,10 +115,15 @@ def test_structural_zeros_are_never_reported(model: object, seed: int, feedback:
 
 @settings(max_examples=20, deadline=None)
 @given(models, st.integers(0, 1000))
+@example(model=random_model(seed=545, n_modes=4, unstable=False), seed=122)
 def test_gain_study_agrees_with_full_analyses(model: object, seed: int) -> None:
     """On a random loop ``u = gain * C x`` into ``B`` around a random model, the gain
-    study's cheap path (eigenvalues only, lowest brackets refined) gives, at every gain,
-    the lowest onsets of ``find_instabilities`` on the model closed at that gain."""
+    study's cheap path (exact crossings, or eigenvalues only with the lowest brackets
+    refined) gives, at every gain, the lowest onsets of ``find_instabilities`` on the model
+    closed at that gain. Where the two differ, the grid has stepped over a pair that goes
+    unstable and comes back within one interval (the exact path sees it; e.g. the random
+    model of seed 545 with four modes and loop seed 122, at gain 0.5: flutter at 0.02096):
+    then a 100 times finer sweep must agree with the gain study."""
     from dataclasses import replace
 
     from servoelastic.model.channel import LoopBreak
@@ -143,6 +148,11 @@ def test_gain_study_agrees_with_full_analyses(model: object, seed: int) -> None:
             (point.divergence_dynamic_pressure, "divergence"),
         ]:
             want = min((i.dynamic_pressure for i in onsets if i.kind == kind), default=None)
+            if want != got and (want is None or got is None or abs(got - want) > 1e-8):
+                fine = np.linspace(GRID[0], GRID[-1], 100 * (GRID.size - 1) + 1)
+                found = find_instabilities(closed, sweep_roots(closed, fine))
+                fine_onsets = [i.dynamic_pressure for i in found if i.onset and i.kind == kind]
+                want = min(fine_onsets, default=None)
             assert (got is None) == (want is None)
             if want is not None and got is not None:
                 assert abs(got - want) <= 1e-8 * max(1.0, abs(want))
