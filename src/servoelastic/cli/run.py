@@ -89,6 +89,7 @@ def command(
             err_console.status(
                 "writing results and report" if no_plots else "writing results, plots and report",
                 spinner="dots",
+                refresh_per_second=REFRESH_PER_SECOND,
             )
             if not quiet
             else _nothing(),
@@ -138,6 +139,12 @@ def _nothing() -> Iterator[None]:
     yield
 
 
+#: Redraws per second of the progress bar and the spinner: rich's default (10 and 12.5)
+#: redraws from a thread in the main process, and every redraw is CPU the analysis
+#: competes with; 4 still moves visibly.
+REFRESH_PER_SECOND = 4.0
+
+
 @contextmanager
 def _progress(quiet: bool) -> Iterator[Progress | None]:
     if quiet:
@@ -154,6 +161,7 @@ def _progress(quiet: bool) -> Iterator[Progress | None]:
         TimeElapsedColumn(),
         console=err_console,
         transient=True,
+        refresh_per_second=REFRESH_PER_SECOND,
     ) as bar:
 
         def report(task: str, done: int, total: int) -> None:
