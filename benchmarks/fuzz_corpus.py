@@ -37,15 +37,18 @@ import math
 import multiprocessing
 import os
 import re
+import sys
 import tempfile
 import time
-import tomllib
 from collections import Counter
-from importlib import resources
 from pathlib import Path
 from typing import Any
 
 import tomli_w
+
+# the coarse base case and its paths are the fuzz test's (tests/fuzz_mutants.py)
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
+from fuzz_mutants import ARRAY_EDITS, base_case, leaves
 
 COMMANDS: dict[str, tuple[str, ...]] = {
     "modes": ("--json",),
@@ -53,14 +56,6 @@ COMMANDS: dict[str, tuple[str, ...]] = {
     "model": ("--json", "--dynamic-pressure", "60000"),
     "margins": ("--json", "-q", "60000", "--frequency-range", "1", "3000"),
     "run": ("--quiet", "--no-plots"),
-}
-
-CHEAP: dict[str, Any] = {
-    "bending_modes": 3,
-    "torsion_modes": 1,
-    "dynamic_pressure": {"start": 0.0, "stop": 1.0e5, "points": 11},
-    "gain_sweep": {"channel": "pitch", "start": 0.01, "stop": 0.06, "points": 3},
-    "envelope": {"mach": {"start": 2.0, "stop": 5.0, "points": 2}},
 }
 
 SCALARS: dict[str, Any] = {
@@ -72,8 +67,6 @@ SCALARS: dict[str, Any] = {
     "string": "x",
     "float-for-int": None,
 }
-ARRAY_EDITS = ("drop", "repeat", "shift", "reverse", "empty", "long")
-
 ABSURD_LOOPS: list[tuple[str, Any]] = [
     ("gain", 1e6),
     ("gain", -1e308),
@@ -97,26 +90,6 @@ FIELD = re.compile(rf"^error: ({_PATH} = |[A-Za-z_\-][\w\-]*(\[\d+\])?(\.[\w\-]+
 #: Only a section named (``structure: the free-free modes could not be computed ...``).
 SECTION = re.compile(r"^error: [A-Za-z_\-][\w\-]*: ")
 LEAKS = ("np.float64", "Traceback", "array must not contain")
-
-
-def base_case() -> dict[str, Any]:
-    """The bundled example on the coarse settings of :data:`CHEAP`."""
-    text = resources.files("servoelastic").joinpath("cases/example.toml").read_text()
-    case = tomllib.loads(text)
-    case["analysis"].update(copy.deepcopy(CHEAP))
-    return case
-
-
-def leaves(node: Any, path: tuple[Any, ...] = ()) -> list[tuple[Any, ...]]:
-    """Every path to a key, a table, an array or an array entry."""
-    out: list[tuple[Any, ...]] = [path] if path else []
-    if isinstance(node, dict):
-        for key, value in node.items():
-            out.extend(leaves(value, (*path, key)))
-    elif isinstance(node, list):
-        for i, value in enumerate(node):
-            out.extend(leaves(value, (*path, i)))
-    return out
 
 
 def mutate(case: dict[str, Any], path: tuple[Any, ...], kind: str) -> bool:

@@ -17,13 +17,10 @@ every time; ``max_examples`` keeps the test within about a minute on two cores.
 
 from __future__ import annotations
 
-import copy
 import json
 import math
 import re
 import shutil
-import tomllib
-from importlib import resources
 from pathlib import Path
 from typing import Any
 
@@ -33,23 +30,10 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from typer.testing import CliRunner
 
+from fuzz_mutants import ARRAY_EDITS, base_case, leaves
 from servoelastic.cli import app as cli
 
 cli._register()
-
-EXAMPLE: dict[str, Any] = tomllib.loads(
-    resources.files("servoelastic").joinpath("cases/example.toml").read_text()
-)
-
-#: Keeps each mutant cheap: fewer modes, a short sweep, a 3-gain study and a 2-Mach
-#: envelope (``run`` uses them all; the other commands only the margins' naming path).
-CHEAP: dict[str, Any] = {
-    "bending_modes": 3,
-    "torsion_modes": 1,
-    "dynamic_pressure": {"start": 0.0, "stop": 1.0e5, "points": 11},
-    "gain_sweep": {"channel": "pitch", "start": 0.01, "stop": 0.06, "points": 3},
-    "envelope": {"mach": {"start": 2.0, "stop": 5.0, "points": 2}},
-}
 
 #: The first line of a clean rejection: ``error: <dotted field path>`` then `` = `` or ``:``.
 ERROR_LINE = re.compile(r"^error: [A-Za-z_\-][\w\-]*(\[\d+\])?(\.[\w\-]+(\[\d+\])?)*( = |: )")
@@ -63,25 +47,7 @@ COMMANDS = (
 )
 
 
-def _base() -> dict[str, Any]:
-    case = copy.deepcopy(EXAMPLE)
-    case["analysis"].update(copy.deepcopy(CHEAP))
-    return case
-
-
-def _leaves(node: Any, path: tuple[Any, ...] = ()) -> list[tuple[Any, ...]]:
-    """Every path to a key, a table, an array or an array entry."""
-    out: list[tuple[Any, ...]] = [path] if path else []
-    if isinstance(node, dict):
-        for key, value in node.items():
-            out.extend(_leaves(value, (*path, key)))
-    elif isinstance(node, list):
-        for i, value in enumerate(node):
-            out.extend(_leaves(value, (*path, i)))
-    return out
-
-
-PATHS = _leaves(_base())
+PATHS = leaves(base_case())
 
 SCALARS = {
     "zero": 0.0,
@@ -94,7 +60,6 @@ SCALARS = {
     "float-for-int": None,
     "bool": True,
 }
-ARRAY_EDITS = ("drop", "repeat", "shift", "reverse", "empty", "long")
 
 
 def _mutate(case: dict[str, Any], path: tuple[Any, ...], kind: str) -> None:
@@ -158,7 +123,7 @@ absurd_loops = st.sampled_from(
 
 @st.composite
 def mutants(draw: st.DrawFn) -> tuple[dict[str, Any], list[str]]:
-    case = _base()
+    case = base_case()
     done: list[str] = []
     for _ in range(draw(st.integers(1, 2))):
         if draw(st.integers(0, 9)) == 0:
@@ -169,7 +134,7 @@ def mutants(draw: st.DrawFn) -> tuple[dict[str, Any], list[str]]:
                 loop[path[2]] = value
                 done.append(f"{'.'.join(path)} = {value!r:.60}")
             continue
-        paths = _leaves(case)
+        paths = leaves(case)
         path = draw(st.sampled_from(paths))
         kind = draw(st.sampled_from(["delete", *SCALARS, *ARRAY_EDITS]))
         _mutate(case, path, kind)
@@ -243,6 +208,6 @@ def test_the_unmutated_base_runs(tmp_path: Path) -> None:
     for the same reason and the fuzz explores nothing)."""
     before = set(tmp_path.iterdir()) | {tmp_path / "case.toml"}
     for command in COMMANDS:
-        result = run_case(_base(), tmp_path, command)
+        result = run_case(base_case(), tmp_path, command)
         assert result.exit_code == 0, result.output
         check_outcome(result, tmp_path, before)
