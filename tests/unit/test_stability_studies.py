@@ -5,6 +5,7 @@ from __future__ import annotations
 import dataclasses
 import itertools
 import json
+from typing import Any
 
 import numpy as np
 import pytest
@@ -221,15 +222,7 @@ def test_gain_study_exact_path_equals_the_sweep_path(bending_modes: int) -> None
     exact = gain_study(model, gains, GRID).points
     swept = gain_study(model, gains, GRID, keep_roots=True).points
     assert sum(p.flutter_dynamic_pressure is not None for p in exact) >= 3
-    for e, s in zip(exact, swept, strict=True):
-        for got, want in [
-            (e.flutter_dynamic_pressure, s.flutter_dynamic_pressure),
-            (e.flutter_frequency_hz, s.flutter_frequency_hz),
-            (e.divergence_dynamic_pressure, s.divergence_dynamic_pressure),
-        ]:
-            assert (got is None) == (want is None)
-            if want is not None:
-                assert got == pytest.approx(want, rel=1e-8, abs=1e-12)
+    _assert_same_onsets(exact, swept)
 
 
 def test_mode_convergence_exact_rows_equal_the_sweep_rows(monkeypatch: pytest.MonkeyPatch) -> None:
@@ -246,15 +239,7 @@ def test_mode_convergence_exact_rows_equal_the_sweep_rows(monkeypatch: pytest.Mo
     monkeypatch.setattr(convergence, "EXACT_MAX_STATES", 0)
     swept = mode_convergence(build, counts, GRID).rows
     assert any(r.flutter_dynamic_pressure is not None for r in exact)
-    for e, s in zip(exact, swept, strict=True):
-        for got, want in [
-            (e.flutter_dynamic_pressure, s.flutter_dynamic_pressure),
-            (e.flutter_frequency_hz, s.flutter_frequency_hz),
-            (e.divergence_dynamic_pressure, s.divergence_dynamic_pressure),
-        ]:
-            assert (got is None) == (want is None)
-            if want is not None:
-                assert got == pytest.approx(want, rel=1e-8, abs=1e-12)
+    _assert_same_onsets(exact, swept)
 
 
 def test_gain_study_streamed_in_slices_is_the_same(monkeypatch: pytest.MonkeyPatch) -> None:
@@ -273,3 +258,17 @@ def test_gain_study_streamed_in_slices_is_the_same(monkeypatch: pytest.MonkeyPat
     np.testing.assert_array_equal(sliced.roots, whole.roots)
     assert sliced.points == whole.points
     assert sliced.branch_labels == whole.branch_labels
+
+
+def _assert_same_onsets(exact: Any, swept: Any) -> None:
+    """Row by row: the same lowest flutter onset, its frequency and the lowest divergence
+    onset (or none of each) to 1e-8 relative."""
+    for e, s in zip(exact, swept, strict=True):
+        for got, want in [
+            (e.flutter_dynamic_pressure, s.flutter_dynamic_pressure),
+            (e.flutter_frequency_hz, s.flutter_frequency_hz),
+            (e.divergence_dynamic_pressure, s.divergence_dynamic_pressure),
+        ]:
+            assert (got is None) == (want is None)
+            if want is not None:
+                assert got == pytest.approx(want, rel=1e-8, abs=1e-12)
