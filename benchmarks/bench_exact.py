@@ -24,7 +24,7 @@ from collections.abc import Callable
 import numpy as np
 from threadpoolctl import threadpool_limits
 
-from servoelastic.margins.frequency_response import HessenbergLoop, OpenLoop
+from servoelastic.margins.frequency_response import OpenLoop, SchurLoop
 from servoelastic.stability.exact import EXACT_MAX_STATES, exact_crossings
 from servoelastic.stability.structural import deflate_structural
 from servoelastic.stability.synthetic import vehicle_like_model
@@ -78,7 +78,7 @@ def main() -> None:
             rng = np.random.default_rng(k)
             A = d.A0 + 1e5 * d.A1
             b, c = rng.standard_normal(m), rng.standard_normal(m)
-            evaluate = HessenbergLoop.from_loop(OpenLoop(A=A, B=b, C=c, gain=1.0))
+            evaluate = SchurLoop.from_loop(OpenLoop(A=A, B=b, C=c, gain=1.0))
             s = np.array([10.0j])
             t_kernel = cpu(lambda e=evaluate, s=s: e(s), args.repeats)
             M = 10.0j * np.eye(m) - A

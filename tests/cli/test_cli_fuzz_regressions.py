@@ -18,7 +18,7 @@ from servoelastic.case import load_case
 from servoelastic.case.load import bundled_case_path
 from servoelastic.cli import app as cli
 from servoelastic.cli.margins import build_loop_models
-from servoelastic.margins.frequency_response import HessenbergLoop, frequency_response, open_loop
+from servoelastic.margins.frequency_response import SchurLoop, frequency_response, open_loop
 from servoelastic.margins.margins import loop_margins
 
 cli._register()
@@ -75,7 +75,7 @@ def _assert_field_error(result: Any, *fragments: str) -> None:
 
 
 def brute_force_crossings(
-    evaluate: HessenbergLoop, omega_min: float, omega_max: float, points: int = 100_000
+    evaluate: SchurLoop, omega_min: float, omega_max: float, points: int = 100_000
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Gain and phase crossovers of ``L`` found on a dense logarithmic grid alone.
 
@@ -123,7 +123,7 @@ def _check_against_brute_force(override: str, dynamic_pressure: float) -> None:
     response = frequency_response(loop)
     margins = loop_margins(loop, response=response)
     w_lo, w_hi = float(response.omega[0]), float(response.omega[-1])
-    phase_w, gm, gain_w, pm = brute_force_crossings(HessenbergLoop.from_loop(loop), w_lo, w_hi)
+    phase_w, gm, gain_w, pm = brute_force_crossings(SchurLoop.from_loop(loop), w_lo, w_hi)
     keep = gm < MAX_COMPARED_DB
     phase_w, gm = phase_w[keep], gm[keep]
     rows = [g for g in margins.gain_margins if g.db < MAX_COMPARED_DB]

@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 
 from servoelastic.margins.frequency_response import (
-    HessenbergLoop,
     OpenLoop,
+    SchurLoop,
     check_frequency_range,
     frequency_response,
     open_loop,
@@ -20,14 +20,14 @@ def _direct(loop: OpenLoop, omega: np.ndarray) -> np.ndarray:
     )
 
 
-def test_hessenberg_solve_matches_dense_solve():
+def test_schur_kernel_matches_dense_solve():
     """Independent model: a dense LU solve of (jwI - A) x = B per frequency. Tolerance 1e-10
     relative: both are backward stable on a 40-state random system of moderate conditioning."""
     rng = np.random.default_rng(1)
     n = 40
     loop = OpenLoop(rng.normal(size=(n, n)), rng.normal(size=n), rng.normal(size=n), 0.7)
     omega = np.logspace(-2, 2, 300)
-    ours = HessenbergLoop.from_loop(loop)(1j * omega)
+    ours = SchurLoop.from_loop(loop)(1j * omega)
     ref = _direct(loop, omega)
     assert np.max(np.abs(ours - ref) / np.abs(ref)) < 1e-10
 
@@ -37,7 +37,7 @@ def test_synthetic_channel_response_matches_dense_solve_through_resonance():
     mode) across the resonance, where the system is worst conditioned; tolerance 1e-9."""
     loop = open_loop(synthetic_pitch_channel(), 5e4)
     omega = 2 * np.pi * 12 * np.linspace(0.97, 1.03, 61)
-    ours = HessenbergLoop.from_loop(loop)(1j * omega)
+    ours = SchurLoop.from_loop(loop)(1j * omega)
     assert np.max(np.abs(ours - _direct(loop, omega)) / np.abs(ours)) < 1e-9
 
 
@@ -78,6 +78,6 @@ def test_crossing_exactly_on_a_grid_point_is_found_once():
     A, B, C, _ = scipy.signal.tf2ss([1.0], [1.0, 3.0, 2.0, 0.0])
     loop = OpenLoop(A, B.ravel(), -C.ravel(), 2.0)
     omega = np.array([1.0, np.sqrt(2.0), 2.0])
-    grid = FrequencyResponse(omega, HessenbergLoop.from_loop(loop)(1j * omega))
+    grid = FrequencyResponse(omega, SchurLoop.from_loop(loop)(1j * omega))
     (gm,) = loop_margins(loop, response=grid).gain_margins
     assert gm.db == pytest.approx(20 * np.log10(3.0), abs=1e-9)

@@ -5,7 +5,7 @@ numbers, trajectory points, the loop order that adds states) multiplies the work
 ``servoelastic run``. :func:`check_limits` refuses a count above its documented limit
 (:data:`LIMITS`), naming the field and what to reduce; :func:`check_budget` also adds the
 counts up into one estimate, in eigen-solve units (an ``n`` x ``n`` eigenvalue problem
-counts ``n**3``; a frequency-response point of a Hessenberg loop ``n**2``), and refuses a
+counts ``n**3``; a frequency-response point of a loop in Schur form ``n**2``), and refuses a
 request above :data:`MAX_WORK`, naming its biggest contributors. The limits are in
 docs/case-file.md, "Limits"; ``benchmarks/bench_budget.py`` measures the seconds per unit.
 

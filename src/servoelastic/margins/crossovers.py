@@ -17,8 +17,8 @@ import scipy.optimize
 
 from servoelastic.margins.frequency_response import (
     ComplexArray,
-    HessenbergLoop,
     OpenLoop,
+    SchurLoop,
     frequency_response,
 )
 from servoelastic.vehicle import FloatArray
@@ -62,9 +62,7 @@ def side(values: np.ndarray) -> np.ndarray:
     return out
 
 
-def gain_crossovers(
-    evaluate: HessenbergLoop, omega: FloatArray, response: ComplexArray
-) -> list[float]:
+def gain_crossovers(evaluate: SchurLoop, omega: FloatArray, response: ComplexArray) -> list[float]:
     """Every gain crossover ``|L(j w)| = 1`` (rad/s) bracketed on ``omega``, ascending."""
 
     def log_gain(w: float) -> float:
@@ -83,7 +81,7 @@ def gain_crossovers(
 
 
 def phase_crossovers(
-    evaluate: HessenbergLoop, omega: FloatArray, response: ComplexArray
+    evaluate: SchurLoop, omega: FloatArray, response: ComplexArray
 ) -> list[tuple[float, complex]]:
     """Every phase crossover (rad/s) bracketed on ``omega``, ascending, with ``L`` there
     (real part negative)."""
@@ -128,7 +126,7 @@ def smallest_gain_margin_db(
     the phase margins or the modes' stabilisation.
     """
     response = frequency_response(loop, omega_min, omega_max)
-    evaluate = HessenbergLoop.from_loop(loop)
+    evaluate = SchurLoop.from_loop(loop)
     crossings = phase_crossovers(evaluate, response.omega, response.response)
     return min((abs(gain_margin_db(value)) for _, value in crossings), default=None)
 

@@ -6,29 +6,28 @@ whose Nyquist plot is read against ``-1`` is
 
     L(s) = -gain * C (sI - A)^-1 B,        1 + L(s) = det(sI - A - gain*B@C) / det(sI - A).
 
-Why Hessenberg and not polynomials or eigenvectors
---------------------------------------------------
+Why a Schur form and not polynomials or eigenvectors
+----------------------------------------------------
 A polynomial transfer function of a 40-state multi-mode loop has coefficients spanning
-hundreds of decades and loses every digit (the reason the issue rules it out). An
-eigen-decomposition gives ``L`` as a sum of residues at O(n) cost per frequency, but it is
-only as accurate as the eigenvector matrix is well conditioned, and these loops are not
-always diagonalisable: the actuator integrator and a rigid-body pole at the origin can form a
-defective double root. The orthogonal reduction ``A = Q H Q^T`` (``H`` upper Hessenberg,
-Laub 1981, IEEE Trans. AC-26, 407-408) is backward stable for every ``A``; ``(sI - H)`` stays
-Hessenberg for every ``s``, so each frequency is an O(n^2) elimination with a pivot choice
-between two rows only. The elimination below is vectorised over frequencies, one Python
-step per state.
+hundreds of decades and loses every digit. An eigen-decomposition gives ``L`` as a sum of
+residues at O(n) cost per frequency, but it is only as accurate as the eigenvector matrix
+is well conditioned, and these loops are not always diagonalisable: the actuator
+integrator and a rigid-body pole at the origin can form a defective double root. The
+unitary reduction to the complex Schur form ``A = Z T Z^H`` (``T`` upper triangular,
+``scipy.linalg.schur`` of the balanced matrix, ``scipy.linalg.matrix_balance``; backward
+stable for every ``A``) keeps ``(sI - T)`` triangular for
+every ``s``, so each frequency is one O(n^2) back substitution with no pivoting at all
+(Laub 1981, IEEE Trans. AC-26, 407-408, makes the same argument for the Hessenberg form,
+which needs an elimination per frequency instead).
 
-Which solver per block of frequencies
--------------------------------------
-The elimination's cost is ``n`` Python steps whatever the number of frequencies, so at the
-single frequencies of the root finder (most calls of a margin study) it costs 100-900 us
-where a LAPACK ``getrf/getrs`` of the same ``(sI - H)`` (a stacked ``np.linalg.solve``,
-O(n^3) but compiled) costs 20-50 us. Over large blocks at large ``n`` the O(n^2)
-elimination wins again. :func:`_solve_block` chooses by the crossover measured on the
-project's machine (``python benchmarks/bench_margins_kernel.py``): LAPACK below
-:data:`_LAPACK_MAX_BLOCK` frequencies or up to :data:`_LAPACK_MAX_STATES` states. Both
-are backward stable (partial pivoting); their margins agree to round-off
+Which back substitution per block of frequencies
+------------------------------------------------
+At the single frequencies of the root finders (most calls of a margin study) LAPACK's
+``ztrtrs`` is called once per frequency (a few microseconds). Over a block of frequencies
+the substitution is vectorised instead: ``n`` Python steps, each over every frequency of
+the block at once (:func:`_back_substitution`). :data:`_LOOP_MAX` frequencies is the
+crossover measured by ``python benchmarks/bench_exact.py`` (column ``L(jw)``, against a
+dense LAPACK solve of the same system). Both are backward stable; they agree to rounding
 (``tests/unit/test_frequency_response_kernel.py``).
 """
 
@@ -38,25 +37,25 @@ from dataclasses import dataclass
 
 import numpy as np
 import scipy.linalg
+from scipy.linalg import lapack
 
 from servoelastic.model.channel import ChannelModel
 from servoelastic.vehicle import FloatArray
 
 ComplexArray = np.ndarray
 
-#: frequencies per block of the vectorised elimination (bounds memory to ~ block * n^2)
-_BLOCK = 256
+#: frequencies per block of the vectorised back substitution (bounds its memory to
+#: ``block * n`` complex numbers)
+_BLOCK = 4096
 
-#: below this many frequencies per block the stacked LAPACK solve is faster (any ``n``)
-_LAPACK_MAX_BLOCK = 128
-
-#: up to this many states the stacked LAPACK solve is faster for any block size
-_LAPACK_MAX_STATES = 20
+#: up to this many frequencies LAPACK's ``ztrtrs`` is called once per frequency; above it,
+#: the vectorised substitution is faster (``benchmarks/bench_exact.py``)
+_LOOP_MAX = 8
 
 
 @dataclass(frozen=True)
 class OpenLoop:
-    """One channel's loop at one dynamic pressure, in Hessenberg form.
+    """One channel's loop at one dynamic pressure, broken at the actuator command.
 
     Attributes
     ----------
@@ -122,84 +121,76 @@ def open_loop(model: ChannelModel, dynamic_pressure: float) -> OpenLoop:
 
 
 @dataclass(frozen=True)
-class HessenbergLoop:
-    """``L(s) = -gain * c (sI - H)^-1 b`` with ``H = Q^T A Q`` upper Hessenberg."""
+class SchurLoop:
+    """``L(s) = -gain * c (sI - T)^-1 b`` with ``A = Z T Z^H``, ``T`` upper triangular.
 
-    H: FloatArray
-    b: FloatArray
-    c: FloatArray
+    Attributes
+    ----------
+    T : ndarray of complex, shape (n, n)
+        Complex Schur form of the open-loop state matrix (1/s).
+    b : ndarray of complex, shape (n,)
+        ``Z^H B``.
+    c : ndarray of complex, shape (n,)
+        ``C Z``.
+    gain : float
+    """
+
+    T: ComplexArray
+    b: ComplexArray
+    c: ComplexArray
     gain: float
 
     @classmethod
-    def from_loop(cls, loop: OpenLoop) -> HessenbergLoop:
-        H, Q = scipy.linalg.hessenberg(loop.A, calc_q=True)
-        return cls(H=H, b=Q.T @ loop.B, c=loop.C @ Q, gain=loop.gain)
+    def from_loop(cls, loop: OpenLoop) -> SchurLoop:
+        # balanced first, A = S A_b S^-1 with S a permutation times powers of two (exact in
+        # floating point): the loop's entries span eleven decades, and the unitary reduction
+        # of the balanced matrix loses two to three fewer digits (1e-13 against 1e-10
+        # relative near a gain crossover of the bundled example, against 40-digit arithmetic)
+        balanced, S = scipy.linalg.matrix_balance(loop.A)
+        T, Z = scipy.linalg.schur(balanced, output="complex")
+        b = Z.conj().T @ np.linalg.solve(S, loop.B)
+        return cls(T=T, b=b, c=(loop.C @ S) @ Z, gain=loop.gain)
 
     def __call__(self, s: ComplexArray | complex) -> ComplexArray:
-        """``L(s)`` at the complex frequencies ``s`` (rad/s), any shape."""
+        """``L(s)`` at the complex frequencies ``s`` (rad/s), any shape; ``inf`` or ``nan``
+        where ``s`` is exactly an open-loop pole."""
         s_arr = np.asarray(s, dtype=complex)
         flat = s_arr.reshape(-1)
-        out = np.empty(flat.shape, dtype=complex)
-        for start in range(0, flat.size, _BLOCK):
-            block = flat[start : start + _BLOCK]
-            x = _solve_block(self.H, self.b, block)
-            out[start : start + _BLOCK] = -self.gain * (x @ self.c)
+        with np.errstate(invalid="ignore"):  # inf at a pole becomes nan in the product
+            if flat.size <= _LOOP_MAX:
+                x = np.array([_one_frequency(self.T, self.b, sk) for sk in flat])
+                out = -self.gain * (x.reshape(flat.size, -1) @ self.c)
+            else:
+                out = np.empty(flat.shape, dtype=complex)
+                for start in range(0, flat.size, _BLOCK):
+                    x = _back_substitution(self.T, self.b, flat[start : start + _BLOCK])
+                    out[start : start + _BLOCK] = -self.gain * (x @ self.c)
         return out.reshape(s_arr.shape)
 
 
-def _solve_block(H: FloatArray, b: FloatArray, s: ComplexArray) -> ComplexArray:
-    """Solve ``(s_k I - H) x_k = b`` for every ``s_k`` by the faster of the two solvers."""
-    n = H.shape[0]
-    if s.size < _LAPACK_MAX_BLOCK or n <= _LAPACK_MAX_STATES:
-        return _lapack_solve(H, b, s)
-    return _hessenberg_solve(H, b, s)
+def _one_frequency(T: ComplexArray, b: ComplexArray, s: complex) -> ComplexArray:
+    """``(sI - T) x = b`` at one ``s`` by LAPACK's triangular solve (``ztrtrs``)."""
+    M = -T
+    M.flat[:: T.shape[0] + 1] += s
+    x, info = _ztrtrs(M, b)
+    if info != 0:  # s exactly on a pole: the substitution gives inf/nan, as callers expect
+        return _back_substitution(T, b, np.array([s]))[0]
+    return np.asarray(x)
 
 
-def _lapack_solve(H: FloatArray, b: FloatArray, s: ComplexArray) -> ComplexArray:
-    """``(s_k I - H) x_k = b`` by one stacked LAPACK LU solve (``np.linalg.solve``)."""
-    n = H.shape[0]
-    M = np.broadcast_to(-H.astype(complex), (s.size, n, n)).copy()
-    idx = np.arange(n)
-    M[:, idx, idx] += s[:, None]
-    rhs = np.broadcast_to(b.astype(complex), (s.size, n))[..., None]
-    try:
-        return np.asarray(np.linalg.solve(M, rhs)[..., 0])
-    except np.linalg.LinAlgError:
-        # an exactly singular (s I - H) (s on a pole): the elimination returns inf/nan
-        # there, as the callers expect, instead of raising
-        return _hessenberg_solve(H, b, s)
-
-
-def _hessenberg_solve(H: FloatArray, b: FloatArray, s: ComplexArray) -> ComplexArray:
-    """Solve ``(s_k I - H) x_k = b`` for every ``s_k``: Gaussian elimination, partial pivoting.
-
-    Only row ``k+1`` has a nonzero below the diagonal in column ``k``, so the pivot is chosen
-    between rows ``k`` and ``k+1`` and one row update eliminates the column.
-    """
-    n = H.shape[0]
-    m = s.size
-    M = np.broadcast_to(-H.astype(complex), (m, n, n)).copy()
-    idx = np.arange(n)
-    M[:, idx, idx] += s[:, None]
-    r = np.broadcast_to(b.astype(complex), (m, n)).copy()
+def _back_substitution(T: ComplexArray, b: ComplexArray, s: ComplexArray) -> ComplexArray:
+    """``(s_k I - T) x_k = b`` for every ``s_k`` (shape (m,)): rows ``n-1`` to ``0``, each
+    step over all ``m`` frequencies at once. Returns ``x``, shape (m, n)."""
+    n = T.shape[0]
+    x = np.empty((s.size, n), dtype=complex)
+    pivots = s[:, None] - np.diag(T)[None, :]
     with np.errstate(divide="ignore", invalid="ignore"):
-        for k in range(n - 1):
-            swap = np.abs(M[:, k + 1, k]) > np.abs(M[:, k, k])
-            if np.any(swap):
-                rows_k = M[swap, k, k:].copy()
-                M[swap, k, k:] = M[swap, k + 1, k:]
-                M[swap, k + 1, k:] = rows_k
-                rk = r[swap, k].copy()
-                r[swap, k] = r[swap, k + 1]
-                r[swap, k + 1] = rk
-            factor = M[:, k + 1, k] / M[:, k, k]
-            M[:, k + 1, k:] -= factor[:, None] * M[:, k, k:]
-            r[:, k + 1] -= factor * r[:, k]
-        x = np.empty((m, n), dtype=complex)
         for k in range(n - 1, -1, -1):
-            acc = r[:, k] - np.einsum("ij,ij->i", M[:, k, k + 1 :], x[:, k + 1 :])
-            x[:, k] = acc / M[:, k, k]
+            x[:, k] = (b[k] + x[:, k + 1 :] @ T[k, k + 1 :]) / pivots[:, k]
     return x
+
+
+_ztrtrs = lapack.get_lapack_funcs("trtrs", dtype=complex)
 
 
 @dataclass(frozen=True)
@@ -286,7 +277,7 @@ def frequency_response(
     omega_min = lo if omega_min is None else float(omega_min)
     omega_max = hi if omega_max is None else float(omega_max)
     check_frequency_range(omega_min, omega_max)
-    evaluate = HessenbergLoop.from_loop(loop)
+    evaluate = SchurLoop.from_loop(loop)
     decades = np.log10(omega_max / omega_min)
     grid = np.logspace(
         np.log10(omega_min), np.log10(omega_max), max(int(points_per_decade * decades), 16) + 1
@@ -346,8 +337,8 @@ def check_frequency_range(omega_min: float, omega_max: float) -> None:
 
 __all__ = [
     "FrequencyResponse",
-    "HessenbergLoop",
     "OpenLoop",
+    "SchurLoop",
     "check_frequency_range",
     "default_frequency_range",
     "frequency_response",

@@ -33,8 +33,8 @@ from servoelastic.margins.crossing_roots import gain_factor, phase_factor, root_
 from servoelastic.margins.crossovers import gain_crossovers, gain_margin_db, phase_crossovers
 from servoelastic.margins.frequency_response import (
     FrequencyResponse,
-    HessenbergLoop,
     OpenLoop,
+    SchurLoop,
     frequency_response,
 )
 
@@ -267,7 +267,7 @@ def loop_margins(
     """
     if response is None:
         response = frequency_response(loop, omega_min, omega_max)
-    evaluate = HessenbergLoop.from_loop(loop)
+    evaluate = SchurLoop.from_loop(loop)
     branches = loop_branches(loop)
     dominant = dominant_branches(loop)
     omega, L = response.omega, response.response

@@ -27,7 +27,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from servoelastic.margins.frequency_response import HessenbergLoop, OpenLoop
+from servoelastic.margins.frequency_response import OpenLoop, SchurLoop
 
 ComplexArray = np.ndarray
 
@@ -149,7 +149,7 @@ def nyquist(loop: OpenLoop, gain_factor: float = 1.0) -> NyquistResult:
         Both the Nyquist and the eigenvalue verdicts (they must agree; tests check it).
     """
     scaled = loop.with_gain(loop.gain * gain_factor)
-    evaluate = HessenbergLoop.from_loop(scaled)
+    evaluate = SchurLoop.from_loop(scaled)
     poles = np.linalg.eigvals(loop.A)
     closed = np.linalg.eigvals(scaled.closed_loop_matrix())
     scale = root_scale(poles, closed)
