@@ -109,3 +109,17 @@ def test_study_of_channel_without_loop_is_rejected():
     """No loop, no margins: a clear error naming the channel."""
     with pytest.raises(ValueError, match="'pitch' has no control loop"):
         margin_study(replace(synthetic_pitch_channel(), loop=None), np.array([1e4]))
+
+
+def test_a_condition_on_the_margin_grid_reuses_that_analysis():
+    """The operating qbar is a point of the study's grid: its condition is that point's
+    analysis itself (not analysed twice), and equals a fresh analysis at the same qbar with
+    the same naming grid; the limit qbar, off the grid, is analysed on its own."""
+    model = synthetic_pitch_channel()
+    grid = np.array([0.0, 2.5e4, 5e4, 7.5e4])
+    study = margin_study(model, grid, default_requirements(5e4, 8e4), naming_grid=grid)
+    conditions = dict(study.conditions)
+    assert conditions["operating"] is study.analyses[2]
+    assert all(conditions["limit"] is not a for a in study.analyses)
+    fresh = analyse_loop(model, 5e4, naming_grid=grid)
+    assert conditions["operating"].to_dict() == fresh.to_dict()

@@ -63,3 +63,21 @@ def test_study_names_unchanged_by_sharing(example):
         assert [g.branch for g in shared.gain_margins] == [g.branch for g in fresh.gain_margins]
         phase_rows += len(shared.phase_margins)
     assert phase_rows > 0
+
+
+@pytest.mark.parametrize("channel", ["pitch", "roll"])
+def test_sweep_to_equals_a_fresh_sweep_along_the_grid(example, channel):
+    """Each row's path is the grid's tracked prefix plus one tracking step: on 40 rows
+    spread over the whole grid (on grid points, between them, next to the start) the names,
+    the structural flags and the roots are a fresh sweep's of the row's own path."""
+    models, grid = example
+    nominal = NominalRoots.on_grid(models[channel], grid)
+    rows = np.concatenate([grid[2::20], 0.5 * (grid[1:-1:20] + grid[2::20]), grid[-1:]])
+    for q in rows:
+        path, _ = naming_path(grid, q)
+        fresh = sweep_roots(models[channel], path)
+        shared = nominal.sweep_to(path)
+        assert shared.branch_labels == fresh.branch_labels, q
+        np.testing.assert_array_equal(shared.structural, fresh.structural)
+        scale = np.max(np.abs(fresh.roots))
+        np.testing.assert_allclose(shared.roots, fresh.roots, rtol=0, atol=1e-12 * scale)

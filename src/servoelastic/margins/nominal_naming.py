@@ -10,9 +10,14 @@ and tracks and labels the path as :func:`~servoelastic.stability.sweep.sweep_roo
 Why not one sweep of the whole grid read at the row: the tracker's corrector passes look at
 the branch's last two points, so the branch order at ``qbar`` depends on the path ending
 there; and ``sweep_roots`` orders coincident roots at the first point by the path's second
-point. Rebuilding the path from the shared eigenpairs keeps every name exactly as
-``sweep_roots(model, path)`` gives it (``tests/unit/test_margins_nominal_naming.py``) and
-removes the row's batched eigenproblem, the sweep's largest cost.
+point, and flags as structural a branch inside the zero band along the whole path. So the
+grid is tracked once (:meth:`NominalRoots.on_grid`); a row's path takes the grid's tracked
+roots up to its last grid point (tracking is causal: a prefix of the grid is tracked as the
+grid is) and adds its own point by one more tracking step from the last two, exactly as
+:func:`~servoelastic.stability.tracking.track_in_blocks` continues across the seam of two
+blocks; the structural flags and the names are then computed on the path itself. Every name
+is the one ``sweep_roots(model, path)`` gives (``tests/unit/test_margins_nominal_naming.py``),
+and a row costs one eigenproblem and one step instead of a tracked sweep of its path.
 """
 
 from __future__ import annotations
@@ -30,7 +35,7 @@ from servoelastic.stability.sweep import (
     sweep_roots,
     with_structural,
 )
-from servoelastic.stability.tracking import track_in_blocks
+from servoelastic.stability.tracking import track, track_in_blocks
 from servoelastic.vehicle import FloatArray
 
 
@@ -51,6 +56,9 @@ class NominalRoots:
         LAPACK's order.
     vectors : ndarray, shape (nq, m, m), complex
         The matching unit eigenvectors (columns).
+    order : ndarray, shape (nq, m), int
+        The branch order on the grid as ``sweep_roots`` tracks it: branch ``j`` at point
+        ``k`` is ``values[k, order[k, j]]``.
     """
 
     model: ChannelModel
@@ -58,20 +66,30 @@ class NominalRoots:
     deflation: Deflation
     values: np.ndarray
     vectors: np.ndarray
+    order: np.ndarray
 
     @classmethod
     def on_grid(cls, model: ChannelModel, grid: FloatArray) -> NominalRoots:
-        """Solve the deflated eigenproblems of ``model`` on ``grid`` (Pa) once."""
+        """Solve the deflated eigenproblems of ``model`` on ``grid`` (Pa) once, and track
+        them along it in the blocks ``sweep_roots`` uses."""
         q = np.unique(np.asarray(grid, dtype=float))
         deflation = deflate_structural(model.A0, model.A1)
         values, vectors = _eig(deflation, q)
-        return cls(model, q, deflation, values, vectors)
+        m = deflation.A0.shape[0]
+        order = np.zeros((q.size, m), dtype=np.intp)
+        if m and q.size >= 2:
+            pieces: list[np.ndarray] = []
+            track_in_blocks(
+                lambda a, b: (values[a:b], vectors[a:b]), q.size, block_points(m, True), pieces
+            )
+            order = np.concatenate(pieces)
+        return cls(model, q, deflation, values, vectors, order)
 
     def sweep_to(self, path: FloatArray) -> RootSweep:
         """``sweep_roots(self.model, path)`` for a naming path: grid points then one more.
 
-        Paths that are not the grid's first points followed by one point (a path of two
-        points, or one off the grid) are swept directly.
+        Paths that are not the grid's first points (two or more) followed by one point are
+        swept directly.
         """
         path = np.asarray(path, dtype=float)
         below = path[:-1]
@@ -80,20 +98,19 @@ class NominalRoots:
         if k < 2 or m == 0 or k > self.grid.size or not np.array_equal(below, self.grid[:k]):
             return sweep_roots(self.model, path)
         last_values, last_vectors = _eig(self.deflation, path[-1:])
-
-        def solve(start: int, stop: int) -> tuple[np.ndarray, np.ndarray]:
-            # the grid's eigenpairs, then the row's own point: tracked in the same blocks
-            # as sweep_roots tracks the path (bounded memory, the same names)
-            if stop <= k:
-                return self.values[start:stop], self.vectors[start:stop]
-            return (
-                np.concatenate([self.values[start:k], last_values]),
-                np.concatenate([self.vectors[start:k], last_vectors]),
-            )
-
-        moving, first_vectors = track_in_blocks(solve, k + 1, block_points(m, True))
-        assert first_vectors is not None  # solved with eigenvectors
-        first = first_vectors
+        # the grid's last two points of the path in branch order, then the row's point
+        order = self.order[k - 2 : k]
+        values = np.concatenate(
+            [np.take_along_axis(self.values[k - 2 : k], order, -1), last_values]
+        )
+        vectors = np.concatenate(
+            [np.take_along_axis(self.vectors[k - 2 : k], order[:, None, :], -1), last_vectors]
+        )
+        step = track(values, vectors, ordered_start=True)[-1]
+        moving = np.concatenate(
+            [np.take_along_axis(self.values[:k], self.order[:k], -1), values[-1:, step]]
+        )
+        first = self.vectors[0][:, self.order[0]]
         roots, structural, tol = with_structural(moving, self.deflation.n_structural)
         labels = _labels(self.deflation, path, roots, first, structural, self.model.state_labels)
         loop = self.model.loop

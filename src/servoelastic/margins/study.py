@@ -9,6 +9,7 @@ operating and limit dynamic pressures and checks stability at ``1.3225 * limit``
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -178,14 +179,20 @@ def _clearance(
     omega_max: float | None,
     naming_grid: FloatArray | None = None,
     nominal: NominalRoots | None = None,
+    done: Mapping[float, LoopAnalysis] | None = None,
 ) -> tuple[tuple[ClearanceRow, ...], tuple[tuple[str, LoopAnalysis], ...]]:
+    # ``done``: analyses of the same loop already made (same range and naming grid), by
+    # qbar; a condition at one of them reuses it (the bundled example's operating qbar is
+    # a point of its margin grid)
     rows: list[ClearanceRow] = []
     conditions: list[tuple[str, LoopAnalysis]] = []
     for condition, qbar in (
         ("operating", requirements.operating_dynamic_pressure),
         ("limit", requirements.limit_dynamic_pressure),
     ):
-        a = analyse_loop(model, qbar, omega_min, omega_max, naming_grid, nominal)
+        a = (done or {}).get(float(qbar)) or analyse_loop(
+            model, qbar, omega_min, omega_max, naming_grid, nominal
+        )
         conditions.append((condition, a))
         rows += clear_condition(
             model.channel, condition, qbar, a.margins, a.closed_loop_stable, requirements
@@ -237,8 +244,9 @@ def margin_study(
         analyses = tuple(
             analyse_loop(model, q, omega_min, omega_max, naming_grid, nominal) for q in qbars
         )
+        done = {a.dynamic_pressure: a for a in analyses}
         rows, conditions = (
-            _clearance(model, requirements, omega_min, omega_max, naming_grid, nominal)
+            _clearance(model, requirements, omega_min, omega_max, naming_grid, nominal, done)
             if requirements is not None
             else ((), ())
         )

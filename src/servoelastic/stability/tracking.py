@@ -161,6 +161,7 @@ def track_in_blocks(
     solve: Callable[[int, int], tuple[NDArray[np.complex128], NDArray[np.complex128] | None]],
     nq: int,
     step: int,
+    orders: list[IntArray] | None = None,
 ) -> tuple[NDArray[np.complex128], NDArray[np.complex128] | None]:
     """Tracked roots of a grid solved and tracked block by block (bounded memory).
 
@@ -173,6 +174,11 @@ def track_in_blocks(
         Grid points.
     step : int
         Grid points solved per block (at least 2).
+    orders : list, optional
+        Receives, block by block, the branch order of each point in the indices of what
+        ``solve`` returned for it (``(..., points, n)``; concatenated along the points they
+        are the whole grid's ``order``: branch ``j`` at point ``k`` is root
+        ``order[k, j]`` of point ``k`` as solved).
 
     Returns
     -------
@@ -213,6 +219,8 @@ def track_in_blocks(
                 vectors[..., -OVERLAP:, :, :], order[..., -OVERLAP:, None, :], axis=-1
             )
         pieces.append(tracked if carry is None else tracked[..., OVERLAP:, :])
+        if orders is not None:
+            orders.append(order if carry is None else order[..., OVERLAP:, :])
         carry = (tracked[..., -OVERLAP:, :], tracked_vectors)
         start = stop
     return np.concatenate(pieces, axis=-2), first_vectors
