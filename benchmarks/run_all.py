@@ -13,6 +13,7 @@ HERE = Path(__file__).resolve().parent
 BENCHMARKS = (
     ["bench_run.py", "--repeats", "1"],
     ["bench_figures.py", "--repeats", "1"],
+    ["bench_stages.py", "--repeats", "1"],
     ["bench_exact.py", "--repeats", "1"],
     ["bench_sweep.py", "--repeats", "1"],
     ["bench_margin_names.py", "--repeats", "1"],

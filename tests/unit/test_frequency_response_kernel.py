@@ -169,9 +169,37 @@ def test_kernel_against_exact_arithmetic_on_the_bundled_loop(example_models, ome
     pitch loop at 100 kPa, whose entries span eleven decades (3e-6 to 2e5) and whose
     ``(j omega I - A)`` has condition numbers up to 2e9 (at the gain crossover,
     31.2 rad/s). Tolerance 1e-12 relative: the balanced Schur kernel is observed within
-    1.4e-13; without the balancing the same reduction is 1.2e-10 off at 31.2 rad/s, so the
-    test fails if the balancing is dropped."""
+    3e-13 (2e-13 at the crossover); without the balancing the same reduction is 1.2e-10
+    off at 31.2 rad/s, so the test fails if the balancing is dropped."""
     loop = open_loop(example_models["pitch"], 1e5)
     value = SchurLoop.from_loop(loop)(np.array([1j * omega]))[0]
     exact = _exact_response(loop, omega)
     assert abs(value - exact) <= 1e-12 * abs(exact)
+
+
+def test_an_entry_of_1e_minus_233_does_not_unbalance_the_response():
+    """Regression (found by the Nyquist property test): ``A = [[0, 3.75e-233], [1, 0]]``,
+    ``L(s) = -2 / (s^2 - 3.75e-233)`` exactly. Balancing ``A`` alone scaled a state by
+    2^-386 and the response came out as a difference of terms 1e107 times larger than
+    itself (a 142-encirclement Nyquist count); the whole system's balancing keeps it exact
+    to rounding (1e-12 relative here, where ``|s|`` is far above the poles' 6e-117)."""
+    from servoelastic.margins.nyquist import nyquist
+
+    A = np.array([[0.0, 3.752276743867771e-233], [1.0, 0.0]])
+    loop = OpenLoop(A, np.array([1.0, 0.0]), np.array([0.0, 2.0]), 1.0)
+    s = 1j * np.array([1e-50, 1e-9, 1e-3, 1.0, 1e3])
+    np.testing.assert_allclose(SchurLoop.from_loop(loop)(s), -2.0 / (s * s - A[0, 1]), rtol=1e-12)
+    result = nyquist(loop)
+    assert not result.marginal and result.closed_loop_unstable_poles == 1  # +-sqrt(2)
+
+
+def test_a_balancing_scale_that_underflows_leaves_the_loop_unbalanced():
+    """A state coupled to the rest only through a denormal entry: LAPACK's balancing of the
+    system scales it by a factor that underflows to zero relative to the input's. The loop
+    is then left unbalanced (scale 1) and ``L(s) = -1e-300 / (s - 1)`` stays exact; scaled
+    by 0 it would be nan."""
+    A = np.array([[1.0, -1.0], [0.0, 5e-324]])
+    loop = OpenLoop(A, np.array([1e-300, 0.0]), np.array([1.0, 5e-324]), 1.0)
+    np.testing.assert_array_equal(fr._balancing(loop), np.ones(2))
+    s = 1j * np.array([0.1, 1.0, 10.0])
+    np.testing.assert_allclose(SchurLoop.from_loop(loop)(s), -1e-300 / (s - 1.0), rtol=1e-12)

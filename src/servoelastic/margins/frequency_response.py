@@ -142,14 +142,10 @@ class SchurLoop:
 
     @classmethod
     def from_loop(cls, loop: OpenLoop) -> SchurLoop:
-        # balanced first, A = S A_b S^-1 with S a permutation times powers of two (exact in
-        # floating point): the loop's entries span eleven decades, and the unitary reduction
-        # of the balanced matrix loses two to three fewer digits (1e-13 against 1e-10
-        # relative near a gain crossover of the bundled example, against 40-digit arithmetic)
-        balanced, S = scipy.linalg.matrix_balance(loop.A)
-        T, Z = scipy.linalg.schur(balanced, output="complex")
-        b = Z.conj().T @ np.linalg.solve(S, loop.B)
-        return cls(T=T, b=b, c=(loop.C @ S) @ Z, gain=loop.gain)
+        # balanced first (_balancing); then the unitary reduction A_b = Z T Z^H
+        d = _balancing(loop)
+        T, Z = scipy.linalg.schur(loop.A * (d[None, :] / d[:, None]), output="complex")
+        return cls(T=T, b=Z.conj().T @ (loop.B / d), c=(loop.C * d) @ Z, gain=loop.gain)
 
     def __call__(self, s: ComplexArray | complex) -> ComplexArray:
         """``L(s)`` at the complex frequencies ``s`` (rad/s), any shape; ``inf`` or ``nan``
@@ -166,6 +162,30 @@ class SchurLoop:
                     x = _back_substitution(self.T, self.b, flat[start : start + _BLOCK])
                     out[start : start + _BLOCK] = -self.gain * (x @ self.c)
         return out.reshape(s_arr.shape)
+
+
+def _balancing(loop: OpenLoop) -> FloatArray:
+    """State scaling ``d`` (powers of two, exact in floating point) of the balanced system:
+    ``A_b = D^-1 A D``, ``B_b = D^-1 B``, ``C_b = C D``, the same ``L(s)``.
+
+    The bundled loops' entries span eleven decades, and the unitary reduction of the
+    balanced matrix loses two to three fewer digits (within 3e-13 of exact arithmetic at
+    five frequencies of the bundled example, 2e-13 at a gain crossover where the unbalanced
+    reduction is 1.2e-10 off). The scaling is
+    that of the whole system matrix ``[[A, B], [C, 0]]`` (LAPACK ``gebal`` without
+    permutations, ``scipy.linalg.matrix_balance``), as SLICOT's TB01ID balances a state
+    space: balancing ``A`` alone can scale a state by 2^-386 when an entry is 1e-233, and
+    the response is then the difference of terms 1e107 times larger than itself.
+    """
+    n = loop.n_states
+    system = np.zeros((n + 1, n + 1))
+    system[:n, :n], system[:n, n], system[n, :n] = loop.A, loop.B, loop.C
+    with np.errstate(invalid="ignore", over="ignore"):  # an overflowing scale: see below
+        _, (scale, _) = scipy.linalg.matrix_balance(system, permute=False, separate=True)
+        d = np.asarray(scale[:n] / scale[n], dtype=float)
+    # a scale that overflows (a state coupled to nothing but a denormal entry) leaves the
+    # loop unbalanced rather than scaled by inf
+    return d if np.all(np.isfinite(d) & (d > 0.0)) else np.ones(n)
 
 
 def _one_frequency(T: ComplexArray, b: ComplexArray, s: complex) -> ComplexArray:
