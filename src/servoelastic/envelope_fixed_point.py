@@ -14,6 +14,12 @@ sweep. The sweep-based iteration then runs from there exactly as from the seed, 
 first step usually meets :data:`~servoelastic.envelope.QBAR_RTOL` at once: the reported
 crossing is a sweep's at the converged speed as before, with one sweep per crossing
 instead of two or more.
+
+The seeds themselves, the crossings of the first fixed-speed model, come from the exact
+pencils (:func:`exact_seeds`) up to
+:data:`~servoelastic.stability.exact.EXACT_MAX_STATES` deflated states: the crossings a
+sweep reports, without the sweep. They are unnamed; the fixed point's sweep names each,
+and a seed no sweep matched takes the name the first speed's sweep gives it.
 """
 
 from __future__ import annotations
@@ -23,6 +29,7 @@ from dataclasses import replace
 from typing import TYPE_CHECKING
 
 import numpy as np
+from threadpoolctl import threadpool_limits
 
 from servoelastic.envelope import (
     MAX_ITERATIONS,
@@ -63,10 +70,47 @@ def matched_crossings(
     temperature_offset : float
         K, the day of the atmosphere.
     """
+    exact = exact_seeds(first, grid)
+    seeds = fixed_speed_crossings(first, grid) if exact is None else exact
+    swept: tuple[Instability, ...] | None = None if exact is not None else seeds
     found = []
-    for seed in fixed_speed_crossings(first, grid):
-        found.append(_fixed_point(build, seed, mach, grid, temperature_offset))
+    for seed in seeds:
+        crossing = _fixed_point(build, seed, mach, grid, temperature_offset)
+        if not crossing.branch:
+            # no sweep matched it (the fixed point left the range at once): the name a
+            # sweep at the first speed gives it, as when the seeds were that sweep's
+            swept = fixed_speed_crossings(first, grid) if swept is None else swept
+            named = _nearest(swept, seed)
+            crossing = replace(crossing, branch="" if named is None else named.branch)
+        found.append(crossing)
     return tuple(sorted(found, key=lambda c: (c.dynamic_pressure, c.branch)))
+
+
+def exact_seeds(model: ChannelModel, grid: FloatArray) -> tuple[Instability, ...] | None:
+    """The crossings a sweep of ``model`` over ``grid`` (Pa) reports, from the exact pencils
+    (:func:`servoelastic.stability.exact.crossings_after_start`): kind, onset, dynamic
+    pressure and frequency, unnamed (``branch`` ""; the fixed point's sweep names each).
+    ``None`` above :data:`~servoelastic.stability.exact.EXACT_MAX_STATES` deflated states,
+    where the pencils cost more than the sweep."""
+    from servoelastic.stability.crossings import Instability
+    from servoelastic.stability.exact import EXACT_MAX_STATES, crossings_after_start
+    from servoelastic.stability.structural import deflate_structural
+
+    deflation = deflate_structural(model.A0, model.A1)
+    if deflation.A0.shape[0] > EXACT_MAX_STATES:
+        return None
+    with threadpool_limits(1):
+        crossings = crossings_after_start(deflation, float(grid[0]), float(grid[-1]))
+    return tuple(
+        Instability(
+            kind=c.kind,
+            onset=bool(c.onset),
+            dynamic_pressure=c.dynamic_pressure,
+            frequency_hz=c.frequency / (2.0 * np.pi),
+            branch="",
+        )
+        for c in crossings
+    )
 
 
 def _fixed_point(
@@ -219,4 +263,4 @@ def local_crossing(model: ChannelModel, previous: Instability) -> Instability | 
     return replace(previous, dynamic_pressure=q, frequency_hz=root.imag / (2.0 * np.pi))
 
 
-__all__ = ["LOCAL_PASSES", "local_crossing", "local_start", "matched_crossings"]
+__all__ = ["LOCAL_PASSES", "exact_seeds", "local_crossing", "local_start", "matched_crossings"]

@@ -81,3 +81,89 @@ def test_the_local_start_leaves_one_sweep_per_crossing():
         again = local_crossing(own, seed)
         assert again is not None
         assert again.dynamic_pressure == pytest.approx(c.dynamic_pressure, rel=1e-8)
+
+
+@pytest.mark.parametrize(
+    "overrides", [[], ["control.pitch.gain=0.05"], ["analysis.bending_modes=3"]]
+)
+def test_exact_seeds_are_the_sweep_crossings(overrides):
+    """Independent model: the labelled sweep's refined crossings
+    (:func:`servoelastic.envelope.fixed_speed_crossings`) of each channel's first model at
+    every Mach of the bundled envelope; the exact seeds must be the same list (kind and
+    direction exactly, dynamic pressure and frequency to 1e-8 relative, the exact-crossing
+    tolerance), the rigid double zero's edge crossing at the grid's first point left out as
+    the sweep leaves it out."""
+    import warnings
+
+    import numpy as np
+
+    from servoelastic.aero.model import aerodynamics
+    from servoelastic.aero.ranges import AeroRangeWarning
+    from servoelastic.case.load import load_case
+    from servoelastic.envelope import envelope_grid, fixed_speed_crossings, matched_point
+    from servoelastic.envelope_fixed_point import exact_seeds
+    from servoelastic.model.build import channel_models
+    from servoelastic.structure.modes import free_free_modes
+    from servoelastic.vehicle import Flight
+
+    vehicle = load_case(None, overrides)
+    modes = free_free_modes(vehicle.structure, vehicle.analysis.bending_modes, 2)
+    compared = 0
+    for mach in vehicle.analysis.envelope.mach:
+        with warnings.catch_warnings():  # Mach 5.1 and 6: above supersonic linear theory
+            warnings.simplefilter("ignore", AeroRangeWarning)
+            aero = aerodynamics(
+                vehicle.aerodynamics, Flight(mach=mach, speed=1.0), modes.cg_station
+            )
+        grid = envelope_grid(vehicle, mach)
+        speed = matched_point(mach, float(np.median(grid))).speed
+        start = replace(vehicle, flight=Flight(mach=mach, speed=speed))
+        for name, model in channel_models(start, modes, aero).items():
+            swept = fixed_speed_crossings(model, grid)
+            exact = exact_seeds(model, grid)
+            assert exact is not None and len(exact) == len(swept), (mach, name)
+            for e, s in zip(exact, swept, strict=True):
+                assert (e.kind, e.onset, e.branch) == (s.kind, s.onset, "")
+                assert e.dynamic_pressure == pytest.approx(s.dynamic_pressure, rel=1e-8)
+                assert e.frequency_hz == pytest.approx(s.frequency_hz, rel=1e-8, abs=1e-9)
+                compared += 1
+    assert compared >= 10
+
+
+@pytest.mark.parametrize(
+    "overrides", [[], ["control.pitch.gain=0.05"], ["analysis.bending_modes=3"]]
+)
+def test_envelope_is_the_same_with_sweep_seeds(overrides, monkeypatch):
+    """The bundled envelope with exact seeds equals the one seeded by labelled sweeps (the
+    path above ``EXACT_MAX_STATES``, forced here): every crossing, branch name, iteration
+    count and flag equal, values to 1e-9 relative (both refined by the stability core to
+    1e-10)."""
+    import importlib
+
+    from servoelastic.case.load import load_case
+    from servoelastic.envelope import envelope_analysis
+    from servoelastic.structure.modes import free_free_modes
+
+    fixed_point = importlib.import_module("servoelastic.envelope_fixed_point")
+    vehicle = load_case(None, overrides)
+    modes = free_free_modes(vehicle.structure, vehicle.analysis.bending_modes, 2)
+    exact = envelope_analysis(vehicle, modes).to_list()
+    monkeypatch.setattr(fixed_point, "exact_seeds", lambda model, grid: None)
+    swept = envelope_analysis(vehicle, modes).to_list()
+    _assert_same(exact, swept)
+    assert sum(len(m["channels"][c]) for m in exact for c in m["channels"]) >= 10
+
+
+def _assert_same(a, b):
+    if isinstance(a, dict):
+        assert a.keys() == b.keys()
+        for key in a:
+            _assert_same(a[key], b[key])
+    elif isinstance(a, list | tuple):
+        assert len(a) == len(b)
+        for x, y in zip(a, b, strict=True):
+            _assert_same(x, y)
+    elif isinstance(a, float) and isinstance(b, float):
+        assert a == pytest.approx(b, rel=1e-9, nan_ok=True)
+    else:
+        assert a == b

@@ -240,6 +240,22 @@ def lowest_onsets(
     return found[0], found[1]
 
 
+def crossings_after_start(deflation: Deflation, q_min: float, q_max: float) -> list[ExactCrossing]:
+    """Every crossing on ``(q_min, q_max]`` (Pa) that a sweep from ``q_min`` reports, each
+    classified onset or recovery, ascending: a crossing at ``q_min`` itself (within
+    ``EDGE_RTOL`` of the range: a root on the axis at the sweep's first point) and a touch
+    of the axis that is neither (the roots of its kind in the right half plane the same
+    on both sides) are left out, as a sweep's sign changes leave them out."""
+    span = max(abs(q_max - q_min), 1.0)
+    flutter, divergence = exact_crossings(deflation, q_min, q_max)
+    out = [
+        _classified(deflation, c, q_min, span)
+        for c in (*flutter, *divergence)
+        if c.dynamic_pressure > q_min + EDGE_RTOL * span
+    ]
+    return sorted((c for c in out if c.onset is not None), key=lambda c: c.dynamic_pressure)
+
+
 def _classified(deflation: Deflation, c: ExactCrossing, q_min: float, span: float) -> ExactCrossing:
     # rounding puts a crossing at q_min a few ulps of the pencil's scale either side
     edge = c.dynamic_pressure <= q_min + EDGE_RTOL * span
@@ -266,6 +282,7 @@ __all__ = [
     "EXACT_MAX_STATES",
     "ExactCrossing",
     "bialternate_sum",
+    "crossings_after_start",
     "divergence_crossings",
     "exact_crossings",
     "flutter_crossings",
