@@ -7,8 +7,14 @@ in both: the margin study contains its loops' margins, Nyquist counts and row na
 stage functions are wrapped where they are looked up (their module and every
 ``servoelastic`` module that imported them by name), so the pipeline itself is unchanged.
 
+With ``--modes K1 K2 ...`` the bundled example is run instead at each number of bending
+modes (``analysis.bending_modes``), once each, and a table prints every stage's CPU time
+against the pitch channel's state count, with each stage's growth: the log-log slope of
+its time against the state count over the last three mode counts.
+
 Run: ``python benchmarks/bench_stages.py [--repeats N] [--example boost]`` (best of N,
-default 3, of the total; the stages of that run).
+default 3, of the total; the stages of that run), or
+``python benchmarks/bench_stages.py --modes 2 4 8 16 30``.
 """
 
 from __future__ import annotations
@@ -23,8 +29,11 @@ from typing import Any
 
 STAGES = (
     ("servoelastic.structure.modes", "free_free_modes"),
+    ("servoelastic.aero.model", "aerodynamics"),
+    ("servoelastic.model.build", "channel_models"),
     ("servoelastic.stability.analysis", "analyse_channel"),
     ("servoelastic.stability.gain_study", "gain_study"),
+    ("servoelastic.stability.convergence", "mode_convergence"),
     ("servoelastic.margins.study", "margin_study"),
     ("servoelastic.margins.margins", "loop_margins"),
     ("servoelastic.margins.nyquist", "nyquist"),
@@ -57,11 +66,16 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--example", default=None, help="a bundled case, e.g. boost")
+    parser.add_argument("--modes", type=int, nargs="*", default=None, help="bending modes")
     args = parser.parse_args()
 
     from servoelastic.case.load import load_case
     from servoelastic.pipeline import run_pipeline
 
+    totals: dict[str, float] = {}
+    if args.modes:
+        by_modes(sorted(args.modes), totals)
+        return
     if args.example is None:
         vehicle = load_case(None)
     else:
@@ -69,7 +83,6 @@ def main() -> None:
 
         vehicle = load_case(bundled_case_path(f"{args.example}.toml"))
     run_pipeline(vehicle)  # warm-up: imports, caches
-    totals: dict[str, float] = {}
     for module, name in STAGES:
         wrap(module, name, totals)
     best, stages = float("inf"), {}
@@ -83,6 +96,38 @@ def main() -> None:
     print(f"run_pipeline (bundled {args.example or 'example'}): {best:.3f} s CPU")
     for name, seconds in sorted(stages.items(), key=lambda item: -item[1]):
         print(f"  {name:<20} {seconds:.3f} s ({seconds / best:5.1%})")
+
+
+def by_modes(counts: list[int], totals: dict[str, float]) -> None:
+    """Every stage's CPU time (s) at each bending-mode count, and its growth exponent."""
+    import numpy as np
+
+    from servoelastic.case.load import load_case
+    from servoelastic.pipeline import run_pipeline
+
+    run_pipeline(load_case(None, [f"analysis.bending_modes={counts[0]}"]))  # warm-up
+    for module, name in STAGES:
+        wrap(module, name, totals)
+    names = ["run_pipeline", *(name for _, name in STAGES)]
+    rows: list[tuple[int, dict[str, float]]] = []
+    for k in counts:
+        vehicle = load_case(None, [f"analysis.bending_modes={k}"])
+        totals.clear()
+        start = time.process_time()
+        result = run_pipeline(vehicle)
+        row = {"run_pipeline": time.process_time() - start, **totals}
+        states = int(result.channels["pitch"].model.A0.shape[0])
+        rows.append((states, row))
+        print(f"  {k} bending modes: {states} states, {row['run_pipeline']:.2f} s", flush=True)
+    print(f"{'stage':<20}" + "".join(f"{n:>9}" for n, _ in rows) + "   growth")
+    for name in names:
+        times = [row.get(name, 0.0) for _, row in rows]
+        tail = [(n, t) for (n, _), t in zip(rows[-3:], times[-3:], strict=True) if t > 0.0]
+        growth = ""
+        if len(tail) >= 2:
+            slope = np.polyfit(np.log([n for n, _ in tail]), np.log([t for _, t in tail]), 1)[0]
+            growth = f"n^{slope:.1f}"
+        print(f"{name:<20}" + "".join(f"{t:>9.3f}" for t in times) + f"   {growth}")
 
 
 if __name__ == "__main__":

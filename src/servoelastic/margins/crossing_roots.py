@@ -68,10 +68,12 @@ PHASE_STEP_DEG = 2.0
 #: 1 dB steps give the names of :func:`gain_row_branch`.
 GAIN_STEP_DB = 0.3
 
-#: A continuation is first tried on steps this many times longer (:func:`_continued_root`)
-#: and kept where every step of the followed root is clear of the others by
-#: 1 / :data:`CLEAR_RATIO` times its move.
-COARSE = 4
+#: A continuation is first tried on steps these many times longer, the longest first
+#: (:func:`_continued_root`), and the first kept where every step of the followed root is
+#: clear of the others by 1 / :data:`CLEAR_RATIO` times its move. The 16-times level matters
+#: on large loops: a 40 dB gain-stabilised row at 66 states is 134 eigenproblems of 66
+#: states on the fine steps and 10 on the longest clear ones.
+COARSE: tuple[int, ...] = (16, 4)
 CLEAR_RATIO = 0.25
 
 #: Points of the default naming grid, from 0 Pa to the row's dynamic pressure, when no
@@ -153,13 +155,18 @@ def _continued_root(
     ``A + factor_of(t) gain B C`` for ``t`` from 0 to ``span`` in steps of at most ``step``,
     to the root nearest ``j omega`` (rad/s) at ``factor_of(span)``.
 
-    Tried first on steps :data:`COARSE` times longer: kept when every step of the followed
-    branch is unambiguous (:func:`_clear`), else the continuation is redone on the fine steps
-    (the cost of a continuation is its eigenproblems).
+    Tried first on steps :data:`COARSE` times longer, the longest first: the first whose
+    every step of the followed branch is unambiguous (:func:`_clear`) is kept, else the
+    continuation is redone on the fine steps (the cost of a continuation is its
+    eigenproblems).
     """
     fine = max(int(np.ceil(abs(span) / step)), 2) + 1
-    coarse = max(int(np.ceil(abs(span) / (COARSE * step))), 2) + 1
-    if coarse < fine:
+    tried = fine
+    for times in COARSE:
+        coarse = max(int(np.ceil(abs(span) / (times * step))), 2) + 1
+        if coarse >= tried:
+            continue  # no fewer points than a level already tried or the fine steps
+        tried = coarse
         tracked = _tracked(loop, factor_of(np.linspace(0.0, span, coarse)))
         j = int(np.argmin(np.abs(tracked[-1] - 1j * omega)))
         if _clear(tracked, j):
