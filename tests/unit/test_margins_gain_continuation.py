@@ -96,8 +96,8 @@ def test_a_label_with_siblings_takes_the_sweep():
 @pytest.mark.parametrize("q", [5e4, 1e5, 3e5])
 def test_coarse_continuation_starts_from_the_fine_ones_root(q, monkeypatch):
     """Synthetic channel: every gain and phase row's continued root is the same whether the
-    coarse steps are tried first or not (COARSE empty: the fine steps only), and whether the
-    longest level is tried or only the 4-times one."""
+    long steps are tried first or not (COARSE = 1: the fine steps only), and whether they
+    are 16 or 4 fine steps long."""
     from servoelastic.margins import crossing_roots as cr
     from servoelastic.margins.frequency_response import open_loop
     from servoelastic.margins.margins import loop_margins
@@ -109,9 +109,9 @@ def test_coarse_continuation_starts_from_the_fine_ones_root(q, monkeypatch):
     rows += [(cr.phase_continued_root, p.deg, p.frequency) for p in margins.phase_margins]
     assert rows
     coarse = [f(loop, m, w) for f, m, w in rows]
-    monkeypatch.setattr(cr, "COARSE", (4,))
+    monkeypatch.setattr(cr, "COARSE", 4)
     assert [f(loop, m, w) for f, m, w in rows] == coarse
-    monkeypatch.setattr(cr, "COARSE", ())
+    monkeypatch.setattr(cr, "COARSE", 1)
     assert [f(loop, m, w) for f, m, w in rows] == coarse
 
 

@@ -68,12 +68,14 @@ PHASE_STEP_DEG = 2.0
 #: 1 dB steps give the names of :func:`gain_row_branch`.
 GAIN_STEP_DB = 0.3
 
-#: A continuation is first tried on steps these many times longer, the longest first
-#: (:func:`_continued_root`), and the first kept where every step of the followed root is
-#: clear of the others by 1 / :data:`CLEAR_RATIO` times its move. The 16-times level matters
-#: on large loops: a 40 dB gain-stabilised row at 66 states is 134 eigenproblems of 66
-#: states on the fine steps and 10 on the longest clear ones.
-COARSE: tuple[int, ...] = (16, 4)
+#: A continuation is first tried on steps this many times longer than the fine ones
+#: (:func:`_continued_root`); each step of the followed root that is not clear of the others
+#: by 1 / :data:`CLEAR_RATIO` times its move is split in :data:`SPLIT`, until every step is
+#: clear or the unclear ones are fine steps. A 160 dB gain-stabilised row of a 66-state
+#: loop (a 1 kHz bending mode of the 30-mode example) is 544 eigenproblems on the fine
+#: steps and a few tens this way.
+COARSE = 16
+SPLIT = 4
 CLEAR_RATIO = 0.25
 
 #: Points of the default naming grid, from 0 Pa to the row's dynamic pressure, when no
@@ -131,17 +133,22 @@ def _tracked(loop: OpenLoop, factors: np.ndarray) -> np.ndarray:
 
 
 def _clear(tracked: np.ndarray, j: int) -> bool:
-    """Every step of branch ``j`` is unambiguous: it moves by less than :data:`CLEAR_RATIO`
-    of the distance from its last root to every other root of the next point, and from its
-    new root to every other root of the last point."""
+    """Every step of branch ``j`` is unambiguous (:func:`_unclear_steps` finds none)."""
+    return _unclear_steps(tracked, j).size == 0
+
+
+def _unclear_steps(tracked: np.ndarray, j: int) -> np.ndarray:
+    """The steps ``k`` (point ``k`` to ``k+1``) of branch ``j`` that are not unambiguous: it
+    moves by at least :data:`CLEAR_RATIO` of the distance from its last root to some other
+    root of the next point, or from its new root to some other root of the last point."""
     if tracked.shape[1] < 2:
-        return True
+        return np.zeros(0, dtype=np.intp)
     old, new = tracked[:-1], tracked[1:]
     move = np.abs(new[:, j] - old[:, j])
     others = np.delete(np.arange(tracked.shape[1]), j)
     ahead = np.min(np.abs(new[:, others] - old[:, j, None]), axis=1)
     behind = np.min(np.abs(old[:, others] - new[:, j, None]), axis=1)
-    return bool(np.all(move < CLEAR_RATIO * np.minimum(ahead, behind)))
+    return np.flatnonzero(~(move < CLEAR_RATIO * np.minimum(ahead, behind)))
 
 
 def _continued_root(
@@ -155,22 +162,31 @@ def _continued_root(
     ``A + factor_of(t) gain B C`` for ``t`` from 0 to ``span`` in steps of at most ``step``,
     to the root nearest ``j omega`` (rad/s) at ``factor_of(span)``.
 
-    Tried first on steps :data:`COARSE` times longer, the longest first: the first whose
-    every step of the followed branch is unambiguous (:func:`_clear`) is kept, else the
-    continuation is redone on the fine steps (the cost of a continuation is its
-    eigenproblems).
+    Tried first on steps :data:`COARSE` times longer: where every step of the followed
+    branch is unambiguous (:func:`_unclear_steps`) the start is kept; the unclear steps
+    longer than the fine ones are split in :data:`SPLIT` and the branch is tracked again,
+    until it is clear. Where an unclear step is already a fine one the continuation is redone
+    on the fine steps throughout, the definition (the cost of a continuation is its
+    eigenproblems, and most of a long path is clear on long steps).
     """
     fine = max(int(np.ceil(abs(span) / step)), 2) + 1
-    tried = fine
-    for times in COARSE:
-        coarse = max(int(np.ceil(abs(span) / (times * step))), 2) + 1
-        if coarse >= tried:
-            continue  # no fewer points than a level already tried or the fine steps
-        tried = coarse
-        tracked = _tracked(loop, factor_of(np.linspace(0.0, span, coarse)))
+    h = 1.0 / (fine - 1)  # the fine step, as a fraction of the path
+    u = np.linspace(0.0, 1.0, max(int(np.ceil(abs(span) / (COARSE * step))), 2) + 1)
+    while u.size < fine:
+        tracked = _tracked(loop, factor_of(span * u))
         j = int(np.argmin(np.abs(tracked[-1] - 1j * omega)))
-        if _clear(tracked, j):
+        unclear = _unclear_steps(tracked, j)
+        if unclear.size == 0:
             return complex(tracked[0, j])
+        lengths = u[unclear + 1] - u[unclear]
+        if np.any(lengths <= h * (1.0 + 1e-9)):
+            break  # a fine step is unclear: the fine path decides
+        pieces = np.minimum(SPLIT, np.ceil(lengths / h * (1.0 - 1e-9)).astype(int))
+        split = [
+            u[k] + length * np.arange(1, p) / p
+            for k, length, p in zip(unclear, lengths, pieces, strict=True)
+        ]
+        u = np.sort(np.concatenate([u, *split]))
     tracked = _tracked(loop, factor_of(np.linspace(0.0, span, fine)))
     j = int(np.argmin(np.abs(tracked[-1] - 1j * omega)))
     return complex(tracked[0, j])
