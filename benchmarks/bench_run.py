@@ -3,7 +3,8 @@
 Prints (no assertions, not a test):
 
 - the CPU time (user + system, s) of ``python -m servoelastic run --out DIR`` run as a
-  child process (``--no-plots`` too, when the command has it), of the whole process tree:
+  child process (``--no-plots`` and ``--plot-workers 2`` too, when the command has them),
+  of the whole process tree:
   this script makes itself the "child subreaper" (Linux ``prctl``), so the figure workers
   and their ``forkserver``, which outlive or are not waited for by the main process, are
   reparented here and reaped, and their CPU lands in ``RUSAGE_CHILDREN`` too;
@@ -85,7 +86,8 @@ def child_cpu(args: list[str]) -> tuple[float, float]:
     return (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime), wall
 
 
-def has_no_plots() -> bool:
+def run_options() -> str:
+    """The help text of ``servoelastic run`` (which options this tree has)."""
     env = dict(os.environ)
     env["PYTHONPATH"] = str(Path(__file__).resolve().parents[1] / "src")
     out = subprocess.run(
@@ -94,7 +96,7 @@ def has_no_plots() -> bool:
         text=True,
         env=env,
     )
-    return "--no-plots" in out.stdout
+    return out.stdout
 
 
 def main() -> None:
@@ -102,8 +104,11 @@ def main() -> None:
     parser.add_argument("--repeats", type=int, default=2)
     repeats = parser.parse_args().repeats
     variants = [("run", [])]
-    if has_no_plots():
+    options = run_options()
+    if "--no-plots" in options:
         variants.append(("run --no-plots", ["--no-plots"]))
+    if "--plot-workers" in options:
+        variants.append(("run --plot-workers 2", ["--plot-workers", "2"]))
     if not become_subreaper():
         print("note: not a subreaper; CPU of processes the run does not wait for is missed")
     ref = min(reference_cpu() for _ in range(repeats))

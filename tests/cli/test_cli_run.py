@@ -298,3 +298,30 @@ def test_no_plots_writes_no_figures(tmp_path: Path, example_out: Path) -> None:
     assert [f for f in full["files"] if not f.endswith(".png")] == results["files"]
     assert results["channels"] == full["channels"]
     assert "Figures not written" not in (example_out / "report.md").read_text()
+
+
+def test_plot_workers_draw_the_same_figures(tmp_path: Path, example_out: Path) -> None:
+    """``--plot-workers 2``: the figures are drawn in two worker processes; the same files
+    and results as the default in-process run, every PNG a valid image of the same size."""
+    from PIL import Image
+
+    out = tmp_path / "parallel"
+    code, output = _run("--out", str(out), "--quiet", "--plot-workers", "2", *FAST)
+    assert code == 0, output
+    results = json.loads((out / "results.json").read_text())
+    full = json.loads((example_out / "results.json").read_text())
+    assert results["files"] == full["files"] and results["channels"] == full["channels"]
+    pngs = [name for name in results["files"] if name.endswith(".png")]
+    assert len(pngs) >= 5
+    for name in pngs:
+        with Image.open(out / name) as ours, Image.open(example_out / name) as theirs:
+            assert ours.size == theirs.size
+
+
+@pytest.mark.parametrize("value", ["0", "-1", "two"])
+def test_bad_plot_workers_exits_2_and_writes_nothing(tmp_path: Path, value: str) -> None:
+    out = tmp_path / "bad"
+    code, output = _run("--out", str(out), "--quiet", "--plot-workers", value, *FAST)
+    assert code == 2
+    assert "--plot-workers" in output and value in output
+    assert "Traceback" not in output and not out.exists()

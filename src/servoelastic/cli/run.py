@@ -54,6 +54,14 @@ def command(
         "--no-plots",
         help="Write no PNG figures (batch work); the report says so and keeps every table.",
     ),
+    plot_workers: str = typer.Option(
+        "1",
+        "--plot-workers",
+        help="Processes that draw the figures: 1 in this process (the least CPU); 2 or "
+        "more draw them in parallel, a shorter wall time on a multi-core machine for some "
+        "more CPU (each worker starts its own matplotlib).",
+        metavar="N",
+    ),
     example: str | None = typer.Option(
         None,
         "--example",
@@ -75,6 +83,7 @@ def command(
     from servoelastic.report.writer import check_target
 
     case = _bundled(case, example)
+    workers = _plot_workers(plot_workers)
     vehicle = load_vehicle(case, overrides)
     target = out if out is not None else Path("servoelastic-out") / safe_name(vehicle.name)
     with user_errors():
@@ -100,11 +109,32 @@ def command(
                 target,
                 CaseSource(None if case is None else str(case), tuple(overrides)),
                 plots=not no_plots,
+                plot_workers=workers,
             )
     if not quiet:
         print_summary(results)
         _print_trajectory(results)
         console.print(f"results in {target}/ (report.md, report.html, results.json)")
+
+
+#: The most figure worker processes ``--plot-workers`` accepts.
+MAX_PLOT_WORKERS = 64
+
+
+def _plot_workers(text: str) -> int:
+    """``--plot-workers`` as a whole number from 1 to :data:`MAX_PLOT_WORKERS`."""
+    from servoelastic.cli.common import fail
+
+    try:
+        value = int(text.strip())
+    except ValueError:
+        value = 0
+    if not 1 <= value <= MAX_PLOT_WORKERS:
+        fail(
+            f"--plot-workers = {text!r}: give a whole number of processes from 1 (the "
+            f"default, in this process) to {MAX_PLOT_WORKERS}"
+        )
+    return value
 
 
 def _bundled(case: Path | None, example: str | None) -> Path | None:

@@ -22,7 +22,11 @@ if TYPE_CHECKING:
 
 
 def write_run(
-    result: RunResult, target: Path, source: CaseSource, plots: bool = True
+    result: RunResult,
+    target: Path,
+    source: CaseSource,
+    plots: bool = True,
+    plot_workers: int | None = None,
 ) -> dict[str, Any]:
     """Write a run's output directory and return the ``results.json`` dict.
 
@@ -36,6 +40,9 @@ def write_run(
         Case file and overrides, recorded in ``results.json``.
     plots : bool
         ``False``: no PNG figures (``servoelastic run --no-plots``); the report says so.
+    plot_workers : int, optional
+        Processes that draw the figures (``servoelastic run --plot-workers``); default
+        :data:`servoelastic.plot.render.WORKERS`, in this process.
 
     Raises
     ------
@@ -45,17 +52,21 @@ def write_run(
     written: dict[str, Any] = {}
 
     def fill(directory: Path) -> None:
-        written.update(write_files(result, directory, source, plots))
+        written.update(write_files(result, directory, source, plots, plot_workers))
 
     write_atomically(target, fill)
     return written
 
 
 def write_files(
-    result: RunResult, directory: Path, source: CaseSource, plots: bool = True
+    result: RunResult,
+    directory: Path,
+    source: CaseSource,
+    plots: bool = True,
+    plot_workers: int | None = None,
 ) -> dict[str, Any]:
     """Write every output file into an existing ``directory`` (not atomic by itself);
-    ``plots=False`` writes no PNG figures."""
+    ``plots=False`` writes no PNG figures; ``plot_workers`` as in :func:`write_run`."""
     from servoelastic.cli.common import to_json
     from servoelastic.report.content import report_blocks
     from servoelastic.report.csv import write_roots_csv, write_roots_npz
@@ -74,7 +85,7 @@ def write_files(
         write_envelope_csv(directory / "envelope.csv", result.envelope)
         files.append("envelope.csv")
     files += write_trajectory_files(result, directory)
-    figures = write_plots(result, directory) if plots else []
+    figures = write_plots(result, directory, plot_workers) if plots else []
     files += figures
     files += ["results.json", "report.md", "report.html"]
     results = results_dict(result, source, files)
@@ -90,13 +101,13 @@ def write_files(
     return data
 
 
-def write_plots(result: RunResult, directory: Path) -> list[str]:
-    """Save the PNG figures of a run (:func:`figure_jobs`, rendered in parallel processes
-    when there are several, :func:`servoelastic.plot.render.render_all`); returns their
-    file names."""
+def write_plots(result: RunResult, directory: Path, workers: int | None = None) -> list[str]:
+    """Save the PNG figures of a run (:func:`figure_jobs`) and return their file names:
+    drawn in this process, or in ``workers`` processes when more than one
+    (:func:`servoelastic.plot.render.render_all`)."""
     from servoelastic.plot.render import render_all
 
-    return render_all(figure_jobs(result), directory)
+    return render_all(figure_jobs(result), directory, workers)
 
 
 def figure_jobs(result: RunResult) -> list[FigureJob]:
