@@ -10,7 +10,10 @@ Prints (no assertions, not a test), for ``stability.synthetic.vehicle_like_model
   ``sweep`` (target <= 0.5);
 - ``L(jw)``: the margins kernel per frequency point at a single frequency (the root
   finder's call) and its ratio to one LAPACK ``np.linalg.solve`` of the same system;
-- the growth exponent of each column with the state count (log-log slope, last points).
+- the growth exponent of each column with the state count (log-log slope, last points);
+- the kernel's two paths over a block of ``m`` frequencies (one ``ztrtrs`` per frequency
+  against the substitution vectorised over the block), per block, at 2 and 30 modes: the
+  crossover that sets ``frequency_response._LOOP_MAX``.
 
 Run: ``python benchmarks/bench_exact.py [--modes 2 4 6 ...] [--repeats N]``.
 """
@@ -101,6 +104,37 @@ def main() -> None:
         f"exact at most 0.5 x sweep up to {max(cheaper) if cheaper else 0} states"
         f" (EXACT_MAX_STATES = {EXACT_MAX_STATES})"
     )
+    kernel_paths(args.repeats)
+
+
+def kernel_paths(repeats: int) -> None:
+    """Per block of ``m`` frequencies (us): a ``ztrtrs`` per frequency against the
+    vectorised substitution, on the Schur form of a 2-mode and a 30-mode model."""
+    import importlib
+
+    fr = importlib.import_module("servoelastic.margins.frequency_response")
+    blocks = (1, 2, 4, 8, 16, 32)
+    print(f"kernel paths per block, us (loop/vectorised; _LOOP_MAX = {fr._LOOP_MAX}):")
+    print(f"{'states':>6} " + " ".join(f"{'m=' + str(m):>13}" for m in blocks))
+    with threadpool_limits(1):
+        for k in (2, 30):
+            model = vehicle_like_model(k)
+            d = deflate_structural(model.A0, model.A1)
+            m = d.A0.shape[0]
+            rng = np.random.default_rng(k)
+            A = d.A0 + 1e5 * d.A1
+            loop = OpenLoop(A=A, B=rng.standard_normal(m), C=rng.standard_normal(m), gain=1.0)
+            kernel = SchurLoop.from_loop(loop)
+            cells = []
+            for size in blocks:
+                s = 1j * np.linspace(1.0, 100.0, size)
+                T, b = kernel.T, kernel.b
+                t_loop = cpu(
+                    lambda s=s, T=T, b=b: [fr._one_frequency(T, b, sk) for sk in s], repeats
+                )
+                t_vec = cpu(lambda s=s, T=T, b=b: fr._back_substitution(T, b, s), repeats)
+                cells.append(f"{t_loop * 1e6:>6.0f}/{t_vec * 1e6:<6.0f}")
+            print(f"{m:>6} " + " ".join(cells))
 
 
 if __name__ == "__main__":

@@ -48,9 +48,9 @@ import servoelastic.report.output as output
 real = output.write_plots
 
 
-def timed(result, directory):
+def timed(result, directory, *workers):
     start = time.process_time()
-    names = real(result, directory)
+    names = real(result, directory, *workers)
     print(f"{time.process_time() - start:.3f}", file=sys.__stderr__)
     return names
 

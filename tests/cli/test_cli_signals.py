@@ -39,8 +39,8 @@ if stage == "computing":
 elif stage == "writing":
     import servoelastic.report.output as output
     write_plots = output.write_plots
-    def slow_plots(result, directory):
-        names = write_plots(result, directory)
+    def slow_plots(result, directory, workers=None):
+        names = write_plots(result, directory, workers)
         arrive()
         return names
     output.write_plots = slow_plots

@@ -25,9 +25,9 @@ Which back substitution per block of frequencies
 At the single frequencies of the root finders (most calls of a margin study) LAPACK's
 ``ztrtrs`` is called once per frequency (a few microseconds). Over a block of frequencies
 the substitution is vectorised instead: ``n`` Python steps, each over every frequency of
-the block at once (:func:`_back_substitution`). :data:`_LOOP_MAX` frequencies is the
-crossover measured by ``python benchmarks/bench_exact.py`` (column ``L(jw)``, against a
-dense LAPACK solve of the same system). Both are backward stable; they agree to rounding
+the block at once (:func:`_back_substitution`). :data:`_LOOP_MAX` frequencies is below
+the crossover of the two that ``python benchmarks/bench_exact.py`` prints (its last table,
+"kernel paths per block"). Both are backward stable; they agree to rounding
 (``tests/unit/test_frequency_response_kernel.py``).
 """
 
@@ -122,16 +122,18 @@ def open_loop(model: ChannelModel, dynamic_pressure: float) -> OpenLoop:
 
 @dataclass(frozen=True)
 class SchurLoop:
-    """``L(s) = -gain * c (sI - T)^-1 b`` with ``A = Z T Z^H``, ``T`` upper triangular.
+    """``L(s) = -gain * c (sI - T)^-1 b`` with ``D^-1 A D = Z T Z^H``, ``T`` upper triangular.
+
+    ``D`` is the balancing of the state space (:func:`_balancing`), ``Z`` unitary.
 
     Attributes
     ----------
     T : ndarray of complex, shape (n, n)
-        Complex Schur form of the open-loop state matrix (1/s).
+        Complex Schur form of the balanced open-loop state matrix (1/s).
     b : ndarray of complex, shape (n,)
-        ``Z^H B``.
+        ``Z^H D^-1 B``.
     c : ndarray of complex, shape (n,)
-        ``C Z``.
+        ``C D Z``.
     gain : float
     """
 
@@ -183,8 +185,8 @@ def _balancing(loop: OpenLoop) -> FloatArray:
     with np.errstate(invalid="ignore", over="ignore"):  # an overflowing scale: see below
         _, (scale, _) = scipy.linalg.matrix_balance(system, permute=False, separate=True)
         d = np.asarray(scale[:n] / scale[n], dtype=float)
-    # a scale that overflows (a state coupled to nothing but a denormal entry) leaves the
-    # loop unbalanced rather than scaled by inf
+    # a scale that overflows or underflows (a state coupled to the rest only through a
+    # denormal entry) leaves the loop unbalanced rather than scaled by inf or 0
     return d if np.all(np.isfinite(d) & (d > 0.0)) else np.ones(n)
 
 
