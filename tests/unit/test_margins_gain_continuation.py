@@ -98,6 +98,7 @@ def test_coarse_continuation_starts_from_the_fine_ones_root(q, monkeypatch):
     """Synthetic channel: every gain and phase row's continued root is the same whether the
     long steps are tried first or not (COARSE = 1: the fine steps only), and whether they
     are 16 or 4 fine steps long."""
+    from servoelastic.margins import continuation
     from servoelastic.margins import crossing_roots as cr
     from servoelastic.margins.frequency_response import open_loop
     from servoelastic.margins.margins import loop_margins
@@ -109,18 +110,54 @@ def test_coarse_continuation_starts_from_the_fine_ones_root(q, monkeypatch):
     rows += [(cr.phase_continued_root, p.deg, p.frequency) for p in margins.phase_margins]
     assert rows
     coarse = [f(loop, m, w) for f, m, w in rows]
-    monkeypatch.setattr(cr, "COARSE", 4)
+    monkeypatch.setattr(continuation, "COARSE", 4)
     assert [f(loop, m, w) for f, m, w in rows] == coarse
-    monkeypatch.setattr(cr, "COARSE", 1)
+    monkeypatch.setattr(continuation, "COARSE", 1)
     assert [f(loop, m, w) for f, m, w in rows] == coarse
 
 
 def test_a_step_that_passes_close_to_another_root_is_not_clear():
     """Two roots 1 apart; branch 0 moves by 0.3 (clear at CLEAR_RATIO 0.25 only if
     0.3 < 0.25 * distance to the other root): not clear at distance 1, clear at 10."""
-    from servoelastic.margins.crossing_roots import _clear
+    from servoelastic.margins.continuation import clear
 
     near = np.array([[0.0 + 0j, 1.0], [0.3, 1.0]])
     far = np.array([[0.0 + 0j, 10.0], [0.3, 10.0]])
-    assert not _clear(near, 0)
-    assert _clear(far, 0)
+    assert not clear(near, 0)
+    assert clear(far, 0)
+
+
+@pytest.mark.parametrize("channel", ["pitch", "roll"])
+def test_shared_path_gives_each_rows_own_continuation(example, channel):
+    """The rows of one loop continued on one shared path (``continued_roots``, what the
+    study uses) start from the same nominal root as each row's own path
+    (``continued_root``), on every gain and phase row of the run's margin study: the start
+    is an eigenvalue of the same nominal matrix, so the two are compared exactly."""
+    from servoelastic.margins import continuation
+    from servoelastic.margins import crossing_roots as cr
+    from servoelastic.margins.frequency_response import open_loop
+    from servoelastic.margins.margins import loop_margins
+
+    models, _, qbars = example
+    rows = 0
+    for q in qbars:
+        loop = open_loop(models[channel], q)
+        margins = loop_margins(loop)
+        for factors, step, pairs in (
+            (
+                cr._gain_factors,
+                cr.GAIN_STEP_DB,
+                [(g.db, g.frequency) for g in margins.gain_margins],
+            ),
+            (
+                cr._phase_factors,
+                cr.PHASE_STEP_DEG,
+                [(p.deg, p.frequency) for p in margins.phase_margins],
+            ),
+        ):
+            spans, omegas = [s for s, _ in pairs], [w for _, w in pairs]
+            shared = continuation.continued_roots(loop, factors, spans, step, omegas)
+            own = [continuation.continued_root(loop, factors, s, step, w) for s, w in pairs]
+            assert shared == own, (q, pairs)
+            rows += len(pairs)
+    assert rows >= 40

@@ -36,12 +36,12 @@ it for a gain row.
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from dataclasses import replace
 from typing import TYPE_CHECKING
 
 import numpy as np
 
+from servoelastic.margins.continuation import continued_root, continued_roots
 from servoelastic.margins.frequency_response import OpenLoop
 from servoelastic.model.channel import ChannelModel
 from servoelastic.model.poles import participation_factors
@@ -68,15 +68,6 @@ PHASE_STEP_DEG = 2.0
 #: 1 dB steps give the names of :func:`gain_row_branch`.
 GAIN_STEP_DB = 0.3
 
-#: A continuation is first tried on steps this many times longer than the fine ones
-#: (:func:`_continued_root`); each step of the followed root that is not clear of the others
-#: by 1 / :data:`CLEAR_RATIO` times its move is split in :data:`SPLIT`, until every step is
-#: clear or the unclear ones are fine steps. A 160 dB gain-stabilised row of a 66-state
-#: loop (a 1 kHz bending mode of the 30-mode example) is 544 eigenproblems on the fine
-#: steps and a few tens this way.
-COARSE = 16
-SPLIT = 4
-CLEAR_RATIO = 0.25
 
 #: Points of the default naming grid, from 0 Pa to the row's dynamic pressure, when no
 #: sweep grid is given (the ``margins`` command on a case without ``analysis.dynamic_pressure``).
@@ -122,76 +113,6 @@ def root_label(loop: OpenLoop, factor: complex, omega: float) -> str:
     return max(totals, key=lambda name: totals[name])
 
 
-def _tracked(loop: OpenLoop, factors: np.ndarray) -> np.ndarray:
-    """Roots (1/s) of ``A + factors[k] gain B C`` in branch order (sweep tracker)."""
-    from servoelastic.stability.tracking import track
-
-    loop_product = loop.gain * np.outer(loop.B, loop.C)
-    stack = loop.A[None] + factors[:, None, None] * loop_product[None]
-    values = np.linalg.eigvals(stack).astype(complex)
-    return np.asarray(np.take_along_axis(values, track(values), axis=-1))
-
-
-def _clear(tracked: np.ndarray, j: int) -> bool:
-    """Every step of branch ``j`` is unambiguous (:func:`_unclear_steps` finds none)."""
-    return _unclear_steps(tracked, j).size == 0
-
-
-def _unclear_steps(tracked: np.ndarray, j: int) -> np.ndarray:
-    """The steps ``k`` (point ``k`` to ``k+1``) of branch ``j`` that are not unambiguous: it
-    moves by at least :data:`CLEAR_RATIO` of the distance from its last root to some other
-    root of the next point, or from its new root to some other root of the last point."""
-    if tracked.shape[1] < 2:
-        return np.zeros(0, dtype=np.intp)
-    old, new = tracked[:-1], tracked[1:]
-    move = np.abs(new[:, j] - old[:, j])
-    others = np.delete(np.arange(tracked.shape[1]), j)
-    ahead = np.min(np.abs(new[:, others] - old[:, j, None]), axis=1)
-    behind = np.min(np.abs(old[:, others] - new[:, j, None]), axis=1)
-    return np.flatnonzero(~(move < CLEAR_RATIO * np.minimum(ahead, behind)))
-
-
-def _continued_root(
-    loop: OpenLoop,
-    factor_of: Callable[[np.ndarray], np.ndarray],
-    span: float,
-    step: float,
-    omega: float,
-) -> complex:
-    """The root of ``A + factor_of(0) gain B C`` that the tracker follows, through the loops
-    ``A + factor_of(t) gain B C`` for ``t`` from 0 to ``span`` in steps of at most ``step``,
-    to the root nearest ``j omega`` (rad/s) at ``factor_of(span)``.
-
-    Tried first on steps :data:`COARSE` times longer: where every step of the followed
-    branch is unambiguous (:func:`_unclear_steps`) the start is kept; the unclear steps
-    longer than the fine ones are split in :data:`SPLIT` and the branch is tracked again,
-    until it is clear. Where an unclear step is already a fine one the continuation is redone
-    on the fine steps throughout, the definition (the cost of a continuation is its
-    eigenproblems, and most of a long path is clear on long steps).
-    """
-    fine = max(int(np.ceil(abs(span) / step)), 2) + 1
-    h = 1.0 / (fine - 1)  # the fine step, as a fraction of the path
-    u = np.linspace(0.0, 1.0, max(int(np.ceil(abs(span) / (COARSE * step))), 2) + 1)
-    while u.size < fine:
-        tracked = _tracked(loop, factor_of(span * u))
-        j = int(np.argmin(np.abs(tracked[-1] - 1j * omega)))
-        unclear = _unclear_steps(tracked, j)
-        if unclear.size == 0:
-            return complex(tracked[0, j])
-        lengths = u[unclear + 1] - u[unclear]
-        if np.any(lengths <= h * (1.0 + 1e-9)):
-            break  # a fine step is unclear: the fine path decides
-        pieces = np.minimum(SPLIT, np.ceil(lengths / h * (1.0 - 1e-9)).astype(int))
-        split = [
-            u[k] + length * np.arange(1, p) / p
-            for k, length, p in zip(unclear, lengths, pieces, strict=True)
-        ]
-        u = np.sort(np.concatenate([u, *split]))
-    tracked = _tracked(loop, factor_of(np.linspace(0.0, span, fine)))
-    j = int(np.argmin(np.abs(tracked[-1] - 1j * omega)))
-    return complex(tracked[0, j])
-
-
 def _gain_factors(db: np.ndarray) -> np.ndarray:
     return np.asarray(10.0 ** (db / 20.0))
 
@@ -209,7 +130,7 @@ def gain_continued_root(loop: OpenLoop, db: float, omega: float) -> complex:
     :data:`GAIN_STEP_DB` in ``20 log10 f`` by the sweep's tracker on eigenvalues alone, as
     :func:`phase_continued_root` follows a rotation.
     """
-    return _continued_root(loop, _gain_factors, db, GAIN_STEP_DB, omega)
+    return continued_root(loop, _gain_factors, db, GAIN_STEP_DB, omega)
 
 
 def phase_continued_root(loop: OpenLoop, phase_margin_deg: float, omega: float) -> complex:
@@ -225,7 +146,7 @@ def phase_continued_root(loop: OpenLoop, phase_margin_deg: float, omega: float) 
     margins near 180 deg), and its eigenvector turns with it, while along a fine path each
     step is a small perturbation that the tracker follows without ambiguity.
     """
-    return _continued_root(loop, _phase_factors, phase_margin_deg, PHASE_STEP_DEG, omega)
+    return continued_root(loop, _phase_factors, phase_margin_deg, PHASE_STEP_DEG, omega)
 
 
 def naming_path(grid: FloatArray | None, dynamic_pressure: float) -> tuple[FloatArray, int]:
@@ -288,14 +209,14 @@ def _gain_row_name(
     sweep: RootSweep,
     index: int,
     loop: OpenLoop,
-    db: float,
-    omega: float,
+    row: tuple[float, float, complex],
     path: FloatArray,
 ) -> str:
     # the continuation's name where its label is the only branch of its mode; a label with
     # siblings ("bending-1" and "bending-1 #2": the two planes of a spinning vehicle, the
     # actuators) is told apart by the path taken, so those rows take the definition's sweep
-    name = _name_at(sweep, index, gain_continued_root(loop, db, omega))
+    db, omega, start = row
+    name = _name_at(sweep, index, start)
     if _siblings(sweep.branch_labels, name):
         return gain_row_branch(model, loop.dynamic_pressure, db, omega, path)
     return name
@@ -341,16 +262,21 @@ def name_crossings(
     path, index = naming_path(grid, q)
     # one nominal sweep names the starting roots of every row's continuation
     sweep = sweep_roots(model, path) if nominal is None else nominal.sweep_to(path)
+    # every gain row's continuation on one shared path, and every phase row's on another
+    gains = margins.gain_margins
+    starts = continued_roots(
+        loop, _gain_factors, [g.db for g in gains], GAIN_STEP_DB, [g.frequency for g in gains]
+    )
     gain_rows = tuple(
-        replace(g, branch=_gain_row_name(model, sweep, index, loop, g.db, g.frequency, path))
-        for g in margins.gain_margins
+        replace(g, branch=_gain_row_name(model, sweep, index, loop, (g.db, g.frequency, r), path))
+        for g, r in zip(gains, starts, strict=True)
+    )
+    phases = margins.phase_margins
+    starts = continued_roots(
+        loop, _phase_factors, [p.deg for p in phases], PHASE_STEP_DEG, [p.frequency for p in phases]
     )
     phase_rows = tuple(
-        replace(
-            p,
-            branch=_name_at(sweep, index, phase_continued_root(loop, p.deg, p.frequency)),
-        )
-        for p in margins.phase_margins
+        replace(p, branch=_name_at(sweep, index, r)) for p, r in zip(phases, starts, strict=True)
     )
     return replace(margins, gain_margins=gain_rows, phase_margins=phase_rows)
 
