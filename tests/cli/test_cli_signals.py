@@ -39,8 +39,8 @@ if stage == "computing":
 elif stage == "writing":
     import servoelastic.report.output as output
     write_plots = output.write_plots
-    def slow_plots(result, directory, workers=None):
-        names = write_plots(result, directory, workers)
+    def slow_plots(result, directory, *pool):
+        names = write_plots(result, directory, *pool)
         arrive()
         return names
     output.write_plots = slow_plots
@@ -180,3 +180,57 @@ def test_two_concurrent_runs_into_one_folder(tmp_path: Path) -> None:
     files = json.loads((out / "results.json").read_text())["files"]
     assert all((out / name).is_file() for name in files)
     assert sorted(p.name for p in tmp_path.iterdir() if p.name.startswith(".")) == []
+
+
+@pytest.mark.skipif(not Path("/proc/self/status").exists(), reason="needs Linux /proc")
+@pytest.mark.parametrize("signum", [signal.SIGINT, signal.SIGTERM])
+def test_signal_while_computing_with_figure_workers(tmp_path: Path, signum: int) -> None:
+    """``--plot-workers 2`` starts its figure workers before the analysis: interrupted while
+    computing, the run still ends with one line and 128 + signal, the previous results
+    intact, and no worker left running (the process group is empty afterwards)."""
+    parent = tmp_path / "results"
+    parent.mkdir()
+    out = previous_results(parent)
+    process = start(
+        tmp_path, "computing", "run", "--quiet", "--plot-workers", "2", "--out", str(out)
+    )
+    wait_for(tmp_path / "ready-computing", process)
+    deadline = time.monotonic() + 30
+    while not (server := _children_of(process.pid)) and time.monotonic() < deadline:
+        time.sleep(0.05)
+    assert server, "the figure workers' server was not started before the analysis"
+    workers = [w for pid in server for w in _children_of(pid)]
+    process.send_signal(signum)
+    _, stderr = process.communicate(timeout=60)
+    assert process.returncode == 128 + signum, stderr
+    expected = "interrupted" if signum == signal.SIGINT else "terminated"
+    assert stderr.strip() == expected, stderr
+    assert (out / "results.json").read_text() == '{"previous": true}'
+    assert sorted(p.name for p in parent.iterdir()) == ["out"]
+    deadline = time.monotonic() + 10
+    while any(_alive(pid) for pid in server + workers) and time.monotonic() < deadline:
+        time.sleep(0.05)
+    assert not any(_alive(pid) for pid in server + workers)
+
+
+def _alive(pid: int) -> bool:
+    """``pid`` runs and is not a zombie (Linux /proc)."""
+    try:
+        state = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0]
+    except (OSError, IndexError):
+        return False
+    return state != "Z"
+
+
+def _children_of(pid: int) -> list[int]:
+    """Processes whose parent is ``pid`` (Linux /proc; empty elsewhere)."""
+    found = []
+    for status in Path("/proc").glob("[0-9]*/status"):
+        try:
+            text = status.read_text()
+        except OSError:
+            continue
+        for line in text.splitlines():
+            if line.startswith("PPid:") and int(line.split()[1]) == pid:
+                found.append(int(status.parent.name))
+    return found

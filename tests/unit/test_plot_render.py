@@ -94,3 +94,52 @@ def test_envelope_figure_drops_only_identical_mirrored_rows() -> None:
     own = point(4.0, tuple(["crossings"]), tuple(["crossings"]))  # equal, not the same
     differs: Any = SimpleNamespace(envelope=Envelope((*same, own)), channels=channels)
     assert _unmirrored(differs) is differs.envelope
+
+
+def test_a_pool_started_early_renders_twice_and_closes(tmp_path: Path) -> None:
+    """A :class:`FigurePool` made before the figures exist (as ``run --plot-workers`` makes
+    it, before the analysis) renders the same files as in-process, can render again, and
+    leaves no worker running once closed."""
+    import multiprocessing
+
+    from servoelastic.plot.render import FigurePool
+
+    local = tmp_path / "local"
+    local.mkdir()
+    render_all(JOBS, local, workers=1)
+    with FigurePool(2) as pool:
+        for name in ("first", "second"):
+            out = tmp_path / name
+            out.mkdir()
+            assert render_all(JOBS, out, pool=pool) == [job.file for job in JOBS]
+            for job in JOBS:
+                assert _size(out / job.file) == _size(local / job.file)
+        workers = multiprocessing.active_children()
+    assert workers and not any(w.is_alive() for w in workers)
+
+
+def test_a_pool_whose_workers_die_falls_back_in_process(tmp_path: Path) -> None:
+    """A broken pool (a worker killed) still gives every figure, drawn in-process."""
+    import os
+    import signal
+
+    from servoelastic.plot.render import FigurePool
+
+    with FigurePool(2) as pool:
+        pool._warming.join()
+        for child in pool._pool._processes.values():
+            os.kill(child.pid, signal.SIGKILL)
+        assert render_all(JOBS, tmp_path, pool=pool) == [job.file for job in JOBS]
+    assert sorted(p.name for p in tmp_path.iterdir()) == sorted(job.file for job in JOBS)
+
+
+def test_workers_that_never_started_fall_back_in_process(tmp_path: Path) -> None:
+    """Launching the workers failed (recorded by the pool's start-up thread): the figures
+    are drawn in-process, every file written, no error."""
+    from servoelastic.plot.render import FigurePool
+
+    with FigurePool(2) as pool:
+        pool._warming.join()
+        pool._failed = OSError("no forkserver here")
+        assert render_all(JOBS, tmp_path, pool=pool) == [job.file for job in JOBS]
+    assert sorted(p.name for p in tmp_path.iterdir()) == sorted(job.file for job in JOBS)

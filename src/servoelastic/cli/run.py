@@ -11,7 +11,7 @@ import re
 from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import typer
 from rich.markup import escape
@@ -25,6 +25,9 @@ from servoelastic.cli.common import (
     user_errors,
 )
 from servoelastic.pipeline import Progress
+
+if TYPE_CHECKING:
+    from servoelastic.plot.render import FigurePool
 
 
 def command(
@@ -89,7 +92,7 @@ def command(
     with user_errors():
         check_runnable(vehicle)
         check_target(target, "--out")
-    with holding(target, "--out"), user_errors():
+    with holding(target, "--out"), user_errors(), _figure_pool(1 if no_plots else workers) as pool:
         with _progress(quiet) as progress:
             result = run_pipeline(vehicle, progress)
         for message in result.warnings:  # recorded by the pipeline, shown once each
@@ -110,11 +113,26 @@ def command(
                 CaseSource(None if case is None else str(case), tuple(overrides)),
                 plots=not no_plots,
                 plot_workers=workers,
+                plot_pool=pool,
             )
     if not quiet:
         print_summary(results)
         _print_trajectory(results)
         console.print(f"results in {target}/ (report.md, report.html, results.json)")
+
+
+@contextmanager
+def _figure_pool(workers: int) -> Iterator[FigurePool | None]:
+    """Figure workers started now, so that their start-up overlaps the analysis (``None``
+    for one worker or one usable CPU: the figures are drawn in-process)."""
+    from servoelastic.plot.render import FigurePool, usable_cpus
+
+    count = min(workers, usable_cpus())
+    if count <= 1:
+        yield None
+        return
+    with FigurePool(count) as pool:
+        yield pool
 
 
 #: The most figure worker processes ``--plot-workers`` accepts.

@@ -10,8 +10,9 @@ forked from a process that has other threads running (the CLI's progress spinner
 
 Parallel rendering shortens the wall time, not the CPU time: the server's start-up costs
 more CPU than matplotlib's import in the main process, so by default (:data:`WORKERS`) the
-figures are drawn in-process; ``render_all(..., workers=2)`` uses the pool
-(docs/performance.md).
+figures are drawn in-process; ``render_all(..., workers=2)`` uses a pool, and a
+:class:`FigurePool` started at the beginning of a run (``servoelastic run --plot-workers``)
+has its start-up overlap the analysis (docs/performance.md).
 """
 
 from __future__ import annotations
@@ -112,41 +113,101 @@ def usable_cpus() -> int:
 
 
 def render_all(
-    jobs: Sequence[FigureJob], directory: str | Path, workers: int | None = None
+    jobs: Sequence[FigureJob],
+    directory: str | Path,
+    workers: int | None = None,
+    pool: FigurePool | None = None,
 ) -> list[str]:
     """Render every job into ``directory``; returns the file names in the order of ``jobs``.
 
-    In-process when there is only one job, one usable CPU or ``workers <= 1`` (the default,
-    :data:`WORKERS`); otherwise in ``workers`` processes, all in-process again if the pool
+    On ``pool`` when given (started earlier, :class:`FigurePool`); otherwise in-process when
+    there is only one job, one usable CPU or ``workers <= 1`` (the default,
+    :data:`WORKERS`), else in ``workers`` processes. All in-process again if the pool
     breaks. An interruption (Ctrl-C, SIGTERM) cancels the jobs not started and waits for
     the running ones, so no worker writes into a directory being removed.
     """
-    workers = min(WORKERS if workers is None else workers, len(jobs), usable_cpus())
-    if workers <= 1:
-        return _render_here(jobs, directory)
-    import multiprocessing
-    from concurrent.futures import ProcessPoolExecutor
-    from multiprocessing.reduction import ForkingPickler
-
-    # results hold read-only mappings (MappingProxyType), which pickle cannot copy;
-    # multiprocessing's own pickler sends them as plain dicts re-wrapped on arrival
-    ForkingPickler.register(MappingProxyType, _reduce_mapping_proxy)
-    context = multiprocessing.get_context("forkserver")
-    context.set_forkserver_preload(PRELOAD)
+    if pool is None:
+        workers = min(WORKERS if workers is None else workers, len(jobs), usable_cpus())
+        if workers <= 1:
+            return _render_here(jobs, directory)
+        with FigurePool(workers) as own:
+            return render_all(jobs, directory, pool=own)
     from concurrent.futures.process import BrokenProcessPool
 
-    pool = ProcessPoolExecutor(max_workers=workers, mp_context=context, initializer=_quiet)
     try:
-        futures = [pool.submit(render, job, str(directory)) for job in jobs]
-        names = [future.result() for future in futures]
+        return pool.render(jobs, directory)
     except BrokenProcessPool:  # a worker could not start or died: draw them here instead
-        pool.shutdown(wait=True, cancel_futures=True)
+        pool.close(cancel=True)
         return _render_here(jobs, directory)
     except BaseException:
-        pool.shutdown(wait=True, cancel_futures=True)
+        pool.close(cancel=True)
         raise
-    pool.shutdown(wait=True)
-    return names
+
+
+class FigurePool:
+    """Worker processes for the figures, started before the figures are ready.
+
+    Made at the start of a run (``servoelastic run --plot-workers N``), the ``forkserver``'s
+    fresh interpreter and its workers import numpy, matplotlib and the plot modules
+    (:data:`PRELOAD`) while the analysis computes, on the other cores; when the figures are
+    ready the workers only draw. A context manager: leaving it shuts the workers down,
+    cancelling the jobs not started if it is left by an exception.
+
+    Parameters
+    ----------
+    workers : int
+        Worker processes (at least 2 to be useful; the caller caps it by the CPUs).
+    """
+
+    def __init__(self, workers: int) -> None:
+        import multiprocessing
+        import threading
+        from concurrent.futures import ProcessPoolExecutor
+        from multiprocessing.reduction import ForkingPickler
+
+        # results hold read-only mappings (MappingProxyType), which pickle cannot copy;
+        # multiprocessing's own pickler sends them as plain dicts re-wrapped on arrival
+        ForkingPickler.register(MappingProxyType, _reduce_mapping_proxy)
+        context = multiprocessing.get_context("forkserver")
+        context.set_forkserver_preload(PRELOAD)
+        self.workers = int(workers)
+        self._pool = ProcessPoolExecutor(
+            max_workers=self.workers, mp_context=context, initializer=_ready_worker
+        )
+        self._failed: BaseException | None = None
+
+        def warm() -> None:
+            # the first submit launches the workers, and each launch waits for the server
+            # to have imported PRELOAD: done on this thread, the caller goes on meanwhile
+            try:
+                for _ in range(self.workers):
+                    self._pool.submit(os.getpid)
+            except BaseException as exc:  # render reports it as a broken pool
+                self._failed = exc
+
+        self._warming = threading.Thread(target=warm, name="figure-workers", daemon=True)
+        self._warming.start()
+
+    def render(self, jobs: Sequence[FigureJob], directory: str | Path) -> list[str]:
+        """Render ``jobs`` on the workers; the file names in the order of ``jobs``."""
+        self._warming.join()
+        if self._failed is not None:  # the workers could not start: the caller draws here
+            from concurrent.futures.process import BrokenProcessPool
+
+            raise BrokenProcessPool("the figure workers did not start") from self._failed
+        futures = [self._pool.submit(render, job, str(directory)) for job in jobs]
+        return [future.result() for future in futures]
+
+    def close(self, cancel: bool = False) -> None:
+        """Shut the workers down (waiting for running jobs; ``cancel``: drop queued ones)."""
+        self._warming.join()
+        self._pool.shutdown(wait=True, cancel_futures=cancel)
+
+    def __enter__(self) -> FigurePool:
+        return self
+
+    def __exit__(self, kind: object, value: object, traceback: object) -> None:
+        self.close(cancel=kind is not None)
 
 
 def _render_here(jobs: Sequence[FigureJob], directory: str | Path) -> list[str]:
@@ -174,6 +235,22 @@ def _mapping_proxy(items: dict[Any, Any]) -> MappingProxyType[Any, Any]:
     return MappingProxyType(items)
 
 
+def _ready_worker() -> None:
+    """A worker's start: Ctrl-C left to the main process (:func:`_quiet`), and one small
+    figure drawn, so the font cache and the text layout are warm before the first job (the
+    worker starts while the analysis computes)."""
+    _quiet()
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    figure = Figure(figsize=(1.0, 1.0), dpi=DPI)
+    axes = figure.add_subplot()
+    axes.plot([0.0, 1.0], [0.0, 1.0], label="warm")
+    axes.legend()
+    axes.set_xlabel("qbar (kPa)")
+    FigureCanvasAgg(figure).draw()
+
+
 def _quiet() -> None:
     # Ctrl-C reaches the whole process group: the main process handles it (cancels and
     # waits, see render_all); a worker leaves it alone rather than die with a traceback
@@ -189,6 +266,7 @@ __all__ = [
     "RC_PARAMS",
     "WORKERS",
     "FigureJob",
+    "FigurePool",
     "render",
     "render_all",
     "save",

@@ -18,7 +18,7 @@ from servoelastic.report.writer import write_atomically
 
 if TYPE_CHECKING:
     from servoelastic.envelope import Envelope
-    from servoelastic.plot.render import FigureJob
+    from servoelastic.plot.render import FigureJob, FigurePool
 
 
 def write_run(
@@ -27,6 +27,7 @@ def write_run(
     source: CaseSource,
     plots: bool = True,
     plot_workers: int | None = None,
+    plot_pool: FigurePool | None = None,
 ) -> dict[str, Any]:
     """Write a run's output directory and return the ``results.json`` dict.
 
@@ -43,6 +44,9 @@ def write_run(
     plot_workers : int, optional
         Processes that draw the figures (``servoelastic run --plot-workers``); default
         :data:`servoelastic.plot.render.WORKERS`, in this process.
+    plot_pool : FigurePool, optional
+        Figure workers started earlier (the CLI starts them before the analysis); used
+        instead of ``plot_workers``.
 
     Raises
     ------
@@ -52,7 +56,7 @@ def write_run(
     written: dict[str, Any] = {}
 
     def fill(directory: Path) -> None:
-        written.update(write_files(result, directory, source, plots, plot_workers))
+        written.update(write_files(result, directory, source, plots, plot_workers, plot_pool))
 
     write_atomically(target, fill)
     return written
@@ -64,9 +68,11 @@ def write_files(
     source: CaseSource,
     plots: bool = True,
     plot_workers: int | None = None,
+    plot_pool: FigurePool | None = None,
 ) -> dict[str, Any]:
     """Write every output file into an existing ``directory`` (not atomic by itself);
-    ``plots=False`` writes no PNG figures; ``plot_workers`` as in :func:`write_run`."""
+    ``plots=False`` writes no PNG figures; ``plot_workers`` and ``plot_pool`` as in
+    :func:`write_run`."""
     from servoelastic.cli.common import to_json
     from servoelastic.report.content import report_blocks
     from servoelastic.report.csv import write_roots_csv, write_roots_npz
@@ -85,7 +91,7 @@ def write_files(
         write_envelope_csv(directory / "envelope.csv", result.envelope)
         files.append("envelope.csv")
     files += write_trajectory_files(result, directory)
-    figures = write_plots(result, directory, plot_workers) if plots else []
+    figures = write_plots(result, directory, plot_workers, plot_pool) if plots else []
     files += figures
     files += ["results.json", "report.md", "report.html"]
     results = results_dict(result, source, files)
@@ -101,13 +107,18 @@ def write_files(
     return data
 
 
-def write_plots(result: RunResult, directory: Path, workers: int | None = None) -> list[str]:
+def write_plots(
+    result: RunResult,
+    directory: Path,
+    workers: int | None = None,
+    pool: FigurePool | None = None,
+) -> list[str]:
     """Save the PNG figures of a run (:func:`figure_jobs`) and return their file names:
-    drawn in this process, or in ``workers`` processes when more than one
+    drawn in this process, on ``pool``, or in ``workers`` processes when more than one
     (:func:`servoelastic.plot.render.render_all`)."""
     from servoelastic.plot.render import render_all
 
-    return render_all(figure_jobs(result), directory, workers)
+    return render_all(figure_jobs(result), directory, workers, pool)
 
 
 def figure_jobs(result: RunResult) -> list[FigureJob]:
