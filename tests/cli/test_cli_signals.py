@@ -99,12 +99,19 @@ def test_signal_while_running(tmp_path: Path, stage: str, signum: int) -> None:
     wait_for(tmp_path / f"ready-{stage}", process)
     if stage == "writing":
         assert any(p.name.startswith(".out.partial-") for p in parent.iterdir())
+    interrupt_cleanly(process, signum, parent)
+
+
+def interrupt_cleanly(process: subprocess.Popen[str], signum: int, parent: Path) -> None:
+    """Send ``signum``; the run must end with one line (``interrupted``/``terminated``) and
+    128 + signal, the previous results in ``parent / "out"`` byte for byte, nothing else
+    left beside them."""
     process.send_signal(signum)
     _, stderr = process.communicate(timeout=60)
     assert process.returncode == 128 + signum, stderr
     expected = "interrupted" if signum == signal.SIGINT else "terminated"
     assert stderr.strip() == expected, stderr
-    assert (out / "results.json").read_text() == '{"previous": true}'
+    assert (parent / "out" / "results.json").read_text() == '{"previous": true}'
     assert sorted(p.name for p in parent.iterdir()) == ["out"]
 
 
@@ -200,13 +207,7 @@ def test_signal_while_computing_with_figure_workers(tmp_path: Path, signum: int)
         time.sleep(0.05)
     assert server, "the figure workers' server was not started before the analysis"
     workers = [w for pid in server for w in _children_of(pid)]
-    process.send_signal(signum)
-    _, stderr = process.communicate(timeout=60)
-    assert process.returncode == 128 + signum, stderr
-    expected = "interrupted" if signum == signal.SIGINT else "terminated"
-    assert stderr.strip() == expected, stderr
-    assert (out / "results.json").read_text() == '{"previous": true}'
-    assert sorted(p.name for p in parent.iterdir()) == ["out"]
+    interrupt_cleanly(process, signum, parent)
     deadline = time.monotonic() + 10
     while any(_alive(pid) for pid in server + workers) and time.monotonic() < deadline:
         time.sleep(0.05)
