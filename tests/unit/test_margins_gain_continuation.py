@@ -119,12 +119,12 @@ def test_coarse_continuation_starts_from_the_fine_ones_root(q, monkeypatch):
 def test_a_step_that_passes_close_to_another_root_is_not_clear():
     """Two roots 1 apart; branch 0 moves by 0.3 (clear at CLEAR_RATIO 0.25 only if
     0.3 < 0.25 * distance to the other root): not clear at distance 1, clear at 10."""
-    from servoelastic.margins.continuation import clear
+    from servoelastic.margins.continuation import unclear_steps
 
     near = np.array([[0.0 + 0j, 1.0], [0.3, 1.0]])
     far = np.array([[0.0 + 0j, 10.0], [0.3, 10.0]])
-    assert not clear(near, 0)
-    assert clear(far, 0)
+    assert unclear_steps(near, 0).tolist() == [0]
+    assert unclear_steps(far, 0).size == 0
 
 
 @pytest.mark.parametrize("channel", ["pitch", "roll"])

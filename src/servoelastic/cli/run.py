@@ -112,7 +112,6 @@ def command(
                 target,
                 CaseSource(None if case is None else str(case), tuple(overrides)),
                 plots=not no_plots,
-                plot_workers=workers,
                 plot_pool=pool,
             )
     if not quiet:

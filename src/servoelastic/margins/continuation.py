@@ -46,11 +46,6 @@ def tracked_roots(loop: OpenLoop, factors: np.ndarray) -> np.ndarray:
     return np.asarray(np.take_along_axis(values, track(values), axis=-1))
 
 
-def clear(tracked: np.ndarray, j: int) -> bool:
-    """Every step of branch ``j`` is unambiguous (:func:`unclear_steps` finds none)."""
-    return unclear_steps(tracked, j).size == 0
-
-
 def unclear_steps(tracked: np.ndarray, j: int) -> np.ndarray:
     """The steps ``k`` (point ``k`` to ``k+1``) of branch ``j`` that are not unambiguous: it
     moves by at least :data:`CLEAR_RATIO` of the distance from its last root to some other
@@ -77,23 +72,10 @@ def continued_root(
     longer than the fine ones are split in :data:`SPLIT` and the branch is tracked again,
     until it is clear. Where an unclear step is already a fine one the continuation is redone
     on the fine steps throughout, the definition (the cost of a continuation is its
-    eigenproblems, and most of a long path is clear on long steps).
+    eigenproblems, and most of a long path is clear on long steps). One row of
+    :func:`continued_roots`.
     """
-    fine = max(int(np.ceil(abs(span) / step)), 2) + 1
-    h = 1.0 / (fine - 1)  # the fine step, as a fraction of the path
-    u = np.linspace(0.0, 1.0, max(int(np.ceil(abs(span) / (COARSE * step))), 2) + 1)
-    while u.size < fine:
-        tracked = tracked_roots(loop, factor_of(span * u))
-        j = int(np.argmin(np.abs(tracked[-1] - 1j * omega)))
-        unclear = unclear_steps(tracked, j)
-        if unclear.size == 0:
-            return complex(tracked[0, j])
-        if np.any(u[unclear + 1] - u[unclear] <= h * (1.0 + 1e-9)):
-            break  # a fine step is unclear: the fine path decides
-        u = _split(u, unclear, h)
-    tracked = tracked_roots(loop, factor_of(np.linspace(0.0, span, fine)))
-    j = int(np.argmin(np.abs(tracked[-1] - 1j * omega)))
-    return complex(tracked[0, j])
+    return continued_roots(loop, factor_of, [span], step, [omega])[0]
 
 
 def continued_roots(
@@ -109,8 +91,9 @@ def continued_roots(
     The path runs from 0 to the farthest row's ``t`` (rows with ``t < 0`` on a second one)
     and holds every row's end. Each row is checked on its own part of the path, from 0 to its
     end: its start is kept where its followed root is clear there; the unclear steps of the
-    rows not yet clear are split, longest first, as :func:`continued_root` splits one row's.
-    A row whose unclear step is already a fine one takes its own :func:`continued_root`.
+    rows not yet clear are split (the unclear steps of one row, for a single row). A row
+    whose unclear step is already a fine one takes its own path, alone; alone, the fine
+    path throughout.
     """
     out: list[complex | None] = [None] * len(spans)
     for sign in (1.0, -1.0):
@@ -118,11 +101,7 @@ def continued_roots(
         if not rows:
             continue
         far = max(abs(float(spans[i])) for i in rows)
-        if far == 0.0:
-            for i in rows:  # zero-length paths: as continued_root makes them
-                out[i] = continued_root(loop, factor_of, 0.0, step, float(omegas[i]))
-            continue
-        ends = {i: abs(float(spans[i])) / far for i in rows}
+        ends = {i: abs(float(spans[i])) / far if far > 0.0 else 1.0 for i in rows}
         fine = max(int(np.ceil(far / step)), 2) + 1
         h = 1.0 / (fine - 1)
         u = np.linspace(0.0, 1.0, max(int(np.ceil(far / (COARSE * step))), 2) + 1)
@@ -139,18 +118,31 @@ def continued_roots(
                 if unclear.size == 0:
                     out[i] = complex(tracked[0, j])
                 elif np.all(u[unclear + 1] - u[unclear] > h * (1.0 + 1e-9)):
-                    split.extend(int(k) for k in unclear)
+                    split.extend(unclear.tolist())
                     still.append(i)
             # rows with an unclear fine step leave the shared path (their own path below)
             pending = still
             if pending:
                 u = _split(u, np.unique(np.asarray(split, dtype=np.intp)), h)
+    # the rows left: alone on their own paths; a row alone, the fine path
+    alone = _fine_root if len(spans) == 1 else continued_root
     return [
         value
         if value is not None
-        else continued_root(loop, factor_of, float(spans[i]), step, float(omegas[i]))
+        else alone(loop, factor_of, float(spans[i]), step, float(omegas[i]))
         for i, value in enumerate(out)
     ]
+
+
+def _fine_root(
+    loop: OpenLoop, factor_of: Factors, span: float, step: float, omega: float
+) -> complex:
+    """The tracked start of the root nearest ``j omega`` at ``span`` on the fine steps
+    throughout (at most ``step``), the definition :func:`continued_root` falls back to."""
+    fine = max(int(np.ceil(abs(span) / step)), 2) + 1
+    tracked = tracked_roots(loop, factor_of(np.linspace(0.0, span, fine)))
+    j = int(np.argmin(np.abs(tracked[-1] - 1j * omega)))
+    return complex(tracked[0, j])
 
 
 def _split(u: np.ndarray, steps: np.ndarray, h: float) -> np.ndarray:
@@ -169,7 +161,6 @@ __all__ = [
     "CLEAR_RATIO",
     "COARSE",
     "SPLIT",
-    "clear",
     "continued_root",
     "continued_roots",
     "tracked_roots",

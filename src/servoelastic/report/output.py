@@ -26,7 +26,6 @@ def write_run(
     target: Path,
     source: CaseSource,
     plots: bool = True,
-    plot_workers: int | None = None,
     plot_pool: FigurePool | None = None,
 ) -> dict[str, Any]:
     """Write a run's output directory and return the ``results.json`` dict.
@@ -41,12 +40,10 @@ def write_run(
         Case file and overrides, recorded in ``results.json``.
     plots : bool
         ``False``: no PNG figures (``servoelastic run --no-plots``); the report says so.
-    plot_workers : int, optional
-        Processes that draw the figures (``servoelastic run --plot-workers``); default
-        :data:`servoelastic.plot.render.WORKERS`, in this process.
     plot_pool : FigurePool, optional
-        Figure workers started earlier (the CLI starts them before the analysis); used
-        instead of ``plot_workers``.
+        Figure worker processes started earlier (``servoelastic run --plot-workers`` starts
+        them before the analysis); without, the figures are drawn as
+        :data:`servoelastic.plot.render.WORKERS` says, in this process.
 
     Raises
     ------
@@ -56,7 +53,7 @@ def write_run(
     written: dict[str, Any] = {}
 
     def fill(directory: Path) -> None:
-        written.update(write_files(result, directory, source, plots, plot_workers, plot_pool))
+        written.update(write_files(result, directory, source, plots, plot_pool))
 
     write_atomically(target, fill)
     return written
@@ -67,12 +64,10 @@ def write_files(
     directory: Path,
     source: CaseSource,
     plots: bool = True,
-    plot_workers: int | None = None,
     plot_pool: FigurePool | None = None,
 ) -> dict[str, Any]:
     """Write every output file into an existing ``directory`` (not atomic by itself);
-    ``plots=False`` writes no PNG figures; ``plot_workers`` and ``plot_pool`` as in
-    :func:`write_run`."""
+    ``plots=False`` writes no PNG figures; ``plot_pool`` as in :func:`write_run`."""
     from servoelastic.cli.common import to_json
     from servoelastic.report.content import report_blocks
     from servoelastic.report.csv import write_roots_csv, write_roots_npz
@@ -91,7 +86,7 @@ def write_files(
         write_envelope_csv(directory / "envelope.csv", result.envelope)
         files.append("envelope.csv")
     files += write_trajectory_files(result, directory)
-    figures = write_plots(result, directory, plot_workers, plot_pool) if plots else []
+    figures = write_plots(result, directory, plot_pool) if plots else []
     files += figures
     files += ["results.json", "report.md", "report.html"]
     results = results_dict(result, source, files)
@@ -107,18 +102,13 @@ def write_files(
     return data
 
 
-def write_plots(
-    result: RunResult,
-    directory: Path,
-    workers: int | None = None,
-    pool: FigurePool | None = None,
-) -> list[str]:
+def write_plots(result: RunResult, directory: Path, pool: FigurePool | None = None) -> list[str]:
     """Save the PNG figures of a run (:func:`figure_jobs`) and return their file names:
-    drawn in this process, on ``pool``, or in ``workers`` processes when more than one
-    (:func:`servoelastic.plot.render.render_all`)."""
+    drawn on ``pool`` when given, else as :data:`~servoelastic.plot.render.WORKERS` says (in
+    this process; :func:`servoelastic.plot.render.render_all`)."""
     from servoelastic.plot.render import render_all
 
-    return render_all(figure_jobs(result), directory, workers, pool)
+    return render_all(figure_jobs(result), directory, pool=pool)
 
 
 def figure_jobs(result: RunResult) -> list[FigureJob]:
