@@ -101,3 +101,53 @@ def test_without_inputs_the_response_is_null(tmp_path):
     assert results["response"] is None
     assert "Response and loads" not in (out / "report.md").read_text()
     assert not (out / "response.csv").exists()
+
+
+def test_the_verdict_judges_the_loads_with_the_factor_of_safety(run_out):
+    # results.json's verdict recomputed from its own response section: the envelope's
+    # largest |M| per station, capacity / (1.4 |M|) - 1 (NASA-STD-5001's ultimate factor)
+    results = json.loads((run_out / "results.json").read_text())
+    loads = results["verdict"]["loads"]
+    response = results["response"]["loads"]
+    env = response["bending_moment_envelope"]
+    peak = np.maximum(np.abs(env["maximum"]), np.abs(env["minimum"]))
+    capacity = np.array(response["bending_capacity"])
+    assert loads["factor_of_safety"] == 1.4
+    margin = np.array(loads["margin_of_safety"][1:-1], dtype=float)
+    np.testing.assert_allclose(margin, capacity[1:-1] / (1.4 * peak[1:-1]) - 1.0, rtol=1e-12)
+    assert loads["pass"] is True and loads["reasons"] == []
+    report = (run_out / "report.md").read_text()
+    assert "Loads: the least margin of safety over the gusts and commands is" in report
+
+
+def test_a_failing_load_fails_the_run_under_strict_and_the_line_says_where(tmp_path):
+    out = tmp_path / "out"
+    small = [
+        "--set", "structure.bending_capacity=[10, 20, 30, 40, 50, 50, 40, 30, 10]",
+        "--set", "requirements.load_factor_of_safety=1.25",
+    ]  # fmt: skip
+    done = servoelastic("run", "--out", str(out), "--no-plots", "--strict", *CASE, *small)
+    assert done.returncode == 1, done.stderr
+    results = json.loads((out / "results.json").read_text())
+    jsonschema.validate(results, results_schema())
+    loads = results["verdict"]["loads"]
+    assert loads["pass"] is False and results["verdict"]["pass"] is False
+    worst = loads["minimum_margin_of_safety"]
+    assert worst["value"] == pytest.approx(
+        worst["bending_capacity"] / (1.25 * worst["peak_bending_moment"]) - 1.0, rel=1e-12
+    )
+    line = done.stdout.strip().splitlines()[-1]
+    assert line.startswith("verdict: FAIL") and "response: " in line, line
+    assert f"at {worst['station']:.3g} m (t = {worst['time']:.3g} s) x 1.25 exceeds" in line
+    assert "FAIL" in (out / "report.md").read_text().split("## Verdict")[1].split("##")[0]
+
+
+def test_without_a_capacity_the_report_says_the_loads_are_not_judged(tmp_path):
+    out = tmp_path / "out"
+    case = [a for a in CASE if not a.startswith("structure.bending_capacity")]
+    case = [a for i, a in enumerate(case) if not (a == "--set" and case[i + 1] == "--set")]
+    done = servoelastic("run", "--out", str(out), "--no-plots", *case)
+    assert done.returncode in (0, 1), done.stderr
+    results = json.loads((out / "results.json").read_text())
+    assert results["verdict"]["loads"]["pass"] is None
+    assert "no capacity given: loads not judged" in (out / "report.md").read_text()

@@ -42,6 +42,8 @@ class ResponseAnalysis:
     mass, cg_station : float
         kg, m.
     warnings : tuple of str
+    body_length : float
+        m, nose tip to tail end (the gusts' transit along the body).
     """
 
     events: EventResponse
@@ -54,6 +56,7 @@ class ResponseAnalysis:
     mass: float
     cg_station: float
     warnings: tuple[str, ...]
+    body_length: float = 0.0
 
 
 def response_dynamic_pressure(vehicle: Vehicle) -> float:
@@ -232,6 +235,7 @@ def analyse_response(vehicle: Vehicle, dynamic_pressure: float | None = None) ->
         mass=modes.mass,
         cg_station=modes.cg_station,
         warnings=tuple(warnings),
+        body_length=modes.last_station - modes.first_station,
     )
 
 

@@ -42,6 +42,10 @@ class RequirementsSection(CaseModel):
     stability_factor_on_limit_dynamic_pressure: Annotated[
         float, Field(ge=1.0, allow_inf_nan=False)
     ] = 1.3225
+    # the ultimate factor on the response's peak bending moments (NASA-STD-5001: 1.4)
+    load_factor_of_safety: Annotated[float, Field(ge=1.0, le=10.0, allow_inf_nan=False)] = 1.4
+    # 1/s: the largest allowed rate of exceeding [response.turbulence] bending_moment_level
+    turbulence_exceedance_rate: Annotated[float, Field(gt=0.0, allow_inf_nan=False)] | None = None
 
     @model_validator(mode="after")
     def _ordered(self) -> RequirementsSection:
@@ -81,5 +85,7 @@ class RequirementsSection(CaseModel):
             base,
             low_frequency_hz=self.low_frequency_hz,
             stability_factor_on_limit_dynamic_pressure=self.stability_factor_on_limit_dynamic_pressure,
+            load_factor_of_safety=self.load_factor_of_safety,
+            turbulence_exceedance_rate=self.turbulence_exceedance_rate,
             **overrides,
         )

@@ -20,7 +20,12 @@ A channel passes when
 - every flexible fin set passes on its own (:mod:`servoelastic.job.verdict_fins`: its
   isolated flutter and divergence above ``factor * limit`` at the fixed condition and over
   the envelope, its margin above ``factor`` along the trajectory); a fin set not analysed
-  (Mach below 1.2) is not judged and gets a note.
+  (Mach below 1.2) is not judged and gets a note;
+- with a response (``[[response.gust]]``, ``[[response.command]]``) and ``[structure]
+  bending_capacity``, every station's margin of safety ``C / (FS |M|peak) - 1`` is not
+  negative, and in ``[response.turbulence]`` the rate of exceeding its
+  ``bending_moment_level`` is at most ``[requirements] turbulence_exceedance_rate`` when one
+  is given (:mod:`servoelastic.job.verdict_loads`).
 
 The restrained elastic divergence (elastic modes alone at fixed incidence, see
 ``docs/theory.md``, "the two divergences") is reported as a ratio too but not judged: the
@@ -41,6 +46,7 @@ from servoelastic.flight.envelope import Envelope, MatchedCrossing
 from servoelastic.flight.trajectory_result import TrajectoryResult
 from servoelastic.job.pipeline import ChannelRun, RunResult
 from servoelastic.job.verdict_fins import FinSetVerdict, fin_set_verdict
+from servoelastic.job.verdict_loads import LoadsVerdict, loads_verdict
 from servoelastic.job.verdict_trajectory import (
     TrajectoryChannelVerdict,
     trajectory_channel_verdict,
@@ -171,12 +177,16 @@ class Verdict:
     fins : tuple of FinSetVerdict
         Each flexible fin set (:mod:`servoelastic.job.verdict_fins`): one that fails fails
         the vehicle; one not analysed (Mach below 1.2) is not judged, with a note.
+    loads : LoadsVerdict or None
+        The response's loads against the capacity (:mod:`servoelastic.job.verdict_loads`);
+        ``None`` without requirements or without a response.
     """
 
     passed: bool | None
     channels: tuple[ChannelVerdict, ...]
     warnings: tuple[str, ...] = ()
     fins: tuple[FinSetVerdict, ...] = ()
+    loads: LoadsVerdict | None = None
 
     def __getitem__(self, channel: str) -> ChannelVerdict:
         for item in self.channels:
@@ -191,6 +201,7 @@ class Verdict:
             "channels": {item.channel: item.to_dict() for item in self.channels},
             "warnings": list(self.warnings),
             "fins": [item.to_dict() for item in self.fins],
+            "loads": None if self.loads is None else self.loads.to_dict(),
         }
 
 
@@ -206,11 +217,15 @@ def verdict(result: RunResult) -> Verdict:
         fin_set_verdict(a, requirements, histories.get(a.fin_set.name), result.envelope)
         for a in result.fins
     )
+    loads = None
     if requirements is None:
         passed = None
     else:
-        passed = all(item.passed for item in channels) and not any(
-            item.passed is False for item in fins
+        loads = loads_verdict(result.response, result.turbulence, requirements)
+        passed = (
+            all(item.passed for item in channels)
+            and not any(item.passed is False for item in fins)
+            and (loads is None or loads.passed is not False)
         )
     # the envelope's own remarks (a Mach outside a method's range, an unconverged fixed
     # point) need the same engineer's look as the nominal condition's
@@ -230,7 +245,7 @@ def verdict(result: RunResult) -> Verdict:
     )
     fin_notes = tuple(note for item in fins for note in item.notes)
     notes = result.warnings + envelope_notes + flight_notes + spin_notes + fin_notes
-    return Verdict(passed, channels, notes, fins)
+    return Verdict(passed, channels, notes, fins, loads)
 
 
 def channel_verdict(
@@ -340,6 +355,7 @@ def _envelope_lowest(
 __all__ = [
     "ChannelVerdict",
     "FinSetVerdict",
+    "LoadsVerdict",
     "TrajectoryChannelVerdict",
     "Verdict",
     "channel_verdict",

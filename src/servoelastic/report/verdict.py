@@ -28,6 +28,8 @@ def verdict_blocks(results: Mapping[str, Any]) -> list[Block]:
     else:
         failed = [name for name, item in channels.items() if not item["pass"]]
         failed += [f"fin set {f['name']!r}" for f in fins if f["pass"] is False]
+        if (verdict.get("loads") or {}).get("pass") is False:
+            failed.append("the loads")
         blocks.append(
             Paragraph(
                 "PASS: every channel meets the requirements."
@@ -37,6 +39,7 @@ def verdict_blocks(results: Mapping[str, Any]) -> list[Block]:
             )
         )
     blocks += fin_verdict_blocks(fins)
+    blocks += loads_verdict_blocks(verdict.get("loads"))
     first = next(iter(channels.values()), None)
     if first is not None and first["limit_dynamic_pressure"] is not None:
         blocks.append(
@@ -88,6 +91,7 @@ def verdict_blocks(results: Mapping[str, Any]) -> list[Block]:
         for reason in item["reasons"]
     ]
     reasons += [reason for item in fins for reason in item["reasons"]]
+    reasons += (verdict.get("loads") or {}).get("reasons", [])
     if reasons:
         blocks += [Paragraph("Why:"), Bullets(tuple(reasons))]
     mirrored = [name for name, item in channels.items() if item.get("mirrored_from")]
@@ -118,7 +122,8 @@ VERDICT_LINE_REASONS = 2
 def verdict_line(results: Mapping[str, Any]) -> str:
     """The run's verdict in one line, as ``servoelastic run`` ends: ``verdict: PASS``,
     ``verdict: FAIL: <channel>: <reason>; ...`` (the first :data:`VERDICT_LINE_REASONS`
-    reasons, worded as in the report's "Why:" list, then how many more) or ``verdict: no
+    reasons, worded as in the report's "Why:" list, and the loads' first reason when they
+    fail, then how many more) or ``verdict: no
     requirements given``."""
     verdict = results.get("verdict")
     if not verdict or verdict["pass"] is None:
@@ -135,12 +140,46 @@ def verdict_line(results: Mapping[str, Any]) -> str:
         for reason in item["reasons"]
     ]
     reasons += [reason for item in verdict.get("fins") or [] for reason in item["reasons"]]
+    reasons += (verdict.get("loads") or {}).get("reasons", [])
     if not reasons:  # a failing channel always has a reason; kept total all the same
         failed = [name for name, item in channels.items() if item["pass"] is False]
         return f"verdict: FAIL: {', '.join(failed)} (see report.md)"
-    shown = "; ".join(reasons[:VERDICT_LINE_REASONS])
-    more = len(reasons) - VERDICT_LINE_REASONS
+    quoted = reasons[:VERDICT_LINE_REASONS]
+    loads = (verdict.get("loads") or {}).get("reasons", [])
+    if loads and loads[0] not in quoted:  # the loads' worst station is always quoted
+        quoted.append(loads[0])
+    shown = "; ".join(quoted)
+    more = len(reasons) - len(quoted)
     return f"verdict: FAIL: {shown}" + (f" (and {more} more in report.md)" if more > 0 else "")
+
+
+def loads_verdict_blocks(loads: Mapping[str, Any] | None) -> list[Block]:
+    """One paragraph on the response's loads: the least margin of safety with the factor
+    of safety and its result, or why they are not judged (empty without a response)."""
+    if not loads:
+        return []
+    text = []
+    worst = loads["minimum_margin_of_safety"]
+    if worst is not None:
+        result = {True: "pass", False: "FAIL", None: "not judged"}[loads["pass"]]
+        text.append(
+            f"Loads: the least margin of safety over the gusts and commands is "
+            f"{num(worst['value'], 3)} at {num(worst['station'])} m ({worst['event']}, t = "
+            f"{num(worst['time'])} s): capacity {num(worst['bending_capacity'])} N m / "
+            f"({num(loads['factor_of_safety'])} x {num(worst['peak_bending_moment'])} N m) "
+            f"- 1, negative fails: {result}."
+        )
+    turbulence = loads["turbulence"]
+    if turbulence is not None:
+        most = turbulence["maximum_exceedance_rate"]
+        text.append(
+            f"Turbulence: {num(most['value'])} exceedances of "
+            f"{num(turbulence['bending_moment_level'])} N m per second at "
+            f"{num(most['station'])} m, at most {num(turbulence['required_exceedance_rate'])} "
+            f"allowed: {'pass' if turbulence['pass'] else 'FAIL'}."
+        )
+    text += [f"Loads: {note}." for note in loads["notes"]]
+    return [Paragraph(" ".join(text))] if text else []
 
 
 def fin_verdict_blocks(fins: list[Mapping[str, Any]]) -> list[Block]:

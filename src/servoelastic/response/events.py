@@ -134,6 +134,22 @@ def last_input_time(
     return end
 
 
+def input_windows(
+    gusts: Sequence[Gust], commands: Sequence[Command], speed: float, body_length: float
+) -> list[tuple[str, float, float]]:
+    """``(label, start, end)`` of each input (s): ``"gust 1"``.., then ``"command 1"``..;
+    ``end`` as :func:`last_input_time` (``inf`` for a step, which never ends)."""
+    windows = []
+    for k, g in enumerate(gusts):
+        transit = body_length if g.penetration else 0.0
+        end = g.start + (2.0 * g.gradient_length + transit) / speed
+        windows.append((f"gust {k + 1}", g.start, end if g.kind != "step" else math.inf))
+    for k, c in enumerate(commands):
+        end = c.start + 2.0 * c.width if c.kind == "doublet" else math.inf
+        windows.append((f"command {k + 1}", c.start, end))
+    return windows
+
+
 def automatic_duration(
     channel: ChannelModel,
     dynamic_pressure: float,
@@ -259,5 +275,6 @@ __all__ = [
     "automatic_time_step",
     "event_response",
     "fastest_frequency",
+    "input_windows",
     "last_input_time",
 ]

@@ -359,6 +359,12 @@ class Requirements:
     limit_aeroelastic: MarginRequirement = MarginRequirement(3.0, 20.0)
     low_frequency_hz: float = 0.06
     stability_factor_on_limit_dynamic_pressure: float = 1.3225
+    #: Ultimate factor on the response's peak bending moments against the capacity
+    #: (docs/loads.md, "The verdict on the loads"): NASA-STD-5001's 1.4.
+    load_factor_of_safety: float = 1.4
+    #: Largest allowed rate (1/s) of exceeding ``[response.turbulence]
+    #: bending_moment_level`` at any station (``None``: the rates are not judged).
+    turbulence_exceedance_rate: float | None = None
 
 
 @dataclass(frozen=True)
