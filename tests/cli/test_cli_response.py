@@ -38,12 +38,23 @@ def gust_and_doublet(tmp_path_factory):
     return json.loads(done.stdout), out, plot
 
 
+def full_rate(out):
+    """The CSVs' full-rate histories: ``(time, {column: values}, moment (T, S))``."""
+    with (out / "response.csv").open() as stream:
+        rows = list(csv.reader(stream))
+    table = np.array(rows[1:], dtype=float)
+    columns = {name.split(" (")[0]: table[:, k] for k, name in enumerate(rows[0])}
+    with (out / "response_bending_moment.csv").open() as stream:
+        moment = np.array(list(csv.reader(stream))[1:], dtype=float)[:, 1:]
+    return table[:, 0], columns, moment
+
+
 def test_json_has_exactly_the_issue_keys_and_consistent_peaks(gust_and_doublet):
-    doc, _, _ = gust_and_doublet
+    doc, out, _ = gust_and_doublet
     assert set(doc) == {"time", "inputs", "outputs", "loads", "peaks"}
-    time = np.array(doc["time"])
-    moment = np.array(doc["loads"]["bending_moment"])
-    assert moment.shape == (time.size, 11)
+    assert np.array(doc["loads"]["bending_moment"]).shape == (len(doc["time"]), 11)
+    time, columns, moment = full_rate(out)  # every sample: the peaks are of these
+    assert time.size == doc["inputs"]["samples"]
     assert time[-1] == pytest.approx(0.6, abs=doc["inputs"]["time_step"])
     assert doc["inputs"]["automatic_time_step"] and not doc["inputs"]["automatic_duration"]
     assert doc["inputs"]["dynamic_pressure"] == 6.0e4  # the operating one
@@ -52,18 +63,35 @@ def test_json_has_exactly_the_issue_keys_and_consistent_peaks(gust_and_doublet):
     peak = doc["peaks"]["bending_moment"]
     assert peak["value"] == moment[k, j] and peak["time"] == time[k]
     assert peak["station"] == doc["loads"]["stations"][j]
-    deflection = np.array(doc["outputs"]["deflection"])
+    deflection = columns["deflection"]
     assert doc["peaks"]["deflection"]["value"] == deflection[np.argmax(np.abs(deflection))]
     # both inputs are there: the gust at the nose, the doublet's +-0.05 rad/s
-    assert max(doc["inputs"]["gust_velocity"]) == pytest.approx(10.0, rel=1e-3)
-    assert max(doc["inputs"]["reference"]) == 0.05 and min(doc["inputs"]["reference"]) == -0.05
+    assert max(columns["gust_velocity"]) == pytest.approx(10.0, rel=1e-3)
+    assert max(columns["reference"]) == 0.05 and min(columns["reference"]) == -0.05
     assert doc["outputs"]["units"]["deflection"] == "rad"
 
 
+def test_json_histories_are_every_k_th_full_rate_sample(gust_and_doublet):
+    # results.json stays small (docs/results.md): at most 401 samples, every k-th of the
+    # CSVs' rows from the first, k = ceil((T - 1) / 400); the peaks are of every sample
+    doc, out, _ = gust_and_doublet
+    time, columns, moment = full_rate(out)
+    k = doc["inputs"]["stored_every"]
+    assert time.size > 401 and k == -(-(time.size - 1) // 400)
+    assert len(doc["time"]) <= 401 and len(doc["time"]) == len(time[::k])
+    np.testing.assert_array_equal(doc["time"], time[::k])
+    np.testing.assert_array_equal(doc["loads"]["bending_moment"], moment[::k])
+    np.testing.assert_array_equal(doc["outputs"]["deflection"], columns["deflection"][::k])
+    np.testing.assert_array_equal(doc["inputs"]["reference"], columns["reference"][::k])
+    stored = np.array(doc["loads"]["bending_moment"])
+    assert abs(doc["peaks"]["bending_moment"]["value"]) == np.max(np.abs(moment))
+    assert np.max(np.abs(stored)) < np.max(np.abs(moment))  # the stored rows miss the peak
+
+
 def test_envelope_and_margins_follow_the_moments(gust_and_doublet):
-    doc, _, _ = gust_and_doublet
+    doc, out, _ = gust_and_doublet
     loads = doc["loads"]
-    moment = np.array(loads["bending_moment"])
+    _, _, moment = full_rate(out)
     env = loads["bending_moment_envelope"]
     np.testing.assert_array_equal(env["maximum"], moment.max(axis=0))
     np.testing.assert_array_equal(env["minimum"], moment.min(axis=0))
@@ -91,15 +119,16 @@ def test_csv_files_hold_the_time_histories(gust_and_doublet):
     header = rows[0]
     assert header[:3] == ["time (s)", "gust_velocity (m/s)", "reference (rad/s)"]
     assert "deflection (rad)" in header and "sensed_rate (rad/s)" in header
-    assert len(rows) - 1 == len(doc["time"])
+    assert len(rows) - 1 == doc["inputs"]["samples"]
+    k = doc["inputs"]["stored_every"]
     column = header.index("deflection (rad)")
     np.testing.assert_array_equal(
-        [float(r[column]) for r in rows[1:]], doc["outputs"]["deflection"]
+        [float(r[column]) for r in rows[1::k]], doc["outputs"]["deflection"]
     )
     with (out / "response_bending_moment.csv").open() as stream:
         moments = list(csv.reader(stream))
     np.testing.assert_array_equal(
-        np.array(moments[1:], dtype=float)[:, 1:], doc["loads"]["bending_moment"]
+        np.array(moments[1::k], dtype=float)[:, 1:], doc["loads"]["bending_moment"]
     )
     figures = sorted(p.name for p in plot.iterdir())
     assert figures == ["response_moment_envelope.png", "response_time_histories.png"]

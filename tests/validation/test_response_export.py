@@ -18,6 +18,7 @@ CASE = [
     "--set", "response.command=[{kind='doublet', amplitude=0.2, start=0.1, width=0.04}]",
     "--set", "response.stations=13",
     "--set", "response.duration=0.5",
+    "--set", "response.time_step=0.00125",  # 401 samples: the JSON keeps every one
 ]  # fmt: skip
 
 
@@ -40,6 +41,7 @@ def test_time_histories_equal_python_control_on_the_exported_model(tmp_path):
     # missing D term shows here.
     control = pytest.importorskip("control")
     doc = json.loads(servoelastic("response", "--json", *CASE).stdout)
+    assert doc["inputs"]["samples"] == 401 and doc["inputs"]["stored_every"] == 1
     path = tmp_path / "model.npz"
     servoelastic("model", "-q", "60kPa", "--export", str(path), *CASE)
     data = np.load(path)

@@ -22,6 +22,11 @@ if TYPE_CHECKING:
 #: Standard gravity, m/s^2 (the load factor's unit).
 STANDARD_GRAVITY = 9.80665
 
+#: Most time samples of each history in the JSON document (``results.json["response"]``):
+#: every k-th sample of the full-rate response, ``k = ceil((T - 1) / 400)``. The peaks,
+#: the envelope and the margins are from the full rate; the CSVs hold every sample.
+MAX_JSON_SAMPLES = 401
+
 #: CSV files written by ``servoelastic response --out DIR`` (and ``run``).
 HISTORY_CSV = "response.csv"
 MOMENT_CSV = "response_bending_moment.csv"
@@ -36,6 +41,8 @@ INPUT_UNITS = {
     "time_step": "s",
     "duration": "s",
     "fastest_frequency": "Hz",
+    "samples": "1 (the full-rate response's samples, all in the CSVs)",
+    "stored_every": "1 (the histories here keep every k-th sample)",
 }
 
 OUTPUT_UNITS = {
@@ -95,18 +102,31 @@ def _peak(value: float, time: float, station: float | None = None) -> dict[str, 
     return out
 
 
+def stored_samples(count: int, most: int = MAX_JSON_SAMPLES) -> np.ndarray:
+    """Indices of the samples the JSON keeps of ``count``: every ``k``-th from the first,
+    ``k = ceil((count - 1) / (most - 1))`` (all of them when ``count <= most``)."""
+    stride = max(1, -(-(count - 1) // (most - 1)))
+    return np.arange(0, count, stride)
+
+
 def response_document(analysis: ResponseAnalysis) -> dict[str, Any]:
     """The document ``{"time", "inputs", "outputs", "loads", "peaks"}``: plain lists and
-    floats, non-finite values (a margin where the moment is zero) as None."""
+    floats, non-finite values (a margin where the moment is zero) as None.
+
+    The histories (``time``, ``inputs.gust_velocity`` and ``reference``, ``outputs.<name>``,
+    ``loads.bending_moment`` and ``shear_force``) keep the samples of :func:`stored_samples`
+    (at most :data:`MAX_JSON_SAMPLES`); ``peaks``, the envelopes and the margins are from
+    every sample."""
     from servoelastic.response.peaks import peak, peak_load
 
     events = analysis.events
     r = events.response
     t = r.time
+    keep = stored_samples(t.size)
     series = output_series(analysis)
     inputs = {
-        "gust_velocity": events.gust_velocity,
-        "reference": events.reference,
+        "gust_velocity": events.gust_velocity[keep],
+        "reference": events.reference[keep],
         "gusts": [asdict(g) for g in events.gusts],
         "commands": [asdict(c) for c in events.commands],
         "channel": "pitch",
@@ -118,9 +138,12 @@ def response_document(analysis: ResponseAnalysis) -> dict[str, Any]:
         "automatic_duration": events.automatic_duration,
         "fastest_frequency": events.fastest_frequency,
         "bending_modes": analysis.bending_modes,
+        "samples": t.size,
+        "stored_every": int(keep[1] - keep[0]) if keep.size > 1 else 1,
         "units": INPUT_UNITS,
     }
-    outputs: dict[str, Any] = {**series, "units": OUTPUT_UNITS, "warnings": analysis.warnings}
+    stored = {name: values[keep] for name, values in series.items()}
+    outputs: dict[str, Any] = {**stored, "units": OUTPUT_UNITS, "warnings": analysis.warnings}
     margin = analysis.margin_of_safety
     worst = None
     if margin is not None and analysis.bending_utilisation is not None:
@@ -131,8 +154,8 @@ def response_document(analysis: ResponseAnalysis) -> dict[str, Any]:
         worst = {"value": margin[j], "station": r.stations[j], "time": when}
     loads = {
         "stations": r.stations,
-        "bending_moment": r.bending_moment,
-        "shear_force": r.shear_force,
+        "bending_moment": r.bending_moment[keep],
+        "shear_force": r.shear_force[keep],
         "bending_moment_envelope": _envelope(analysis.moment_envelope),
         "shear_force_envelope": _envelope(analysis.shear_envelope),
         "bending_capacity": analysis.bending_capacity,
@@ -149,7 +172,7 @@ def response_document(analysis: ResponseAnalysis) -> dict[str, Any]:
         p = peak(values, t)
         peaks[name] = _peak(p.value, p.time)
     peaks["units"] = {"value": "the quantity's unit", "time": "s", "station": "m"}
-    doc = {"time": t, "inputs": inputs, "outputs": outputs, "loads": loads, "peaks": peaks}
+    doc = {"time": t[keep], "inputs": inputs, "outputs": outputs, "loads": loads, "peaks": peaks}
     return _plain(doc)
 
 
@@ -255,10 +278,12 @@ def write_response_csvs(directory: Path, analysis: ResponseAnalysis) -> list[Pat
 __all__ = [
     "ENVELOPE_CSV",
     "HISTORY_CSV",
+    "MAX_JSON_SAMPLES",
     "MOMENT_CSV",
     "SHEAR_CSV",
     "full_document",
     "output_series",
     "response_document",
+    "stored_samples",
     "write_response_csvs",
 ]
