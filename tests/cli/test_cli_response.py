@@ -148,8 +148,8 @@ def test_human_output_names_the_peak_and_the_margin():
     [
         ((), "response: the case has no [[response.gust]], [[response.command]] or"),
         (
-            ("--set", "response.command=[{channel='roll', amplitude=0.1}]"),
-            "response.command[0].channel = 'roll': only pitch commands",
+            ("--set", GUST, "--set", "response.command=[{channel='roll', amplitude=0.1}]"),
+            "response.command[0].channel = 'roll': one loop per response: the gusts",
         ),
         (
             ("--set", GUST, "--set", "response.time_step=1e-6", "--set", "response.duration=5"),
@@ -211,3 +211,38 @@ def test_turbulence_human_output():
     assert done.returncode == 0, done.stderr
     assert "von_karman turbulence, 3 m/s rms, L = 300 m" in done.stdout
     assert "exceedances of 200 N m (1/s)" in done.stdout
+
+
+@pytest.mark.parametrize(
+    ("command", "states"),
+    [
+        ("{channel='yaw', kind='doublet', amplitude=0.05, start=0.05, width=0.05}", "beta"),
+        ("{channel='roll', amplitude=0.05, start=0.05}", "p"),
+    ],
+)
+def test_yaw_and_roll_commands_are_computed_and_schema_valid(command, states, tmp_path):
+    import jsonschema
+
+    from servoelastic.report.results import results_schema
+
+    out = tmp_path / "out"
+    done = run(
+        "--json", "--set", f"response.command=[{command}]", "--set", CAPACITY, *SHORT,
+        "--out", str(out),
+    )  # fmt: skip
+    assert done.returncode == 0, done.stderr
+    doc = json.loads(done.stdout)
+    schema = results_schema()
+    jsonschema.validate(doc, {**schema["properties"]["response"], "$defs": schema["$defs"]})
+    channel = "yaw" if states == "beta" else "roll"
+    assert doc["inputs"]["channel"] == channel and states in doc["outputs"]
+    with (out / "response.csv").open() as stream:
+        header = next(csv.reader(stream))
+    assert f"{states} (rad{'/s' if states == 'p' else ''})" in header
+    moment = np.array(doc["loads"]["bending_moment"])
+    if channel == "roll":  # no bending: zero loads, no margins, a warning says so
+        assert not np.any(moment) and doc["loads"]["margin_of_safety"] is None
+        assert any("does not bend the body" in w for w in doc["outputs"]["warnings"])
+        assert "roll_acceleration" in doc["outputs"] and "alpha" not in doc["outputs"]
+    else:
+        assert np.abs(moment).max() > 0.0 and doc["loads"]["minimum_margin_of_safety"]

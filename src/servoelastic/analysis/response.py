@@ -13,6 +13,7 @@ from typing import TYPE_CHECKING
 from servoelastic.errors import CaseError, field_error
 
 if TYPE_CHECKING:
+    from servoelastic.aero.result import AeroResult
     from servoelastic.model.channel import ChannelModel
     from servoelastic.response.events import EventResponse
     from servoelastic.response.load_model import LoadModel
@@ -21,6 +22,13 @@ if TYPE_CHECKING:
     from servoelastic.response.turbulence import TurbulenceResponse
     from servoelastic.structure.modes import ModalResult
     from servoelastic.vehicle import FloatArray, Vehicle
+
+
+#: The warning of a roll response (docs/loads.md, "Yaw and roll commands").
+NO_ROLL_LOADS = (
+    "a roll command does not bend the body: no bending loads (the shear and moment are "
+    "zero), and the torsion moment along the body is not modelled"
+)
 
 
 @dataclass(frozen=True)
@@ -44,6 +52,9 @@ class ResponseAnalysis:
     warnings : tuple of str
     body_length : float
         m, nose tip to tail end (the gusts' transit along the body).
+    channel : str
+        The loop the inputs drive: ``"pitch"``, ``"yaw"`` (the yaw plane's loads) or
+        ``"roll"`` (no bending loads: :data:`NO_ROLL_LOADS`).
     """
 
     events: EventResponse
@@ -57,6 +68,7 @@ class ResponseAnalysis:
     cg_station: float
     warnings: tuple[str, ...]
     body_length: float = 0.0
+    channel: str = "pitch"
 
 
 def response_dynamic_pressure(vehicle: Vehicle) -> float:
@@ -77,22 +89,29 @@ def response_dynamic_pressure(vehicle: Vehicle) -> float:
     )
 
 
-def _check_commands(vehicle: Vehicle) -> None:
+def response_channel(vehicle: Vehicle) -> str:
+    """The one loop the case's inputs drive: ``"pitch"`` (gusts and pitch commands),
+    ``"yaw"`` or ``"roll"`` (commands on those loops only); a :class:`CaseError` naming
+    the command when the inputs mix planes or its loop is missing."""
     assert vehicle.response is not None
-    for i, c in enumerate(vehicle.response.commands):
-        if c.channel != "pitch":
+    spec = vehicle.response
+    channel = "pitch" if spec.gusts or not spec.commands else spec.commands[0].channel
+    for i, c in enumerate(spec.commands):
+        if c.channel != channel:
+            first = "the gusts (pitch plane)" if spec.gusts else f"command[0] ({channel})"
             raise field_error(
                 f"response.command[{i}].channel",
                 c.channel,
-                "only pitch commands are computed (yaw is the same by symmetry: give "
-                '"pitch"; roll does not bend the body)',
+                f"one loop per response: {first} and a {c.channel} command do not share a "
+                "response (the planes do not couple); run them one at a time with --set",
             )
-        if "pitch" not in vehicle.control:
+        if c.channel not in vehicle.control:
             raise field_error(
                 f"response.command[{i}].channel",
                 c.channel,
-                "the case has no [control.pitch] loop to command",
+                f"the case has no [control.{c.channel}] loop to command",
             )
+    return channel
 
 
 @dataclass(frozen=True)
@@ -106,9 +125,13 @@ class PitchSetup:
     actuator_output: FloatArray | None
 
 
-def pitch_setup(vehicle: Vehicle) -> PitchSetup:
+def pitch_setup(vehicle: Vehicle, channel_name: str = "pitch") -> PitchSetup:
     """The pitch channel (``analysis.bending_modes``, the ``[control.pitch]`` loop) and its
-    load model cut at ``[response] stations`` (default 41), each stage in its guard."""
+    load model cut at ``[response] stations`` (default 41), each stage in its guard.
+
+    ``channel_name = "yaw"``: the yaw channel (the pitch equations mirrored, the
+    ``[control.yaw]`` loop) with the yaw control inputs' loads; ``"roll"``: the roll loop
+    with ``analysis.torsion_modes`` (its loop rows from ``response/roll.py``)."""
     from servoelastic.aero.model import aerodynamics
     from servoelastic.case.guards import stage
     from servoelastic.model.build import channel_model
@@ -120,22 +143,43 @@ def pitch_setup(vehicle: Vehicle) -> PitchSetup:
     if vehicle.aerodynamics is None or vehicle.flight is None:
         raise CaseError("aerodynamics: the responses need [aerodynamics] and [flight] sections")
     spec = vehicle.response
+    torsion = vehicle.analysis.torsion_modes if channel_name == "roll" else 0
     with stage("modes"):
-        modes = free_free_modes(vehicle.structure, vehicle.analysis.bending_modes)
+        modes = free_free_modes(vehicle.structure, vehicle.analysis.bending_modes, torsion)
     with stage("aerodynamics"):
         aero = aerodynamics(vehicle.aerodynamics, vehicle.flight, modes.cg_station)
     with stage("model"):
-        channel = channel_model(vehicle, modes, aero, "pitch")
+        channel = channel_model(vehicle, modes, aero, channel_name)
         if spec is not None and spec.stations is not None:
             cuts = spec.stations
         else:
             count = DEFAULT_LOAD_STATIONS if spec is None else spec.station_count
             cuts = default_stations(modes, count)
-        model = load_model(vehicle.structure, modes, aero, cuts)
+        plane = "yaw" if channel_name == "yaw" else "pitch"
+        model = load_model(vehicle.structure, modes, aero, cuts, channel=plane)
         sensor = actuator = None
-        if channel.loop is not None:
-            sensor, actuator = loop_outputs(channel, modes, vehicle.control["pitch"])
+        if channel.loop is not None and channel_name == "roll":
+            sensor, actuator = _roll_rows(vehicle, modes, aero, channel)
+        elif channel.loop is not None:
+            sensor, actuator = loop_outputs(channel, modes, vehicle.control[channel_name])
     return PitchSetup(modes, channel, model, sensor, actuator)
+
+
+def _roll_rows(
+    vehicle: Vehicle, modes: ModalResult, aero: AeroResult, channel: ChannelModel
+) -> tuple[FloatArray, FloatArray]:
+    # the roll airframe as model/roll.py builds it (with the flexible fins' patterns)
+    from servoelastic.model.fin_channels import couple_roll, flexible_fins
+    from servoelastic.model.roll import roll_airframe
+    from servoelastic.response.roll import roll_outputs
+
+    assert vehicle.flight is not None
+    loop = vehicle.control["roll"]
+    airframe = roll_airframe(modes, aero, vehicle.flight.speed, loop.sensor_station)
+    fins = flexible_fins(vehicle)
+    if fins:
+        airframe = couple_roll(airframe, modes, fins, vehicle.flight.mach)
+    return roll_outputs(channel, airframe, loop)
 
 
 def response_statespace(vehicle: Vehicle, dynamic_pressure: float) -> ResponseSystem:
@@ -183,9 +227,9 @@ def analyse_response(vehicle: Vehicle, dynamic_pressure: float | None = None) ->
             "response: the case has no [[response.gust]] or [[response.command]] to respond "
             "to (docs/loads.md)"
         )
-    _check_commands(vehicle)
+    channel = response_channel(vehicle)
     qbar = response_dynamic_pressure(vehicle) if dynamic_pressure is None else dynamic_pressure
-    setup = pitch_setup(vehicle)
+    setup = pitch_setup(vehicle, channel)
     with stage("model"):
         events = event_response(
             setup.channel,
@@ -206,13 +250,13 @@ def analyse_response(vehicle: Vehicle, dynamic_pressure: float | None = None) ->
     warnings: list[str] = []
     if events.unstable:
         warnings.append(
-            f"the closed pitch loop is unstable at {qbar:g} Pa: the response grows without "
+            f"the closed {channel} loop is unstable at {qbar:g} Pa: the response grows without "
             "bound and its loads are those of the time window only"
         )
     steps = [c for c in spec.commands if c.kind == "step"]
     if events.neutral and steps:
         warnings.append(
-            "the closed pitch loop has a root at the origin (an integrator): a step command "
+            f"the closed {channel} loop has a root at the origin (an integrator): a step command "
             "need not settle, its response may ramp through the whole time window"
         )
     if vehicle.propulsion is not None:
@@ -220,8 +264,10 @@ def analyse_response(vehicle: Vehicle, dynamic_pressure: float | None = None) ->
             "propulsion: the thrust's lateral effects (follower force, beam-column moment "
             "P w) are not in these loads (docs/loads.md)"
         )
+    if channel == "roll":
+        warnings.append(NO_ROLL_LOADS)
     capacity = utilisation = margin = None
-    if vehicle.bending_capacity is not None:
+    if vehicle.bending_capacity is not None and channel != "roll":
         capacity = vehicle.bending_capacity.at(r.stations)
         utilisation, margin = bending_margins(moment_env.magnitude, capacity)
     return ResponseAnalysis(
@@ -236,6 +282,7 @@ def analyse_response(vehicle: Vehicle, dynamic_pressure: float | None = None) ->
         cg_station=modes.cg_station,
         warnings=tuple(warnings),
         body_length=modes.last_station - modes.first_station,
+        channel=channel,
     )
 
 
@@ -313,12 +360,14 @@ def analyse_turbulence(
 
 
 __all__ = [
+    "NO_ROLL_LOADS",
     "PitchSetup",
     "ResponseAnalysis",
     "TurbulenceAnalysis",
     "analyse_response",
     "analyse_turbulence",
     "pitch_setup",
+    "response_channel",
     "response_dynamic_pressure",
     "response_statespace",
 ]

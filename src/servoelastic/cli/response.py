@@ -59,10 +59,10 @@ def command(
     ),
     overrides: list[str] = overrides_option(),
 ) -> None:
-    """Time responses of the closed pitch loop to the case's [[response.gust]] and
-    [[response.command]], with the shear and bending moment along the body over time:
-    peaks, the bending-moment envelope and the margins against [structure]
-    bending_capacity. Without CASE the bundled example is used."""
+    """Time responses of the closed pitch loop (the yaw or roll loop for commands on
+    those) to the case's [[response.gust]] and [[response.command]], with the shear and
+    bending moment along the body over time: peaks, the bending-moment envelope and the
+    margins against [structure] bending_capacity. Without CASE the bundled example is used."""
     qbar = None if dynamic_pressure is None else dynamic_pressure_option(dynamic_pressure)
     if qbar == 0.0:
         fail(f"--dynamic-pressure = {dynamic_pressure!r}: must be > 0 Pa for a gust response")
@@ -141,9 +141,9 @@ def _figures(
 
     if analysis is not None:
         q = analysis.events.dynamic_pressure / 1e3
-        time_history_figure(analysis, f"{name}: pitch response at {q:.6g} kPa").savefig(
-            directory / HISTORY_PLOT, dpi=110
-        )
+        time_history_figure(
+            analysis, f"{name}: {analysis.channel} response at {q:.6g} kPa"
+        ).savefig(directory / HISTORY_PLOT, dpi=110)
         moment_envelope_figure(analysis, f"{name}: bending moment envelope at {q:.6g} kPa").savefig(
             directory / ENVELOPE_PLOT, dpi=110
         )
@@ -164,11 +164,17 @@ PEAK_ROWS = (
     ("shear_force", "shear force", "N", 1.0),
     ("alpha", "angle of attack", "deg", 180.0 / math.pi),
     ("q", "pitch rate (rigid)", "deg/s", 180.0 / math.pi),
+    ("beta", "sideslip", "deg", 180.0 / math.pi),
+    ("r", "yaw rate (rigid)", "deg/s", 180.0 / math.pi),
+    ("p", "roll rate (rigid)", "deg/s", 180.0 / math.pi),
     ("sensed_rate", "gyro output", "deg/s", 180.0 / math.pi),
     ("deflection", "actuator deflection", "deg", 180.0 / math.pi),
     ("deflection_rate", "actuator rate", "deg/s", 180.0 / math.pi),
     ("normal_acceleration", "normal acceleration (CG)", "m/s^2", 1.0),
     ("pitch_acceleration", "pitch acceleration", "rad/s^2", 1.0),
+    ("lateral_acceleration", "lateral acceleration (CG)", "m/s^2", 1.0),
+    ("yaw_acceleration", "yaw acceleration", "rad/s^2", 1.0),
+    ("roll_acceleration", "roll acceleration", "rad/s^2", 1.0),
 )
 
 
@@ -179,7 +185,7 @@ def print_response(name: str, doc: dict[str, Any]) -> None:
     inputs = doc["inputs"]
     auto = " (automatic)" if inputs["automatic_time_step"] else ""
     console.print(
-        f"{name}: pitch response at qbar {inputs['dynamic_pressure'] / 1e3:.6g} kPa, "
+        f"{name}: {inputs['channel']} response at qbar {inputs['dynamic_pressure'] / 1e3:.6g} kPa, "
         f"{inputs['speed']:.6g} m/s, {inputs['bending_modes']} bending modes, closed loop; "
         f"time step {inputs['time_step']:.4g} s{auto}, duration {inputs['duration']:.4g} s"
     )

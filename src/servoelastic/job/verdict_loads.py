@@ -32,6 +32,9 @@ if TYPE_CHECKING:
 #: The note when the case has responses but no ``[structure] bending_capacity``.
 NO_CAPACITY = "no capacity given: loads not judged ([structure] bending_capacity)"
 
+#: The note on a roll command's response (no bending loads to set against the capacity).
+NO_ROLL_LOADS = "a roll response has no bending loads (torsion not modelled): not judged"
+
 
 @dataclass(frozen=True)
 class TurbulenceVerdict:
@@ -205,7 +208,9 @@ def loads_verdict(
             event_of_peak=tuple(event_at(analysis, float(t)) for t in when),
         )
         capacity = analysis.bending_capacity
-        if capacity is None:
+        if analysis.channel == "roll":
+            notes.append(NO_ROLL_LOADS)
+        elif capacity is None:
             notes.append(NO_CAPACITY)
         else:
             judged = True
@@ -273,4 +278,11 @@ def _turbulence(
     return TurbulenceVerdict(level, required, stations, rate, passed)
 
 
-__all__ = ["NO_CAPACITY", "LoadsVerdict", "TurbulenceVerdict", "event_at", "loads_verdict"]
+__all__ = [
+    "NO_CAPACITY",
+    "NO_ROLL_LOADS",
+    "LoadsVerdict",
+    "TurbulenceVerdict",
+    "event_at",
+    "loads_verdict",
+]

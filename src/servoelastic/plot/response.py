@@ -35,25 +35,29 @@ def time_history_figure(analysis: ResponseAnalysis, title: str = "") -> Figure:
             "input",
             [(events.gust_velocity, "gust at nose (m/s)"), (events.reference, "reference (rad/s)")],
         ),
-        ("angle of attack (deg)", [(np.degrees(r.states[:, 0]), "alpha")]),
     ]
+    roll = analysis.channel == "roll"
+    names = r.state_names
+    if roll:  # p is the rate itself: no incidence, no bending
+        rates = [(np.degrees(r.states[:, 0]), "p (rigid)")]
+    else:
+        angle = "angle of attack" if analysis.channel == "pitch" else "sideslip"
+        panels.append((f"{angle} (deg)", [(np.degrees(r.states[:, 0]), names[0])]))
+        rates = [(np.degrees(r.states[:, 1]), f"{names[1]} (rigid)")]
     if r.sensed_rate is not None:
-        panels.append(
-            (
-                "rate (deg/s)",
-                [(np.degrees(r.states[:, 1]), "q (rigid)"), (np.degrees(r.sensed_rate), "gyro")],
-            )
-        )
+        panels.append(("rate (deg/s)", [*rates, (np.degrees(r.sensed_rate), "gyro")]))
     if r.deflection is not None and r.deflection_rate is not None:
         panels.append(("deflection (deg)", [(np.degrees(r.deflection), "delta")]))
         panels.append(("deflection rate (deg/s)", [(np.degrees(r.deflection_rate), "delta'")]))
-    panels.append(("normal accel. (m/s^2)", [(r.normal_acceleration, "a_n at CG")]))
-    panels.append(
-        (
-            "bending moment (N m)",
-            [(r.bending_moment[:, j], f"at {r.stations[j]:.4g} m (peak station)")],
+    if not roll:
+        accel = "normal" if analysis.channel == "pitch" else "lateral"
+        panels.append((f"{accel} accel. (m/s^2)", [(r.normal_acceleration, "at CG")]))
+        panels.append(
+            (
+                "bending moment (N m)",
+                [(r.bending_moment[:, j], f"at {r.stations[j]:.4g} m (peak station)")],
+            )
         )
-    )
     fig = Figure(figsize=(8.0, 1.7 * len(panels) + 0.6))
     if title:
         fig.suptitle(title)

@@ -17,11 +17,17 @@ PEAK_ROWS = (
     ("shear_force", "shear force", "N", 1.0),
     ("alpha", "angle of attack", "deg", 180.0 / math.pi),
     ("q", "pitch rate (rigid)", "deg/s", 180.0 / math.pi),
+    ("beta", "sideslip", "deg", 180.0 / math.pi),
+    ("r", "yaw rate (rigid)", "deg/s", 180.0 / math.pi),
+    ("p", "roll rate (rigid)", "deg/s", 180.0 / math.pi),
     ("sensed_rate", "gyro output", "deg/s", 180.0 / math.pi),
     ("deflection", "actuator deflection", "deg", 180.0 / math.pi),
     ("deflection_rate", "actuator rate", "deg/s", 180.0 / math.pi),
     ("normal_acceleration", "normal acceleration (CG)", "m/s^2", 1.0),
     ("pitch_acceleration", "pitch acceleration", "rad/s^2", 1.0),
+    ("lateral_acceleration", "lateral acceleration (CG)", "m/s^2", 1.0),
+    ("yaw_acceleration", "yaw acceleration", "rad/s^2", 1.0),
+    ("roll_acceleration", "roll acceleration", "rad/s^2", 1.0),
 )
 
 
@@ -98,7 +104,7 @@ def _time_blocks(response: Mapping[str, Any], available: set[str]) -> list[Block
     step = "automatic" if inputs["automatic_time_step"] else "given"
     blocks: list[Block] = [
         Paragraph(
-            f"The closed pitch loop ({inputs['bending_modes']} bending modes) at "
+            f"The closed {inputs['channel']} loop ({inputs['bending_modes']} bending modes) at "
             f"{num(inputs['dynamic_pressure'] / 1e3)} kPa and {num(inputs['speed'])} m/s, "
             "responding to the inputs below together (each from its start), integrated "
             f"exactly with a {num(inputs['time_step'])} s time step ({step}) over "

@@ -69,21 +69,72 @@ LOAD_UNITS = {
 }
 
 
+#: The yaw and roll responses' own names and units (docs/loads.md, "Yaw and roll commands").
+CHANNEL_UNITS = {
+    "beta": "rad (sideslip)",
+    "r": "rad/s (yaw rate)",
+    "eta_i": "1 (modal coordinate in the yaw plane)",
+    "eta_dot_i": "1/s",
+    "lateral_acceleration": "m/s^2 (CG, side-force sense)",
+    "yaw_acceleration": "rad/s^2",
+    "p": "rad/s (roll rate)",
+    "gamma_i": "1 (torsion modal coordinate)",
+    "gamma_dot_i": "1/s",
+    "roll_acceleration": "rad/s^2",
+}
+
+#: Each channel's names of the two rigid accelerations.
+ACCELERATIONS = {
+    "pitch": ("normal_acceleration", "pitch_acceleration"),
+    "yaw": ("lateral_acceleration", "yaw_acceleration"),
+}
+
+
+def output_units(channel: str) -> dict[str, str]:
+    """The unit of each output of a ``channel`` response (``"pitch"``, ``"yaw"``, ``"roll"``)."""
+    loop = {k: OUTPUT_UNITS[k] for k in ("sensed_rate", "deflection", "deflection_rate")}
+    if channel == "pitch":
+        return dict(OUTPUT_UNITS)
+    if channel == "yaw":
+        names = ("beta", "r", "eta_i", "eta_dot_i", "lateral_acceleration", "yaw_acceleration")
+        units = {k: CHANNEL_UNITS[k] for k in names}
+        return {**units, **loop, "load_factor": "g (lateral, 9.80665 m/s^2)"}
+    roll = ("p", "gamma_i", "gamma_dot_i", "roll_acceleration")
+    return {**{k: CHANNEL_UNITS[k] for k in roll}, **loop}
+
+
 def output_series(analysis: ResponseAnalysis) -> dict[str, np.ndarray]:
-    """The time histories by name: the airframe's states, gyro, actuator, accelerations."""
+    """The time histories by name: the airframe's states, gyro, actuator, accelerations
+    (for roll: ``p``, the torsion coordinates, gyro, actuator, ``roll_acceleration``)."""
     r = analysis.events.response
     series: dict[str, np.ndarray] = {}
-    n_air = 2 + 2 * analysis.bending_modes
+    roll = analysis.channel == "roll"
+    n_air = 1 + 2 * sum(n.startswith("gamma_dot_") for n in r.state_names) if roll else 0
+    n_air = n_air or 2 + 2 * analysis.bending_modes
     for k, name in enumerate(r.state_names[:n_air]):
         series[name] = r.states[:, k]
     for name in ("sensed_rate", "deflection", "deflection_rate"):
         value = getattr(r, name)
         if value is not None:
             series[name] = value
-    series["normal_acceleration"] = r.normal_acceleration
-    series["pitch_acceleration"] = r.pitch_acceleration
+    if roll:
+        series["roll_acceleration"] = r.state_derivatives[:, 0]
+        return series
+    normal, angular = ACCELERATIONS[analysis.channel]
+    series[normal] = r.normal_acceleration
+    series[angular] = r.pitch_acceleration
     series["load_factor"] = r.normal_acceleration / STANDARD_GRAVITY
     return series
+
+
+def output_unit(name: str, channel: str = "pitch") -> str:
+    """The short unit of output ``name`` (``zeta_3 -> "1"``, ``q -> "rad/s"``)."""
+    units = output_units(channel)
+    head = name.rstrip("0123456789")
+    for family in (head + "i", name):
+        if family in units:
+            return units[family].split(" ")[0]
+    raise KeyError(name)
 
 
 def _envelope(env: LoadEnvelope) -> dict[str, Any]:
@@ -129,7 +180,7 @@ def response_document(analysis: ResponseAnalysis) -> dict[str, Any]:
         "reference": events.reference[keep],
         "gusts": [asdict(g) for g in events.gusts],
         "commands": [asdict(c) for c in events.commands],
-        "channel": "pitch",
+        "channel": analysis.channel,
         "dynamic_pressure": events.dynamic_pressure,
         "speed": events.speed,
         "time_step": events.time_step,
@@ -143,7 +194,8 @@ def response_document(analysis: ResponseAnalysis) -> dict[str, Any]:
         "units": INPUT_UNITS,
     }
     stored = {name: values[keep] for name, values in series.items()}
-    outputs: dict[str, Any] = {**stored, "units": OUTPUT_UNITS, "warnings": analysis.warnings}
+    units = output_units(analysis.channel)
+    outputs: dict[str, Any] = {**stored, "units": units, "warnings": analysis.warnings}
     margin = analysis.margin_of_safety
     worst = None
     if margin is not None and analysis.bending_utilisation is not None:
@@ -221,13 +273,10 @@ def write_response_csvs(directory: Path, analysis: ResponseAnalysis) -> list[Pat
     events = analysis.events
     r = events.response
     series = output_series(analysis)
-    units = {**OUTPUT_UNITS}
     paths = [directory / name for name in (HISTORY_CSV, MOMENT_CSV, SHEAR_CSV, ENVELOPE_CSV)]
 
     def unit(name: str) -> str:
-        base = "zeta_dot_i" if name.startswith("zeta_dot_") else name
-        base = "zeta_i" if base.startswith("zeta_") and base != "zeta_dot_i" else base
-        return units[base].split(" ")[0]
+        return output_unit(name, analysis.channel)
 
     with paths[0].open("w", newline="") as stream:
         w = csv.writer(stream)
@@ -283,6 +332,8 @@ __all__ = [
     "SHEAR_CSV",
     "full_document",
     "output_series",
+    "output_unit",
+    "output_units",
     "response_document",
     "stored_samples",
     "write_response_csvs",

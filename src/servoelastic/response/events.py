@@ -1,5 +1,6 @@
 """The case's discrete events together: every ``[[response.gust]]`` and ``[[response.command]]``
-of the pitch channel in one exact time response, on an automatic time grid.
+of one channel (pitch; yaw or roll for commands on those loops) in one exact time response,
+on an automatic time grid.
 
 Public API: ``automatic_time_step``, ``automatic_duration``, ``event_response(...) ->
 EventResponse``.
@@ -21,6 +22,7 @@ from servoelastic.errors import field_error
 from servoelastic.model.channel import ChannelModel
 from servoelastic.response.gust import gust_incidence, gust_input, gust_velocity
 from servoelastic.response.load_model import LoadModel
+from servoelastic.response.roll import roll_response
 from servoelastic.response.simulate import TimeResponse, forced_loads, reference_signal
 from servoelastic.structure.modes import ModalResult
 from servoelastic.vehicle import FloatArray
@@ -245,10 +247,17 @@ def event_response(
     reference = np.zeros(time.size)
     for c in commands:
         reference = reference + reference_signal(c, time)
-    B_g = gust_input(channel, model, modes, qbar)
-    result = forced_loads(
-        channel, model, qbar, time, B_g, incidence, reference, sensor_row, actuator_output
-    )
+    if channel.channel == "roll":  # commands only (analysis/response.py): no bending
+        if sensor_row is None or actuator_output is None:
+            raise ValueError("a roll response needs the closed roll loop's output rows")
+        result = roll_response(
+            channel, model.stations, qbar, time, reference, sensor_row, actuator_output
+        )
+    else:
+        B_g = gust_input(channel, model, modes, qbar)
+        result = forced_loads(
+            channel, model, qbar, time, B_g, incidence, reference, sensor_row, actuator_output
+        )
     roots = np.linalg.eigvals(channel.state_matrix(qbar))
     return EventResponse(
         response=result,
