@@ -151,3 +151,19 @@ def test_without_a_capacity_the_report_says_the_loads_are_not_judged(tmp_path):
     results = json.loads((out / "results.json").read_text())
     assert results["verdict"]["loads"]["pass"] is None
     assert "no capacity given: loads not judged" in (out / "report.md").read_text()
+
+
+@pytest.mark.parametrize(
+    ("setting", "expected"),
+    [
+        ("requirements.load_factor_of_safety=0.5", "requirements.load_factor_of_safety = 0.5:"),
+        ("requirements.turbulence_exceedance_rate=-1", "requirements.turbulence_exceedance_rate"),
+    ],
+)
+def test_a_bad_load_requirement_is_one_line_and_exit_2(setting, expected, tmp_path):
+    out = tmp_path / "out"
+    done = servoelastic("run", "--out", str(out), "--set", setting)
+    assert done.returncode == 2
+    lines = done.stderr.strip().splitlines()
+    assert len(lines) == 1 and expected in lines[0] and "Traceback" not in done.stderr
+    assert not out.exists()
