@@ -28,12 +28,15 @@ Run: ``python benchmarks/bench_fins.py [--modes 4 8 12] [--repeats N] [--no-coup
 from __future__ import annotations
 
 import argparse
+import os
 import time
 from collections.abc import Callable
+from dataclasses import replace
 
 import numpy as np
 from threadpoolctl import threadpool_limits
 
+from bench_result import emit
 from servoelastic.analysis.fins import fin_channel_model, isolated_fin_flutter
 from servoelastic.fins.aero import fin_aero
 from servoelastic.fins.flutter import fin_flutter_model
@@ -41,6 +44,7 @@ from servoelastic.fins.flutter_subsonic import subsonic_fit
 from servoelastic.fins.modes import FinGeometry, fin_modes
 from servoelastic.stability.exact import lowest_onsets
 from servoelastic.stability.structural import deflate_structural
+from servoelastic.vehicle import Vehicle
 from servoelastic.vehicle.fins import FinPlate
 
 TAIL = FinGeometry(0.42, 0.19, 0.36, 0.23)
@@ -64,12 +68,15 @@ def main() -> None:
     parser.add_argument("--modes", type=int, nargs="+", default=[4, 8, 12])
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--no-coupled", action="store_true")
+    parser.add_argument("--basis", action="store_true", help="print the reduced-basis table")
+    parser.add_argument("--coupled-modes", type=int, default=None)
     args = parser.parse_args()
     print(f"isolated fin flutter, Mach {MACH}, {SPEED} m/s, {GRID.size}-point grid, CPU ms")
     print(
         f"{'modes':>5} {'states':>6} {'modes ms':>9} {'aero ms':>8} {'flutter ms':>10} "
         f"{'exact ms':>9}  flutter qbar (kPa)"
     )
+    isolated_ms = 0.0
     with threadpool_limits(1):
         for n in args.modes:
             plate = FinPlate.isotropic(0.0032, 18.6e9, 0.12, 1850.0, modes=n)
@@ -86,6 +93,8 @@ def main() -> None:
                 lambda d=deflation: lowest_onsets(d, float(GRID[0]), float(GRID[-1])),
                 args.repeats,
             )
+            if n == 8:
+                isolated_ms = 1e3 * t_flutter
             result = isolated_fin_flutter("tail", modes, MACH, SPEED, GRID)
             q = result.flutter_dynamic_pressure
             shown = "none" if q is None else f"{q / 1e3:.6g}"
@@ -114,32 +123,133 @@ def main() -> None:
                 f"{result.fit_error:>9.3g}  {shown}"
             )
 
+    if isolated_ms:
+        emit(
+            "fin_isolated_ms", isolated_ms, "ms CPU", None,
+            "isolated fin flutter (sweep and crossings), 8 modes, Mach 4.7",
+        )  # fmt: skip
+    if args.basis:
+        basis_table()
     if not args.no_coupled:
-        coupled_run()
+        coupled_run(args.coupled_modes)
 
 
-def coupled_run() -> None:
-    """The bundled example's whole run with rigid fins and with the 8-mode plate."""
-    from dataclasses import replace
-
+def bench_vehicle(thick: float = 0.0032, **options: int | None) -> Vehicle:
+    """The bundled example with the bench's G10 plate (``thick`` m, 8 modes, coupled) on
+    its tail fin set; ``options`` more plate fields (``coupled_modes``)."""
     from servoelastic.case import load_case
-    from servoelastic.job.pipeline import run_pipeline
 
     rigid = load_case(None)
     aero = rigid.aerodynamics
     assert aero is not None
-    plate = FinPlate.isotropic(0.0032, 18.6e9, 0.12, 1850.0, damping_ratio=0.02, modes=8)
+    plate = FinPlate.isotropic(
+        thick, 18.6e9, 0.12, 1850.0, damping_ratio=0.02, modes=8, coupled=True, **options
+    )
     sets = tuple(replace(fs, plate=plate) for fs in aero.fin_sets)
-    flexible = replace(rigid, aerodynamics=replace(aero, fin_sets=sets))
-    times = {}
-    for name, vehicle in (("rigid fins", rigid), ("flexible fins, 8 modes", flexible)):
-        start = time.process_time()
-        result = run_pipeline(vehicle)
-        times[name] = time.process_time() - start
-        states = ", ".join(f"{c} {run.model.n_states}" for c, run in result.channels.items())
-        print(f"run_pipeline, {name}: {times[name]:.2f} s CPU (states: {states})")
-    ratio = times["flexible fins, 8 modes"] / times["rigid fins"]
-    print(f"coupled / rigid: {ratio:.2f} x (goal: at most 1.5 x)")
+    return replace(rigid, aerodynamics=replace(aero, fin_sets=sets))
+
+
+def coupled_run(coupled_modes: int | None) -> None:
+    """The bundled example's whole run with rigid fins, with the 8-mode plate coupled (all
+    modes as states) and with ``coupled_modes`` of them (the case's default when None)."""
+    from servoelastic.case import load_case
+    from servoelastic.job.pipeline import run_pipeline
+
+    reduced = bench_vehicle(coupled_modes=coupled_modes)
+    runs = (
+        ("rigid fins", load_case(None)),
+        ("8-mode plate, uncoupled", replace(bench_vehicle(), aerodynamics=_uncoupled())),
+        ("8-mode plate, coupled_modes = 8", bench_vehicle(coupled_modes=8)),
+        (f"8-mode plate, coupled_modes = {coupled_modes}", reduced),
+    )  # fmt: skip
+    times = []
+    with threadpool_limits(1):
+        for name, vehicle in runs:
+            start = time.process_time()
+            result = run_pipeline(vehicle)
+            times.append(time.process_time() - start)
+            states = ", ".join(f"{c} {run.model.n_states}" for c, run in result.channels.items())
+            print(f"run_pipeline, {name}: {times[-1]:.2f} s CPU (states: {states})")
+    print(f"load average: {' '.join(f'{v:.2f}' for v in os.getloadavg())}")
+    for (name, _), t in zip(runs[1:], times[1:], strict=True):
+        print(f"{name} / rigid fins: {t / times[0]:.2f} x")
+    emit(
+        "fin_coupled_full_ratio", times[2] / times[0], "x rigid fins", None,
+        "run_pipeline, 8-mode plate with every mode coupled, against rigid fins",
+    )  # fmt: skip
+    emit(
+        "fin_coupled_ratio", times[3] / times[0], "x rigid fins", 1.5,
+        f"run_pipeline, 8-mode plate coupled ({runs[3][0].split(', ')[1]}), against rigid fins",
+    )  # fmt: skip
+
+
+def _uncoupled() -> object:
+    aero = bench_vehicle().aerodynamics
+    assert aero is not None
+    sets = tuple(
+        replace(fs, plate=None if fs.plate is None else replace(fs.plate, coupled=False))
+        for fs in aero.fin_sets
+    )
+    return replace(aero, fin_sets=sets)
+
+
+def basis_table(
+    thicknesses: tuple[float, ...] = (0.0032, 0.002), counts: tuple[int, ...] = (1, 2, 3, 4, 6, 8)
+) -> None:
+    """The coupled onsets of the reduced basis (``coupled_modes``) against every mode
+    (docs/fins.md, "Reduced coupled basis"): per channel the lowest flutter onset (kPa, Hz,
+    branch) and divergence onset of the sweep over the case's grid, and the restrained
+    divergence."""
+    from servoelastic.aero.model import aerodynamics
+    from servoelastic.model.build import channel_model
+    from servoelastic.stability.crossings import find_instabilities
+    from servoelastic.stability.restrained import restrained_divergence
+    from servoelastic.stability.sweep import sweep_roots
+    from servoelastic.structure.modes import free_free_modes
+
+    print("reduced coupled basis: lowest onsets of the sweep (kPa, Hz), bundled example")
+    with threadpool_limits(1):
+        for thick in thicknesses:
+            base = bench_vehicle(thick)
+            assert base.flight is not None and base.aerodynamics is not None
+            modes = free_free_modes(base.structure, 5, 2)
+            aero = aerodynamics(base.aerodynamics, base.flight, modes.cg_station)
+            grid = base.analysis.dynamic_pressure.values()
+            full: dict[str, list[float]] = {}
+            for n in sorted(counts, reverse=True):
+                vehicle = bench_vehicle(thick, coupled_modes=n)
+                cells, worst = [], 0.0
+                for channel in ("pitch", "roll"):
+                    model = channel_model(vehicle, modes, aero, channel)
+                    found = [i for i in find_instabilities(model, sweep_roots(model, grid))]
+                    flutter = next((i for i in found if i.kind == "flutter" and i.onset), None)
+                    diverge = next((i for i in found if i.kind == "divergence" and i.onset), None)
+                    restrained = restrained_divergence(model)
+                    values = [
+                        np.nan if flutter is None else flutter.dynamic_pressure,
+                        np.nan if flutter is None else flutter.frequency_hz,
+                        np.nan if diverge is None else diverge.dynamic_pressure,
+                        np.nan if restrained is None else restrained,
+                    ]
+                    ref = full.setdefault(channel, values)
+                    off = [
+                        abs(a - b) / abs(b)
+                        for a, b in zip(values, ref, strict=True)
+                        if np.isfinite(b)
+                    ]
+                    if any(
+                        np.isfinite(a) != np.isfinite(b) for a, b in zip(values, ref, strict=True)
+                    ):
+                        off.append(np.inf)
+                    worst = max([worst, *off])
+                    branch = "-" if flutter is None else flutter.branch
+                    cells.append(
+                        f"{channel} {model.n_states:>2} st: flutter {values[0] / 1e3:8.4g} kPa "
+                        f"{values[1]:6.4g} Hz {branch:<18} div {values[2] / 1e3:8.4g} "
+                        f"restr {values[3] / 1e3:8.4g}"
+                    )
+                print(f"{1e3 * thick:.1f} mm, {n} modes | " + " | ".join(cells)
+                      + f" | off {worst:.2e}")  # fmt: skip
 
 
 if __name__ == "__main__":

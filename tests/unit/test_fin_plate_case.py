@@ -84,6 +84,10 @@ def test_orthotropic_and_hinged() -> None:
         ({"thickness": 0.003, "material": "G10", "root": "hinged"}, "plate.hinge_station"),
         ({"thickness": 0.003, "material": "G10", "actuator_stiffness": 3.0}, "only for a hinged"),
         ({"thickness": 0.003, "material": "G10", "modes": 0}, "plate.modes = 0"),
+        (
+            {"thickness": 0.003, "material": "G10", "modes": 4, "coupled_modes": 5},
+            "plate.coupled_modes = 5: more than the plate's modes = 4",
+        ),
         ({"thickness": 0.003, "material": "G10", "colour": 1}, "plate.colour: unknown key"),
         (
             {"thickness": 0.003, "e1": 3e9, "e2": 30e9, "nu12": 0.4, "density": 1e3},
@@ -96,3 +100,12 @@ def test_bad_plates_name_the_field(plate: dict[str, Any], message: str) -> None:
         _plate(**plate)
     assert message in str(info.value)
     assert "\n" not in str(info.value)
+
+
+def test_coupled_modes_reduces_the_coupled_basis_only() -> None:
+    """``coupled_modes`` (docs/fins.md, "Reduced coupled basis") keeps ``modes`` for the
+    isolated analysis; without it every mode is coupled."""
+    reduced = _plate(thickness=0.003, material="G10", coupled=True, coupled_modes=3)
+    assert (reduced.modes, reduced.coupled_modes, reduced.coupled_count) == (8, 3, 3)
+    full = _plate(thickness=0.003, material="G10", coupled=True, modes=6)
+    assert (full.coupled_modes, full.coupled_count) == (None, 6)

@@ -86,6 +86,7 @@ class FinPlateSection(CaseModel):
     actuator_stiffness: Annotated[float, Field(gt=0.0, le=1e12, allow_inf_nan=False)] | None = None
     hinge_inertia: Annotated[float, Field(ge=0.0, le=1e6, allow_inf_nan=False)] = 0.0
     coupled: bool = False
+    coupled_modes: Annotated[int, Field(ge=1, le=MAX_FIN_MODES, strict=True)] | None = None
 
     @model_validator(mode="after")
     def _complete(self) -> FinPlateSection:
@@ -148,6 +149,12 @@ class FinPlateSection(CaseModel):
             raise _error(
                 "hinge_inertia", self.hinge_inertia, "only for a hinged fin (root = 'hinged')"
             )
+        if self.coupled_modes is not None and self.coupled_modes > self.modes:
+            raise _error(
+                "coupled_modes",
+                self.coupled_modes,
+                f"more than the plate's modes = {self.modes}: give at most that many",
+            )
         root, tip = (
             (self.thickness.root, self.thickness.tip)
             if isinstance(self.thickness, TaperedThickness)
@@ -168,4 +175,5 @@ class FinPlateSection(CaseModel):
             actuator_stiffness=self.actuator_stiffness or 0.0,
             hinge_inertia=self.hinge_inertia,
             coupled=self.coupled,
+            coupled_modes=self.coupled_modes,
         )

@@ -59,6 +59,10 @@ class FlexibleFin:
         The channels whose deflection turns the panels.
     integrals : FinCouplingIntegrals
         The panel's modes and planform integrals.
+    states : int or None
+        How many of the modes (the lowest) are states (``plate.coupled_modes``; the others
+        stay in the restrained problem only, docs/fins.md "Reduced coupled basis"); ``None``:
+        all.
     """
 
     name: str
@@ -69,6 +73,7 @@ class FlexibleFin:
     body_radius: float
     control: tuple[str, ...]
     integrals: FinCouplingIntegrals
+    states: int | None = None
 
     @property
     def station(self) -> float:
@@ -94,7 +99,7 @@ def flexible_fins(vehicle: Vehicle) -> tuple[FlexibleFin, ...]:
         out.append(
             FlexibleFin(
                 fs.name, index, fs.panels, fs.root_leading_edge, fs.root_chord, radius, fs.control,
-                integrals,
+                integrals, fs.plate.coupled_count,
             )
         )  # fmt: skip
     return tuple(out)
@@ -125,11 +130,13 @@ def _terms(
     control = np.zeros(n)
     control_static = np.zeros(n)
     control_body = np.zeros(psi.shape[0])
-    if commanded and hinged and "rotation-1" not in modes.kinds:
+    kept = n if fin.states is None else min(fin.states, n)
+    if commanded and hinged and "rotation-1" not in modes.kinds[:kept]:
+        key, count = ("modes", n) if kept == n else ("coupled_modes", kept)
         raise ValueError(
-            f"aerodynamics.fin_set[{fin.index}].plate.modes = {n}: the hinged control fin "
+            f"aerodynamics.fin_set[{fin.index}].plate.{key} = {count}: the hinged control fin "
             f"{fin.name!r} turns through its actuator spring, but its rotation mode (rotation-1) "
-            "is not among the modes kept: raise plate.modes until `servoelastic modes` lists "
+            f"is not among the modes kept: raise plate.{key} until `servoelastic modes` lists "
             "rotation-1 (or make the plate clamped)"
         )
     if commanded and hinged:
@@ -157,6 +164,7 @@ def _terms(
         control_static=control_static,
         control_body=control_body,
         where=f"aerodynamics.fin_set[{fin.index}]",
+        states=fin.states,
     )
 
 

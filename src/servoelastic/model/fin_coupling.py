@@ -21,7 +21,7 @@ channel-specific terms (which motions the root carries, which fins deflect) are 
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -80,6 +80,10 @@ class FinTerms:
         Load on the body per radian of deflection per unit qbar (before ``n_p``).
     where : str
         The fin set's case-file path in messages (``aerodynamics.fin_set[0]``).
+    states : int or None
+        The reduced coupled basis (docs/fins.md, "Reduced coupled basis"): only the first
+        ``states`` modes are states of the airframe, the others move rigidly with the root in
+        the dynamic model and stay in the restrained problem. ``None``: every mode.
     """
 
     name: str
@@ -98,11 +102,34 @@ class FinTerms:
     control_static: FloatArray
     control_body: FloatArray
     where: str = "aerodynamics.fin_set"
+    states: int | None = None
 
     @property
     def count(self) -> int:
         """Number of fin modes."""
         return int(self.mass.size)
+
+    def leading(self) -> FinTerms:
+        """The terms of the modes that are states (the first :attr:`states`); ``self``
+        when :attr:`states` is ``None`` or covers every mode."""
+        n = self.count if self.states is None else min(self.states, self.count)
+        if n == self.count:
+            return self
+        return replace(
+            self,
+            kinds=self.kinds[:n],
+            mass=self.mass[:n],
+            omega=self.omega[:n],
+            inertia=self.inertia[:n],
+            lift=self.lift[:, :n],
+            lift_rate=self.lift_rate[:, :n],
+            carried=self.carried[:n],
+            stiffness=self.stiffness[:n, :n],
+            damping=self.damping[:n, :n],
+            control=self.control[:n],
+            control_static=self.control_static[:n],
+            states=None,
+        )
 
 
 def fin_state_names(terms: FinTerms) -> tuple[tuple[str, ...], tuple[str, ...]]:
@@ -126,12 +153,16 @@ def couple_fins(airframe: Airframe, body: BodyRows, fins: tuple[FinTerms, ...]) 
     Returns
     -------
     Airframe
-        States ``[airframe, fin_1 eta, fin_1 eta', fin_2 ...]``; ``A0``, ``A1``, the control
-        vectors solved through the mass coupling; the sensor reads the body only.
+        States ``[airframe, fin_1 eta, fin_1 eta', fin_2 ...]`` of each fin's first
+        ``states`` modes (:meth:`FinTerms.leading`; the restrained problem keeps them
+        all); ``A0``, ``A1``, the control vectors solved through the mass coupling; the
+        sensor reads the body only.
     """
     if not fins:
         return airframe
-    check_mass_coupling(airframe.channel, body, fins)
+    check_mass_coupling(airframe.channel, body, fins)  # every mode: the reduced basis' too
+    restrained = fins
+    fins = tuple(f.leading() for f in fins)
     nb = airframe.A0.shape[0]
     nx = nb + sum(2 * f.count for f in fins)
     A0 = _pad(airframe.A0, nx)
@@ -174,7 +205,7 @@ def couple_fins(airframe: Airframe, body: BodyRows, fins: tuple[FinTerms, ...]) 
         E, np.column_stack([A0, A1, control, *([] if static is None else [static])])
     )
     sensor = None if airframe.sensor_row is None else _pad(airframe.sensor_row, nx)
-    stiffness, aero_stiffness = _restrained(airframe, body, fins)
+    stiffness, aero_stiffness = _restrained(airframe, body, restrained)
     return Airframe(
         channel=airframe.channel,
         speed=airframe.speed,

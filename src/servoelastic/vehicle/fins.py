@@ -50,6 +50,11 @@ class FinPlate:
         Join the fin's modes to the pitch, yaw and roll channel models (experimental, docs/
         fins.md "Coupled with the body"; the structure tables must then hold the plates' mass
         and inertia). ``False``: the fin set is judged by the isolated fin analysis only.
+    coupled_modes : int or None
+        How many of the ``modes`` (the lowest) are states of the coupled channel models
+        (docs/fins.md, "Reduced coupled basis"); the others move rigidly with the root in the
+        dynamic model and stay in its restrained (zero-frequency) problem. ``None``: all.
+        The isolated fin analysis always keeps all ``modes``.
     """
 
     root_thickness: float
@@ -66,6 +71,7 @@ class FinPlate:
     actuator_stiffness: float = 0.0
     hinge_inertia: float = 0.0
     coupled: bool = False
+    coupled_modes: int | None = None
 
     @classmethod
     def isotropic(
@@ -98,6 +104,11 @@ class FinPlate:
     def nu21(self) -> float:
         """Minor Poisson's ratio ``nu12 E2 / E1``, -."""
         return self.nu12 * self.e2 / self.e1
+
+    @property
+    def coupled_count(self) -> int:
+        """The number of fin modes coupled as states, ``min(coupled_modes, modes)``."""
+        return self.modes if self.coupled_modes is None else min(self.coupled_modes, self.modes)
 
     @property
     def hinged(self) -> bool:
