@@ -199,8 +199,12 @@ def basis_table(
     """The coupled onsets of the reduced basis (``coupled_modes``) against every mode
     (docs/fins.md, "Reduced coupled basis"): per channel the lowest flutter onset (kPa, Hz,
     branch) and divergence onset of the sweep over the case's grid, and the restrained
-    divergence."""
+    divergence; the largest relative offset from every mode coupled (``off``, inf where an
+    onset is lost); on the first plate, the CPU time of the whole ``run_pipeline`` against
+    the rigid-fin run's (one run each)."""
     from servoelastic.aero.model import aerodynamics
+    from servoelastic.case import load_case
+    from servoelastic.job.pipeline import run_pipeline
     from servoelastic.model.build import channel_model
     from servoelastic.stability.crossings import find_instabilities
     from servoelastic.stability.restrained import restrained_divergence
@@ -209,6 +213,8 @@ def basis_table(
 
     print("reduced coupled basis: lowest onsets of the sweep (kPa, Hz), bundled example")
     with threadpool_limits(1):
+        rigid = cpu(lambda: run_pipeline(load_case(None)), 1)
+        print(f"run_pipeline, rigid fins: {rigid:.2f} s CPU")
         for thick in thicknesses:
             base = bench_vehicle(thick)
             assert base.flight is not None and base.aerodynamics is not None
@@ -248,8 +254,12 @@ def basis_table(
                         f"{values[1]:6.4g} Hz {branch:<18} div {values[2] / 1e3:8.4g} "
                         f"restr {values[3] / 1e3:8.4g}"
                     )
+                cost = ""
+                if thick == thicknesses[0]:
+                    run = cpu(lambda v=vehicle: run_pipeline(v), 1)
+                    cost = f" | run {run:.2f} s = {run / rigid:.2f} x rigid"
                 print(f"{1e3 * thick:.1f} mm, {n} modes | " + " | ".join(cells)
-                      + f" | off {worst:.2e}")  # fmt: skip
+                      + f" | off {worst:.2e}{cost}")  # fmt: skip
 
 
 if __name__ == "__main__":

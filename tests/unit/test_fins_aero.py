@@ -113,3 +113,26 @@ def test_range_warnings() -> None:
         pressure_factors(1.1)
     with pytest.raises(ValueError, match="theory"):
         pressure_factors(2.0, "strip")
+
+
+def test_modal_integrals_are_cached_per_mode_set() -> None:
+    """The integrals are computed once per mode set object and Gauss order (the matched
+    envelope rebuilds the fin's aerodynamics at every speed): a second call gives the same
+    read-only arrays; another mode set or order its own, equal to a fresh computation."""
+    from servoelastic.fins.aero import modal_integrals
+    from servoelastic.fins.modes import FinGeometry, fin_modes
+    from servoelastic.vehicle.fins import FinPlate
+
+    geometry = FinGeometry(0.42, 0.19, 0.36, 0.23)
+    thin, thick = (  # a uniform and a tapered plate: different mode shapes
+        fin_modes(geometry, FinPlate.isotropic(0.006, 18.6e9, 0.12, 1850.0, tip_thickness=t), 4)
+        for t in (0.006, 0.002)
+    )
+    first = modal_integrals(thin)
+    assert all(a is b for a, b in zip(first, modal_integrals(thin), strict=True))
+    assert not first[0].flags.writeable
+    x, y, weight = thick.quadrature(12)
+    w, dwdx, _ = thick.shapes(x, y)
+    other = modal_integrals(thick, 12)
+    assert np.allclose(other[0], (w * weight) @ dwdx.T, rtol=0, atol=1e-15)
+    assert not np.allclose(modal_integrals(thick)[0], first[0])

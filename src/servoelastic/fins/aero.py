@@ -30,6 +30,7 @@ quasi-steady law; below it the term feeds energy into the fin (a warning says so
 from __future__ import annotations
 
 import math
+import weakref
 from dataclasses import dataclass
 from typing import Literal, Protocol
 
@@ -186,13 +187,32 @@ def analysed(mach: float) -> bool:
     return math.isfinite(mach) and (0.0 <= mach <= SUBSONIC_MAX_MACH or mach >= SUPERSONIC_MIN_MACH)
 
 
+#: :func:`modal_integrals` of the mode sets still alive, by ``(id(modes), order)``: the
+#: matched envelope and the trajectory rebuild a fin's aerodynamics at every speed and Mach
+#: from the same (frozen) modes, and the integrals depend on the modes only.
+_INTEGRALS: dict[tuple[int, int], tuple[weakref.ref[object], tuple[FloatArray, FloatArray]]] = {}
+
+
 def modal_integrals(modes: FinModeSet, order: int = AERO_ORDER) -> tuple[FloatArray, FloatArray]:
-    """``(int phi_i dphi_j/dx dA, int phi_i phi_j dA)`` over the planform, m^2, (n, n) each."""
+    """``(int phi_i dphi_j/dx dA, int phi_i phi_j dA)`` over the planform, m^2, (n, n) each
+    (read-only; computed once per mode set object and ``order``)."""
+    key = (id(modes), order)
+    hit = _INTEGRALS.get(key)
+    if hit is not None and hit[0]() is modes:
+        return hit[1]
     x, y, weight = modes.quadrature(order)
     w, dwdx, _ = modes.shapes(x, y)
-    slope = (w * weight) @ dwdx.T
+    slope = np.array((w * weight) @ dwdx.T, dtype=float)
     gram = (w * weight) @ w.T
-    return np.asarray(slope, dtype=float), np.asarray(0.5 * (gram + gram.T), dtype=float)
+    gram = np.array(0.5 * (gram + gram.T), dtype=float)
+    slope.setflags(write=False)
+    gram.setflags(write=False)
+    try:
+        ref = weakref.ref(modes, lambda _, key=key: _INTEGRALS.pop(key, None))
+    except TypeError:  # a mode set without weak references: not cached
+        return slope, gram
+    _INTEGRALS[key] = (ref, (slope, gram))
+    return slope, gram
 
 
 def fin_aero(
