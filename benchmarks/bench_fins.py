@@ -17,12 +17,22 @@ the fitted reduced frequencies and Roger's fit (``fins.flutter_subsonic.subsonic
 ``flutter``, the whole isolated analysis with them (``analysis.fins.isolated_fin_flutter``).
 
 
+``--basis``: the reduced coupled basis' table (docs/fins.md, "Reduced coupled basis"): the
+lowest coupled onsets with ``plate.coupled_modes`` = 8, 6, 4, 3, 2, 1 on the 3.2 mm plate and
+a 2 mm one, their largest offset from every mode coupled, and on the 3.2 mm plate the whole
+run's CPU time against the rigid-fin run's.
+
 Then the coupled run (docs/fins.md, "Coupled with the body"): ``run_pipeline`` (every channel's
 sweep, crossings, gain study, mode convergence and margins, and the envelope) of the bundled
-example with the same plate at 8 modes on its tail fin set, against its rigid-fin run, CPU
-time of one run each (the issue's goal: at most 1.5 x). ``--no-coupled`` skips it.
+example with rigid fins, with the same plate at 8 modes uncoupled (``coupled = false``: the
+isolated fin analysis and its envelope only) and coupled (``coupled = true``; with
+``--coupled-modes N`` only its N lowest modes as states), CPU time of one run each, back to
+back, and the load average. ``--no-coupled`` skips it. BENCHMARK-RESULT lines:
+``fin_isolated_ms`` (the 8-mode isolated flutter, when 8 is among ``--modes``),
+``fin_uncoupled_ratio`` and ``fin_coupled_ratio`` (the issue's goal: at most 1.5 x).
 
-Run: ``python benchmarks/bench_fins.py [--modes 4 8 12] [--repeats N] [--no-coupled]``.
+Run: ``python benchmarks/bench_fins.py [--modes 4 8 12] [--repeats N] [--no-coupled]
+[--basis] [--coupled-modes N]``.
 """
 
 from __future__ import annotations
@@ -123,6 +133,7 @@ def main() -> None:
                 f"{result.fit_error:>9.3g}  {shown}"
             )
 
+    envelope_run(args.repeats)
     if isolated_ms:
         emit(
             "fin_isolated_ms", isolated_ms, "ms CPU", None,
@@ -132,6 +143,29 @@ def main() -> None:
         basis_table()
     if not args.no_coupled:
         coupled_run(args.coupled_modes)
+
+
+def envelope_run(repeats: int) -> None:
+    """The 3.2 mm, 8-mode fin's matched envelope alone (docs/fins.md, "Across the envelope"):
+    :func:`servoelastic.flight.envelope_fins.fin_envelope_crossings` at the bundled example's
+    six Mach numbers on their envelope grids, the plate's modes computed beforehand."""
+    from servoelastic.analysis.fins import analyse_fin_sets
+    from servoelastic.flight.envelope import envelope_grid
+    from servoelastic.flight.envelope_fins import fin_envelope_crossings
+
+    vehicle = bench_vehicle()
+    spec = vehicle.analysis.envelope
+    assert spec is not None
+    with threadpool_limits(1):
+        fins = analyse_fin_sets(vehicle)
+        grids = [(mach, envelope_grid(vehicle, mach)) for mach in spec.mach]
+
+        def run() -> None:
+            for mach, grid in grids:
+                fin_envelope_crossings(fins, mach, grid, vehicle.temperature_offset)
+
+        took = cpu(run, repeats)
+    print(f"isolated fin envelope, {len(grids)} Mach numbers: {1e3 * took:.0f} ms CPU")
 
 
 def bench_vehicle(thick: float = 0.0032, **options: int | None) -> Vehicle:
@@ -150,18 +184,18 @@ def bench_vehicle(thick: float = 0.0032, **options: int | None) -> Vehicle:
 
 
 def coupled_run(coupled_modes: int | None) -> None:
-    """The bundled example's whole run with rigid fins, with the 8-mode plate coupled (all
-    modes as states) and with ``coupled_modes`` of them (the case's default when None)."""
+    """The bundled example's whole run (one each, back to back) with rigid fins, with the
+    8-mode plate uncoupled (the isolated fin analysis only) and coupled with
+    ``coupled_modes`` of its modes as states (None: the case default, every mode)."""
     from servoelastic.case import load_case
     from servoelastic.job.pipeline import run_pipeline
 
-    reduced = bench_vehicle(coupled_modes=coupled_modes)
+    shown = "every mode" if coupled_modes is None else f"coupled_modes = {coupled_modes}"
     runs = (
         ("rigid fins", load_case(None)),
         ("8-mode plate, uncoupled", replace(bench_vehicle(), aerodynamics=_uncoupled())),
-        ("8-mode plate, coupled_modes = 8", bench_vehicle(coupled_modes=8)),
-        (f"8-mode plate, coupled_modes = {coupled_modes}", reduced),
-    )  # fmt: skip
+        (f"8-mode plate, coupled ({shown})", bench_vehicle(coupled_modes=coupled_modes)),
+    )
     times = []
     with threadpool_limits(1):
         for name, vehicle in runs:
@@ -174,12 +208,12 @@ def coupled_run(coupled_modes: int | None) -> None:
     for (name, _), t in zip(runs[1:], times[1:], strict=True):
         print(f"{name} / rigid fins: {t / times[0]:.2f} x")
     emit(
-        "fin_coupled_full_ratio", times[2] / times[0], "x rigid fins", None,
-        "run_pipeline, 8-mode plate with every mode coupled, against rigid fins",
+        "fin_uncoupled_ratio", times[1] / times[0], "x rigid fins", None,
+        "run_pipeline, 8-mode plate judged alone (isolated analysis, envelope), against rigid",
     )  # fmt: skip
     emit(
-        "fin_coupled_ratio", times[3] / times[0], "x rigid fins", 1.5,
-        f"run_pipeline, 8-mode plate coupled ({runs[3][0].split(', ')[1]}), against rigid fins",
+        "fin_coupled_ratio", times[2] / times[0], "x rigid fins", 1.5,
+        f"run_pipeline, 8-mode plate coupled ({shown}), against rigid fins",
     )  # fmt: skip
 
 

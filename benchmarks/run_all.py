@@ -42,6 +42,7 @@ BENCHMARKS = (
     ["bench_trajectory.py", "--points", "100"],
     ["bench_study.py", "--repeats", "1", "--samples", "16"],
     ["bench_memory.py"],
+    ["bench_fins.py", "--modes", "8", "--repeats", "1"],
 )
 
 
