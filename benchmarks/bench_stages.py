@@ -12,8 +12,12 @@ modes (``analysis.bending_modes``), once each, and a table prints every stage's 
 against the pitch channel's state count, with each stage's growth: the log-log slope of
 its time against the state count over the last three mode counts.
 
-Run: ``python benchmarks/bench_stages.py [--repeats N] [--example boost]`` (best of N,
-default 3, of the total; the stages of that run), or
+With ``--fin-plate`` the case is the bundled example with ``benchmarks/bench_fins.py``'s
+3.2 mm, 8-mode plate on its tail fins, coupled (``--fin-plate N``: ``coupled_modes = N``;
+``--fin-plate 0``: the plate uncoupled), for the coupled fins' stage costs (docs/fins.md).
+
+Run: ``python benchmarks/bench_stages.py [--repeats N] [--example boost] [--fin-plate [N]]``
+(best of N, default 3, of the total; the stages of that run), or
 ``python benchmarks/bench_stages.py --modes 2 4 8 16 30``.
 """
 
@@ -39,6 +43,8 @@ STAGES = (
     ("servoelastic.margins.nyquist", "nyquist"),
     ("servoelastic.margins.crossing_roots", "name_crossings"),
     ("servoelastic.flight.envelope", "envelope_analysis"),
+    ("servoelastic.flight.envelope_fins", "fin_envelope_crossings"),
+    ("servoelastic.analysis.fins", "analyse_fin_sets"),
     ("servoelastic.stability.sweep", "tracked_roots"),
 )
 
@@ -67,6 +73,7 @@ def main() -> None:
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--example", default=None, help="a bundled case, e.g. boost")
     parser.add_argument("--modes", type=int, nargs="*", default=None, help="bending modes")
+    parser.add_argument("--fin-plate", type=int, nargs="?", const=-1, default=None)
     args = parser.parse_args()
 
     from servoelastic.case.load import load_case
@@ -76,7 +83,9 @@ def main() -> None:
     if args.modes:
         by_modes(sorted(args.modes), totals)
         return
-    if args.example is None:
+    if args.fin_plate is not None:
+        vehicle = _fin_plate(args.fin_plate)
+    elif args.example is None:
         vehicle = load_case(None)
     else:
         from servoelastic.case.load import bundled_case_path
@@ -93,9 +102,29 @@ def main() -> None:
         total = time.process_time() - start
         if total < best:
             best, stages = total, dict(totals)
-    print(f"run_pipeline (bundled {args.example or 'example'}): {best:.3f} s CPU")
+    fin = {None: "", -1: ", fin plate coupled", 0: ", fin plate uncoupled"}.get(
+        args.fin_plate, f", fin plate coupled_modes = {args.fin_plate}"
+    )
+    print(f"run_pipeline (bundled {args.example or 'example'}{fin}): {best:.3f} s CPU")
     for name, seconds in sorted(stages.items(), key=lambda item: -item[1]):
         print(f"  {name:<20} {seconds:.3f} s ({seconds / best:5.1%})")
+
+
+def _fin_plate(count: int):
+    from dataclasses import replace
+
+    from bench_fins import bench_vehicle
+
+    if count == 0:
+        vehicle = bench_vehicle()
+        aero = vehicle.aerodynamics
+        assert aero is not None
+        sets = tuple(
+            replace(fs, plate=replace(fs.plate, coupled=False)) if fs.plate else fs
+            for fs in aero.fin_sets
+        )
+        return replace(vehicle, aerodynamics=replace(aero, fin_sets=sets))
+    return bench_vehicle(coupled_modes=None if count < 0 else count)
 
 
 def by_modes(counts: list[int], totals: dict[str, float]) -> None:
