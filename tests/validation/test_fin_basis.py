@@ -7,8 +7,8 @@ vehicle is the bench case of ``benchmarks/bench_fins.py`` (the bundled example w
 3.2 mm G10-like plate on its tail fin set, coupled). Tolerances are the measured offsets of
 ``python benchmarks/bench_fins.py --modes 8 --repeats 1 --no-coupled --basis`` with a
 margin, and they are what docs/fins.md quotes: at ``coupled_modes = 6`` the lowest flutter
-onsets within 3e-3 (measured 6e-4 in pitch, 1.4e-3 in roll), their frequencies within 1e-3
-(measured 2e-4), the free-flight divergence within 1e-2 (measured 4.4e-3). The restrained
+onsets within 3e-3 (measured 4.9e-4 in pitch, 9.0e-4 in roll), their frequencies within 1e-3
+(measured 1.5e-4), the free-flight divergence within 1e-2 (measured 4.4e-3). The restrained
 divergence keeps every mode (zero frequency: no inertia, the residual modes' stiffness and
 aerodynamic stiffness stay), so it is the full basis' to round-off. Two modes are not
 enough: the roll channel's fin flutter is then 4 % off, outside the tolerance.
