@@ -202,13 +202,17 @@ def modal_integrals(modes: FinModeSet, order: int = AERO_ORDER) -> tuple[FloatAr
         return hit[1]
     x, y, weight = modes.quadrature(order)
     w, dwdx, _ = modes.shapes(x, y)
-    slope = np.array((w * weight) @ dwdx.T, dtype=float)
-    gram = (w * weight) @ w.T
-    gram = np.array(0.5 * (gram + gram.T), dtype=float)
+    slope: FloatArray = np.array((w * weight) @ dwdx.T, dtype=float)
+    product = (w * weight) @ w.T
+    gram: FloatArray = np.array(0.5 * (product + product.T), dtype=float)
     slope.setflags(write=False)
     gram.setflags(write=False)
+
+    def forget(_: object, key: tuple[int, int] = key) -> None:
+        _INTEGRALS.pop(key, None)
+
     try:
-        ref = weakref.ref(modes, lambda _, key=key: _INTEGRALS.pop(key, None))
+        ref: weakref.ref[object] = weakref.ref(modes, forget)
     except TypeError:  # a mode set without weak references: not cached
         return slope, gram
     _INTEGRALS[key] = (ref, (slope, gram))
