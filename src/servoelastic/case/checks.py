@@ -287,6 +287,23 @@ def check_response_stations(case: CaseFile) -> None:
         check_on_body(f"response.stations[{i}]", station, case)
 
 
+def check_response_wind(case: CaseFile) -> None:
+    """``[response.wind]`` is flown along ``[trajectory]``; its ``gust = true`` needs gusts."""
+    wind = None if case.response is None else case.response.wind
+    if wind is None:
+        return
+    if case.trajectory is None:
+        raise CaseError(
+            "response.wind: a wind profile is applied along the flight: the case needs a "
+            "[trajectory] section (time, altitude, speed or Mach; docs/trajectory.md)"
+        )
+    if wind.gust and case.response is not None and not case.response.gust:
+        raise CaseError(
+            "response.wind.gust = true: the case has no [[response.gust]] to apply on top "
+            "of the wind"
+        )
+
+
 CROSS_CHECKS: list[Callable[[CaseFile], None]] = [
     check_torsion_data,
     check_mode_counts,
@@ -305,6 +322,7 @@ CROSS_CHECKS: list[Callable[[CaseFile], None]] = [
     check_propulsion,
     check_axisymmetric_fins,
     check_response_stations,
+    check_response_wind,
     check_phases,
 ]
 

@@ -242,7 +242,7 @@ def to_vehicle(case: CaseFile, default_name: str, base_dir: Path | None = None) 
         if case.propulsion is None
         else case.propulsion.to_propulsion(case.structure.station[-1]),
         bending_capacity=case.structure.to_bending_capacity(),
-        response=None if case.response is None else case.response.to_response(),
+        response=None if case.response is None else case.response.to_response(base_dir),
         phases=phases,
     )
     if not phases:

@@ -1,4 +1,5 @@
-"""Case-file section ``[response]``: loads stations, gusts and commands (docs/loads.md).
+"""Case-file section ``[response]``: loads stations, gusts, commands, turbulence and the wind
+along the trajectory (docs/loads.md).
 
 ``stations`` is a count of evenly spaced stations from nose to tail (default 41) or a list of
 stations (m aft of the nose tip, increasing, on the body: ``case/checks.py``).
@@ -6,6 +7,7 @@ stations (m aft of the nose tip, increasing, on the body: ``case/checks.py``).
 
 from __future__ import annotations
 
+from pathlib import Path
 from typing import Annotated, Literal
 
 import numpy as np
@@ -26,6 +28,7 @@ from servoelastic.vehicle.response import (
     Gust,
     ResponseSpec,
     Turbulence,
+    WindProfile,
 )
 
 #: Most loads stations a case may ask for (each is a row of the loads over time).
@@ -103,6 +106,76 @@ class TurbulenceSection(CaseModel):
         )
 
 
+#: Largest wind speed in a profile, m/s (the jet stream's strongest is about 110 m/s).
+MAX_WIND_SPEED = 300.0
+
+#: Altitudes a wind profile may give, m (the standard atmosphere's range, with room below).
+WIND_ALTITUDE = (-1.0e3, 1.0e5)
+
+Altitude = Annotated[float, Field(ge=WIND_ALTITUDE[0], le=WIND_ALTITUDE[1], allow_inf_nan=False)]
+WindSpeed = Annotated[float, Field(ge=-MAX_WIND_SPEED, le=MAX_WIND_SPEED, allow_inf_nan=False)]
+
+
+class WindSection(CaseModel):
+    """``[response.wind]``: a wind profile (altitude m, speed m/s) inline or in a CSV file."""
+
+    altitude: Annotated[list[Altitude], Field(min_length=1)] | None = None  # m
+    speed: Annotated[list[WindSpeed], Field(min_length=1)] | None = None  # m/s
+    file: str | None = None  # CSV, columns altitude and speed, relative to the case file
+    gust: bool = False
+    rigid: bool = False
+
+    @model_validator(mode="after")
+    def _profile(self) -> WindSection:
+        inline = self.altitude is not None or self.speed is not None
+        if self.file is not None and inline:
+            raise ValueError("response.wind: give either file or altitude and speed, not both")
+        if self.file is None:
+            if self.altitude is None or self.speed is None:
+                missing = "altitude" if self.altitude is None else "speed"
+                raise ValueError(
+                    f'response.wind.{missing}: required key is missing (or give file = "wind.csv")'
+                )
+            if len(self.speed) != len(self.altitude):
+                raise ValueError(
+                    f"response.wind.speed: {len(self.speed)} values for "
+                    f"{len(self.altitude)} altitudes; give one speed (m/s) per altitude"
+                )
+            check_altitudes("response.wind.altitude", self.altitude)
+        return self
+
+    def to_wind(self, base_dir: Path) -> WindProfile:
+        """The core's profile; a ``file`` is read relative to ``base_dir``."""
+        if self.file is None:
+            assert self.altitude is not None and self.speed is not None
+            altitude, speed = self.altitude, self.speed
+            source = "[response.wind]"
+        else:
+            from servoelastic.io.wind import read_wind_file
+
+            path = Path(self.file)
+            path = path if path.is_absolute() else base_dir / path
+            altitude, speed = read_wind_file(path, WIND_ALTITUDE, MAX_WIND_SPEED)
+            source = f"wind file {str(path)!r}"
+        return WindProfile(
+            altitude=np.asarray(altitude, dtype=float),
+            speed=np.asarray(speed, dtype=float),
+            gust=self.gust,
+            rigid=self.rigid,
+            source=source,
+        )
+
+
+def check_altitudes(path: str, values: list[float]) -> None:
+    """Raise ``ValueError`` naming the first altitude not above the one before it (m)."""
+    for i in range(1, len(values)):
+        if not values[i] > values[i - 1]:
+            raise ValueError(
+                f"{path}[{i}] = {values[i]!r}: not greater than {path}[{i - 1}] = "
+                f"{values[i - 1]!r}; altitudes must increase (m)"
+            )
+
+
 class ResponseSection(CaseModel):
     """``[response]``: SI units (m, Pa, s)."""
 
@@ -115,6 +188,7 @@ class ResponseSection(CaseModel):
     gust: list[GustSection] = []
     command: list[CommandSection] = []
     turbulence: TurbulenceSection | None = None
+    wind: WindSection | None = None
 
     @model_validator(mode="after")
     def _stations(self) -> ResponseSection:
@@ -122,8 +196,9 @@ class ResponseSection(CaseModel):
             check_increasing("response.stations", self.stations)
         return self
 
-    def to_response(self) -> ResponseSpec:
-        """The core's :class:`~servoelastic.vehicle.response.ResponseSpec`."""
+    def to_response(self, base_dir: Path | None = None) -> ResponseSpec:
+        """The core's :class:`~servoelastic.vehicle.response.ResponseSpec`; a wind ``file``
+        is read relative to ``base_dir`` (default: the current directory)."""
         listed = isinstance(self.stations, list)
         return ResponseSpec(
             stations=np.asarray(self.stations, dtype=float) if listed else None,
@@ -134,7 +209,15 @@ class ResponseSection(CaseModel):
             gusts=tuple(g.to_gust() for g in self.gust),
             commands=tuple(c.to_command() for c in self.command),
             turbulence=None if self.turbulence is None else self.turbulence.to_turbulence(),
+            wind=None if self.wind is None else self.wind.to_wind(base_dir or Path.cwd()),
         )
 
 
-__all__ = ["CommandSection", "GustSection", "ResponseSection", "TurbulenceSection"]
+__all__ = [
+    "CommandSection",
+    "GustSection",
+    "ResponseSection",
+    "TurbulenceSection",
+    "WindSection",
+    "check_altitudes",
+]

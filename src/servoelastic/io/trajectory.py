@@ -110,8 +110,11 @@ def read_table(path: Path) -> tuple[list[str], list[tuple[int, list[str]]]]:
     return headers, rows
 
 
-def read_table_rows(path: Path) -> tuple[list[str], list[tuple[int, list[str]]], int]:
-    """:func:`read_table` with the header's own (1-based) line number, for messages.
+def read_table_rows(
+    path: Path, key: str = "trajectory.file"
+) -> tuple[list[str], list[tuple[int, list[str]]], int]:
+    """:func:`read_table` with the header's own (1-based) line number, for messages
+    (``key``: the case key the file was given by, named in them).
 
     The header is the nearest line above the first data line (a line whose first field is
     a number) with as many fields; comment lines (``#``) after the data starts are
@@ -120,9 +123,9 @@ def read_table_rows(path: Path) -> tuple[list[str], list[tuple[int, list[str]]],
     try:
         text = path.read_text(encoding="utf-8-sig")
     except FileNotFoundError:
-        raise CaseError(f"trajectory.file = {str(path)!r}: the file does not exist") from None
+        raise CaseError(f"{key} = {str(path)!r}: the file does not exist") from None
     except (OSError, UnicodeDecodeError) as exc:
-        raise CaseError(f"trajectory.file = {str(path)!r}: cannot be read ({exc})") from None
+        raise CaseError(f"{key} = {str(path)!r}: cannot be read ({exc})") from None
     lines = text.splitlines()
     first_data = next(
         (
@@ -135,7 +138,7 @@ def read_table_rows(path: Path) -> tuple[list[str], list[tuple[int, list[str]]],
         None,
     )
     if first_data is None:
-        raise CaseError(f"trajectory.file = {str(path)!r}: no data rows (numbers) found")
+        raise CaseError(f"{key} = {str(path)!r}: no data rows (numbers) found")
     delimiter = _sniff(lines[first_data])
     width = len(next(csv.reader([lines[first_data]], delimiter=delimiter)))
     # the nearest line above with as many fields (OpenRocket puts event comments between)
@@ -148,7 +151,7 @@ def read_table_rows(path: Path) -> tuple[list[str], list[tuple[int, list[str]]],
         None,
     )
     if header_index is None:
-        raise CaseError(f"trajectory.file = {str(path)!r}: no header line above the data")
+        raise CaseError(f"{key} = {str(path)!r}: no header line above the data")
     headers = [h.strip() for h in next(csv.reader([lines[header_index]], delimiter=delimiter))]
     rows = []
     for i in range(first_data, len(lines)):

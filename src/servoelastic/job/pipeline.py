@@ -36,6 +36,7 @@ if TYPE_CHECKING:
     from servoelastic.analysis.response import ResponseAnalysis
     from servoelastic.flight.envelope import Envelope
     from servoelastic.flight.trajectory_result import TrajectoryResult
+    from servoelastic.response.wind import WindLoads
     from servoelastic.structure.modes import ModalResult
 
 #: The old private name (benchmarks/bench_envelope.py imports it).
@@ -190,6 +191,9 @@ def run_pipeline(vehicle: Vehicle, progress: Progress | None = None) -> RunResul
         if fins:
             trajectory = _with_fins(vehicle, trajectory, fins)
         notes.extend(f"trajectory: {note}" for note in trajectory.notes)
+    wind = run_wind(vehicle)
+    if wind is not None:
+        notes.extend(f"wind loads: {w}" for w in wind.warnings)
     return RunResult(
         vehicle=vehicle,
         modes=modes,
@@ -205,6 +209,7 @@ def run_pipeline(vehicle: Vehicle, progress: Progress | None = None) -> RunResul
         fins=fins,
         response=response,
         turbulence=turbulence,
+        wind=wind,
     )
 
 
@@ -217,6 +222,17 @@ def run_response(vehicle: Vehicle) -> ResponseAnalysis | None:
     from servoelastic.analysis.response import analyse_response
 
     return analyse_response(vehicle)
+
+
+def run_wind(vehicle: Vehicle) -> WindLoads | None:
+    """The q-alpha loads of ``[response.wind]`` along ``[trajectory]`` (docs/loads.md), as
+    ``servoelastic response`` computes them; None without a wind profile."""
+    spec = vehicle.response
+    if spec is None or spec.wind is None or vehicle.trajectory is None:
+        return None
+    from servoelastic.flight.wind_loads import analyse_wind
+
+    return analyse_wind(vehicle)
 
 
 def run_fins(vehicle: Vehicle) -> tuple[FinSetAnalysis, ...]:
@@ -289,5 +305,6 @@ __all__ = [
     "run_fins",
     "run_pipeline",
     "run_response",
+    "run_wind",
     "same_model",
 ]

@@ -20,6 +20,7 @@ if TYPE_CHECKING:
     from servoelastic.flight.envelope import Envelope
     from servoelastic.flight.spin import SpinVerdict
     from servoelastic.flight.trajectory_result import TrajectoryResult
+    from servoelastic.response.wind import WindLoads
     from servoelastic.structure.modes import ModalResult
 
 
@@ -63,6 +64,9 @@ class RunResult:
         with their loads (docs/loads.md); None without any.
     turbulence : TurbulenceAnalysis or None
         PSDs and rms values in the case's ``[response.turbulence]``; None without it.
+    wind : WindLoads or None
+        The quasi-steady wind (q-alpha) loads of ``[response.wind]`` along the trajectory
+        (docs/loads.md, "Wind along the trajectory"); None without it.
     """
 
     vehicle: Vehicle
@@ -79,6 +83,7 @@ class RunResult:
     fins: tuple[FinSetAnalysis, ...] = ()
     response: ResponseAnalysis | None = None
     turbulence: TurbulenceAnalysis | None = None
+    wind: WindLoads | None = None
 
 
 __all__ = ["RunResult"]

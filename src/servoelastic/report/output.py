@@ -95,6 +95,11 @@ def write_files(
 
         write_turbulence_csv(directory / TURBULENCE_CSV, result.turbulence)
         files.append(TURBULENCE_CSV)
+    if result.wind is not None:
+        from servoelastic.report.wind_json import WIND_CSV, write_wind_csv
+
+        write_wind_csv(directory / WIND_CSV, result.wind)
+        files.append(WIND_CSV)
     figures = write_plots(result, directory, plot_pool) if plots else []
     files += figures
     files += ["results.json", "report.md", "report.html"]
@@ -200,6 +205,13 @@ def figure_jobs(result: RunResult) -> list[FigureJob]:
         title = f"{result.vehicle.name}: turbulence"
         jobs.append(
             FigureJob(PSD_PLOT, "servoelastic.plot.response:psd_figure", (result.turbulence, title))
+        )
+    if result.wind is not None:
+        from servoelastic.plot.wind import WIND_PLOT
+
+        title = f"{result.vehicle.name}: wind (q-alpha) loads"
+        jobs.append(
+            FigureJob(WIND_PLOT, "servoelastic.plot.wind:wind_figure", (result.wind, title))
         )
     if result.envelope is not None:
         jobs.append(

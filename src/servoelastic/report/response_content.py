@@ -53,6 +53,10 @@ def response_blocks(results: Mapping[str, Any], plots: Iterable[str] = ()) -> li
         blocks += _time_blocks(response, available)
     if "turbulence" in response:
         blocks += turbulence_blocks(response["turbulence"], available)
+    if "wind" in response:
+        from servoelastic.report.wind_content import wind_blocks
+
+        blocks += wind_blocks(response["wind"], available)
     return blocks
 
 

@@ -18,6 +18,7 @@ import numpy as np
 if TYPE_CHECKING:
     from servoelastic.analysis.response import ResponseAnalysis, TurbulenceAnalysis
     from servoelastic.response.peaks import LoadEnvelope
+    from servoelastic.response.wind import WindLoads
 
 #: Standard gravity, m/s^2 (the load factor's unit).
 STANDARD_GRAVITY = 9.80665
@@ -154,16 +155,23 @@ def response_document(analysis: ResponseAnalysis) -> dict[str, Any]:
 
 
 def full_document(
-    analysis: ResponseAnalysis | None, turbulence: TurbulenceAnalysis | None
+    analysis: ResponseAnalysis | None,
+    turbulence: TurbulenceAnalysis | None,
+    wind: WindLoads | None = None,
 ) -> dict[str, Any]:
     """The time response's document (:func:`response_document`) with, when the case has
     ``[response.turbulence]``, the key ``turbulence``
-    (:func:`servoelastic.report.turbulence_json.turbulence_document`)."""
+    (:func:`servoelastic.report.turbulence_json.turbulence_document`) and, with
+    ``[response.wind]``, the key ``wind`` (:func:`servoelastic.report.wind_json.wind_document`)."""
     from servoelastic.report.turbulence_json import turbulence_document
 
     doc = {} if analysis is None else response_document(analysis)
     if turbulence is not None:
         doc["turbulence"] = _plain(turbulence_document(turbulence))
+    if wind is not None:
+        from servoelastic.report.wind_json import wind_document
+
+        doc["wind"] = _plain(wind_document(wind))
     return doc
 
 

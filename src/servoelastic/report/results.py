@@ -94,12 +94,12 @@ def results_dict(
 
 def _response(result: RunResult) -> dict[str, Any] | None:
     """``results.json["response"]``: ``servoelastic response --json`` of the run's case
-    (None without gusts, commands or turbulence)."""
-    if result.response is None and result.turbulence is None:
+    (None without gusts, commands, turbulence or a wind profile)."""
+    if result.response is None and result.turbulence is None and result.wind is None:
         return None
     from servoelastic.report.response_json import full_document
 
-    return full_document(result.response, result.turbulence)
+    return full_document(result.response, result.turbulence, result.wind)
 
 
 def _fins(result: RunResult) -> dict[str, Any] | None:

@@ -116,6 +116,34 @@ class Turbulence:
 
 
 @dataclass(frozen=True)
+class WindProfile:
+    """``[response.wind]``: the wind along the trajectory, across the flight path in the
+    pitch plane (docs/loads.md, "Wind along the trajectory").
+
+    Attributes
+    ----------
+    altitude : ndarray
+        Strictly increasing altitudes, m above sea level (the trajectory's altitude).
+    speed : ndarray
+        Horizontal wind speed at each altitude, m/s, signed: positive raises the angle of
+        attack (as a gust's ``velocity``); linear between altitudes.
+    gust : bool
+        True: the case's ``[[response.gust]]`` events also act at the point of largest
+        ``qbar alpha_w``, on top of the wind's quasi-steady loads.
+    rigid : bool
+        True: rigid-body loads (no static aeroelastic deformation).
+    source : str
+        Where the profile came from (``"[response.wind]"`` or the file), for messages.
+    """
+
+    altitude: NDArray[np.float64]
+    speed: NDArray[np.float64]
+    gust: bool = False
+    rigid: bool = False
+    source: str = "[response.wind]"
+
+
+@dataclass(frozen=True)
 class ResponseSpec:
     """``[response]``: where loads are reported and what the time responses do.
 
@@ -132,6 +160,8 @@ class ResponseSpec:
         s; None: automatic from the highest retained mode.
     gusts, commands : tuple
     turbulence : Turbulence or None
+    wind : WindProfile or None
+        The wind along the trajectory (the q-alpha loads).
     """
 
     stations: NDArray[np.float64] | None = None
@@ -142,6 +172,7 @@ class ResponseSpec:
     gusts: tuple[Gust, ...] = ()
     commands: tuple[Command, ...] = ()
     turbulence: Turbulence | None = None
+    wind: WindProfile | None = None
 
 
 __all__ = [
@@ -154,4 +185,5 @@ __all__ = [
     "Gust",
     "ResponseSpec",
     "Turbulence",
+    "WindProfile",
 ]

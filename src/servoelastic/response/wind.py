@@ -1,0 +1,249 @@
+"""Wind along the trajectory: the quasi-steady angle of attack and its loads (q-alpha).
+
+Public API: ``wind_speed_at(profile, altitude) -> (speed, outside)``,
+``wind_angle_of_attack(wind_speed, flight_speed) -> alpha_w``, ``wind_loads(...) ->
+WindLoads``, ``gust_on_top(...) -> WindGust``.
+
+At each trajectory time ``t`` (docs/loads.md, "Wind along the trajectory"; docs/theory.md,
+"Wind loads"):
+
+* the wind at the vehicle's altitude ``h(t)``, linear in the profile, the end values held
+  outside it: ``w(t)`` (m/s, horizontal, in the pitch plane, positive raising alpha);
+* for a vertical flight path the wind is normal to the body axis, so the vehicle meets the
+  air at ``alpha_w = atan(w / V)`` (rad), ``V`` the trajectory's speed (m/s);
+* ``q alpha_w`` (Pa rad), ``qbar`` the trajectory's ``rho V^2 / 2``;
+* the quasi-static loads at ``qbar(t)``, ``alpha_w(t)``, fins undeflected, with inertia relief
+  (:func:`servoelastic.response.static.static_loads`, the path of ``servoelastic loads``), on
+  that time's load model (Mach number, propellant);
+* the envelope over time: at each station the moment of largest magnitude and its time, and
+  the margins against the allowable moment.
+
+This module is pure: the caller builds one :class:`~servoelastic.response.static.StaticLoads`
+per time (``flight/wind_loads.py``).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from servoelastic.response.static import StaticLoads, bending_margins
+from servoelastic.vehicle import FloatArray
+from servoelastic.vehicle.response import WindProfile
+
+#: Above this |alpha_w| (deg) the linear aerodynamics are out of range (a warning; the
+#: ``loads`` command refuses such an angle).
+LINEAR_LIMIT_DEG = 30.0
+
+
+def wind_speed_at(profile: WindProfile, altitude: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """Wind speed (m/s) at each altitude (m), and whether it lies outside the profile.
+
+    Linear between the profile's altitudes; below the first and above the last the end
+    value is held (``outside`` True there)."""
+    h = np.asarray(altitude, dtype=float)
+    speed = np.interp(h, profile.altitude, profile.speed)
+    outside = (h < profile.altitude[0]) | (h > profile.altitude[-1])
+    return speed, outside
+
+
+def wind_angle_of_attack(wind_speed: FloatArray, flight_speed: FloatArray) -> FloatArray:
+    """``alpha_w = atan(w / V)`` (rad) of a wind ``w`` (m/s) normal to the body axis of a
+    vehicle flying at ``V`` (m/s, positive)."""
+    return np.arctan2(np.asarray(wind_speed, dtype=float), np.asarray(flight_speed, dtype=float))
+
+
+@dataclass(frozen=True)
+class WindGust:
+    """The case's gusts on top of the wind at the time of largest ``|q alpha_w|``.
+
+    Attributes
+    ----------
+    time : float
+        The trajectory time, s.
+    dynamic_pressure, speed : float
+        Pa, m/s: the gust response's condition.
+    maximum, minimum : ndarray, shape (S,)
+        The wind's moment there plus the gusts' largest and smallest, N m.
+    peak : ndarray, shape (S,)
+        ``max(|maximum|, |minimum|)``, N m.
+    margin_of_safety, bending_utilisation : ndarray or None
+        Against the allowable moment.
+    """
+
+    time: float
+    dynamic_pressure: float
+    speed: float
+    maximum: FloatArray
+    minimum: FloatArray
+    peak: FloatArray
+    margin_of_safety: FloatArray | None
+    bending_utilisation: FloatArray | None
+
+
+@dataclass(frozen=True)
+class WindLoads:
+    """The q-alpha loads along a trajectory.
+
+    Attributes
+    ----------
+    time, altitude, mach, speed, dynamic_pressure : ndarray, shape (T,)
+        s, m, -, m/s, Pa: the analysed trajectory points.
+    wind_speed, angle_of_attack, q_alpha : ndarray, shape (T,)
+        m/s, rad (``atan(w / V)``), Pa rad.
+    stations : ndarray, shape (S,)
+        m.
+    bending_moment, shear_force : ndarray, shape (T, S)
+        N m, N (docs/loads.md, "Signs").
+    bending_moment_peak, shear_force_peak : ndarray, shape (S,)
+        Per station the signed value of largest magnitude over time, N m and N.
+    bending_moment_peak_time, shear_force_peak_time : ndarray, shape (S,)
+        Its time, s.
+    bending_capacity, margin_of_safety, bending_utilisation : ndarray or None
+        N m; ``capacity / max_t |M| - 1``; ``max_t |M| / capacity``.
+    rigid : bool
+    bending_modes : int
+    gust : WindGust or None
+    warnings : tuple of str
+    """
+
+    time: FloatArray
+    altitude: FloatArray
+    mach: FloatArray
+    speed: FloatArray
+    dynamic_pressure: FloatArray
+    wind_speed: FloatArray
+    angle_of_attack: FloatArray
+    q_alpha: FloatArray
+    stations: FloatArray
+    bending_moment: FloatArray
+    shear_force: FloatArray
+    bending_moment_peak: FloatArray
+    bending_moment_peak_time: FloatArray
+    shear_force_peak: FloatArray
+    shear_force_peak_time: FloatArray
+    bending_capacity: FloatArray | None
+    margin_of_safety: FloatArray | None
+    bending_utilisation: FloatArray | None
+    rigid: bool
+    bending_modes: int
+    gust: WindGust | None = None
+    warnings: tuple[str, ...] = ()
+
+    @property
+    def max_q_alpha_index(self) -> int:
+        """Index of the time of largest ``|q alpha_w|``."""
+        return int(np.argmax(np.abs(self.q_alpha)))
+
+
+def signed_peaks(loads: FloatArray, time: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """Per station (``loads`` shape (T, S)) the signed value of largest magnitude over time
+    and its time (s); the first one on a tie."""
+    values = np.asarray(loads, dtype=float)
+    k = np.abs(values).argmax(axis=0)
+    return values[k, np.arange(values.shape[1])], np.asarray(time, dtype=float)[k]
+
+
+def wind_loads(
+    time: FloatArray,
+    altitude: FloatArray,
+    mach: FloatArray,
+    speed: FloatArray,
+    dynamic_pressure: FloatArray,
+    wind_speed: FloatArray,
+    loads: Sequence[StaticLoads],
+    capacity: FloatArray | None,
+    bending_modes: int,
+    warnings: Sequence[str] = (),
+) -> WindLoads:
+    """Assemble the q-alpha loads from one :class:`StaticLoads` per time.
+
+    Parameters
+    ----------
+    time, altitude, mach, speed, dynamic_pressure, wind_speed : ndarray, shape (T,)
+        s, m, -, m/s, Pa, m/s.
+    loads : sequence of StaticLoads, length T
+        Each at its time's ``dynamic_pressure`` and ``atan(wind_speed / speed)``, on the
+        same stations.
+    capacity : ndarray or None
+        The allowable moment at the stations, N m.
+    bending_modes : int
+        The modes of the static deformation (0: rigid).
+    """
+    t = np.asarray(time, dtype=float)
+    alpha = np.array([s.angle_of_attack for s in loads])
+    qbar = np.asarray(dynamic_pressure, dtype=float)
+    moment = np.array([s.bending_moment for s in loads])
+    shear = np.array([s.shear_force for s in loads])
+    m_peak, m_time = signed_peaks(moment, t)
+    v_peak, v_time = signed_peaks(shear, t)
+    margin = utilisation = None
+    if capacity is not None:
+        utilisation, margin = bending_margins(m_peak, capacity)
+    return WindLoads(
+        time=t,
+        altitude=np.asarray(altitude, dtype=float),
+        mach=np.asarray(mach, dtype=float),
+        speed=np.asarray(speed, dtype=float),
+        dynamic_pressure=qbar,
+        wind_speed=np.asarray(wind_speed, dtype=float),
+        angle_of_attack=alpha,
+        q_alpha=qbar * alpha,
+        stations=loads[0].stations,
+        bending_moment=moment,
+        shear_force=shear,
+        bending_moment_peak=m_peak,
+        bending_moment_peak_time=m_time,
+        shear_force_peak=v_peak,
+        shear_force_peak_time=v_time,
+        bending_capacity=capacity,
+        margin_of_safety=margin,
+        bending_utilisation=utilisation,
+        rigid=all(s.rigid for s in loads),
+        bending_modes=bending_modes,
+        warnings=tuple(warnings),
+    )
+
+
+def gust_on_top(
+    wind: WindLoads,
+    gust_maximum: FloatArray,
+    gust_minimum: FloatArray,
+    dynamic_pressure: float,
+    speed: float,
+) -> WindGust:
+    """The wind's moment at the time of largest ``|q alpha_w|`` plus the gust response's
+    envelope there (``gust_maximum``, ``gust_minimum``: N m per station, a linear
+    perturbation about the quasi-steady state, so the two add)."""
+    k = wind.max_q_alpha_index
+    steady = wind.bending_moment[k]
+    high = steady + np.asarray(gust_maximum, dtype=float)
+    low = steady + np.asarray(gust_minimum, dtype=float)
+    peak = np.maximum(np.abs(high), np.abs(low))
+    margin = utilisation = None
+    if wind.bending_capacity is not None:
+        utilisation, margin = bending_margins(peak, wind.bending_capacity)
+    return WindGust(
+        time=float(wind.time[k]),
+        dynamic_pressure=float(dynamic_pressure),
+        speed=float(speed),
+        maximum=high,
+        minimum=low,
+        peak=peak,
+        margin_of_safety=margin,
+        bending_utilisation=utilisation,
+    )
+
+
+__all__ = [
+    "LINEAR_LIMIT_DEG",
+    "WindGust",
+    "WindLoads",
+    "gust_on_top",
+    "signed_peaks",
+    "wind_angle_of_attack",
+    "wind_loads",
+    "wind_speed_at",
+]
