@@ -31,6 +31,7 @@ from servoelastic.cli.common import (
 
 if TYPE_CHECKING:
     from servoelastic.analysis.response import ResponseAnalysis, TurbulenceAnalysis
+    from servoelastic.response.wind import WindLoads
 
 
 def command(
@@ -74,26 +75,32 @@ def command(
 
     spec = vehicle.response
     timed = spec is not None and bool(spec.gusts or spec.commands)
-    if not timed and (spec is None or spec.turbulence is None):
+    windy = spec is not None and spec.wind is not None
+    if not timed and not windy and (spec is None or spec.turbulence is None):
         fail(
-            "response: the case has no [[response.gust]], [[response.command]] or "
-            "[response.turbulence] to respond to (docs/loads.md)"
+            "response: the case has no [[response.gust]], [[response.command]], "
+            "[response.turbulence] or [response.wind] to respond to (docs/loads.md)"
         )
     with user_errors(), aero_warnings() as warned:
         analysis = analyse_response(vehicle, qbar) if timed else None
         turbulence = analyse_turbulence(vehicle, qbar)
+        from servoelastic.job.pipeline import run_wind
+
+        wind = run_wind(vehicle)
     if analysis is not None:
         print_warnings(analysis.warnings)
     from servoelastic.report.response_json import full_document
 
-    document = full_document(analysis, turbulence)
+    document = full_document(analysis, turbulence, wind)
     if analysis is not None:
         document["outputs"]["warnings"] = list(dict.fromkeys([*warned, *analysis.warnings]))
     written: list[Path] = []
     if out is not None:
-        written += _write(out, "--out", lambda d: _csvs(d, analysis, turbulence))
+        written += _write(out, "--out", lambda d: _csvs(d, analysis, turbulence, wind))
     if plot is not None:
-        written += _write(plot, "--plot", lambda d: _figures(d, analysis, turbulence, vehicle.name))
+        written += _write(
+            plot, "--plot", lambda d: _figures(d, analysis, turbulence, vehicle.name, wind)
+        )
     if json_output:
         print_json(document)
         return
@@ -101,6 +108,10 @@ def command(
         print_response(vehicle.name, document)
     if turbulence is not None:
         print_turbulence(vehicle.name, document["turbulence"])
+    if wind is not None:
+        from servoelastic.cli.wind_output import print_wind
+
+        print_wind(vehicle.name, document["wind"])
     for path in written:
         console.print(f"wrote {path}")
 
@@ -113,7 +124,10 @@ def _write(directory: Path, option: str, fill: Any) -> list[Path]:
 
 
 def _csvs(
-    directory: Path, analysis: ResponseAnalysis | None, turbulence: TurbulenceAnalysis | None
+    directory: Path,
+    analysis: ResponseAnalysis | None,
+    turbulence: TurbulenceAnalysis | None,
+    wind: WindLoads | None,
 ) -> None:
     from servoelastic.report.response_json import write_response_csvs
     from servoelastic.report.turbulence_json import TURBULENCE_CSV, write_turbulence_csv
@@ -122,6 +136,10 @@ def _csvs(
         write_response_csvs(directory, analysis)
     if turbulence is not None:
         write_turbulence_csv(directory / TURBULENCE_CSV, turbulence)
+    if wind is not None:
+        from servoelastic.report.wind_json import WIND_CSV, write_wind_csv
+
+        write_wind_csv(directory / WIND_CSV, wind)
 
 
 def _figures(
@@ -129,6 +147,7 @@ def _figures(
     analysis: ResponseAnalysis | None,
     turbulence: TurbulenceAnalysis | None,
     name: str,
+    wind: WindLoads | None = None,
 ) -> None:
     from servoelastic.plot.response import (
         ENVELOPE_PLOT,
@@ -152,6 +171,10 @@ def _figures(
         psd_figure(turbulence, f"{name}: turbulence at {q:.6g} kPa").savefig(
             directory / PSD_PLOT, dpi=110
         )
+    if wind is not None:
+        from servoelastic.plot.wind import WIND_PLOT, wind_figure
+
+        wind_figure(wind, f"{name}: wind (q-alpha) loads").savefig(directory / WIND_PLOT, dpi=110)
 
 
 def _peak_text(p: dict[str, Any], scale: float = 1.0) -> str:
