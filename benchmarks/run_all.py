@@ -40,6 +40,7 @@ BENCHMARKS = (
     ["bench_margin_names.py", "--repeats", "1"],
     ["bench_envelope.py"],
     ["bench_trajectory.py", "--points", "100"],
+    ["bench_wind.py", "--points", "200"],
     ["bench_study.py", "--repeats", "1", "--samples", "16"],
     ["bench_memory.py"],
 )

@@ -117,7 +117,11 @@ def test_human_output_names_the_peak_and_the_margin():
 @pytest.mark.parametrize(
     ("args", "expected"),
     [
-        ((), "response: the case has no [[response.gust]], [[response.command]] or"),
+        (
+            (),
+            "response: the case has no [[response.gust]], [[response.command]], "
+            "[response.turbulence] or [response.wind]",
+        ),
         (
             ("--set", "response.command=[{channel='roll', amplitude=0.1}]"),
             "response.command[0].channel = 'roll': only pitch commands",

@@ -108,6 +108,7 @@ def analyse_wind(vehicle: Vehicle, atmosphere: Atmosphere | None = None) -> Wind
             "linear aerodynamics do not hold there (the loads are linear in alpha)"
         )
     loads: list[StaticLoads] = []
+    solved: dict[float, ModalResult] = {}  # by propellant fraction (the modes' only input)
     cuts = None
     with threadpool_limits(1):
         for k, i in enumerate(kept):
@@ -118,8 +119,11 @@ def analyse_wind(vehicle: Vehicle, atmosphere: Atmosphere | None = None) -> Wind
                 history.propellant_fraction[i],
                 None if history.thrust is None else float(history.thrust[i]),
             )
-            with stage("modes"):
-                modes = free_free_modes(point.structure, n)
+            fraction = float(history.propellant_fraction[i])
+            if fraction not in solved:  # the coast's points share the burnt-out modes
+                with stage("modes"):
+                    solved[fraction] = free_free_modes(point.structure, n)
+            modes = solved[fraction]
             if cuts is None:
                 cuts = default_stations(modes, spec.station_count)
                 if spec.stations is not None:

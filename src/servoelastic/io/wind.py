@@ -85,7 +85,7 @@ def read_wind_file(
             values.append(value * factor)
         columns[ours] = np.asarray(values, dtype=float)
     altitude, speed = columns["altitude"], columns["speed"]
-    for i, h in enumerate(altitude):
+    for i, h in enumerate(altitude.tolist()):
         if not altitude_range[0] <= h <= altitude_range[1]:
             raise CaseError(
                 f"{source}, row {lines[i]}: altitude {h!r} m is outside "
@@ -94,9 +94,9 @@ def read_wind_file(
         if i and not h > altitude[i - 1]:
             raise CaseError(
                 f"{source}, row {lines[i]}: altitude {h!r} m is not greater than the row "
-                f"before ({altitude[i - 1]!r} m); altitudes must increase"
+                f"before ({float(altitude[i - 1])!r} m); altitudes must increase"
             )
-    for i, w in enumerate(speed):
+    for i, w in enumerate(speed.tolist()):
         if abs(w) > max_speed:
             raise CaseError(
                 f"{source}, row {lines[i]}: wind speed {w!r} m/s is beyond +-{max_speed:g} m/s"
