@@ -148,7 +148,8 @@ class WindSection(CaseModel):
         """The core's profile; a ``file`` is read relative to ``base_dir``."""
         if self.file is None:
             assert self.altitude is not None and self.speed is not None
-            altitude, speed = self.altitude, self.speed
+            altitude = np.asarray(self.altitude, dtype=float)
+            speed = np.asarray(self.speed, dtype=float)
             source = "[response.wind]"
         else:
             from servoelastic.io.wind import read_wind_file
@@ -158,8 +159,8 @@ class WindSection(CaseModel):
             altitude, speed = read_wind_file(path, WIND_ALTITUDE, MAX_WIND_SPEED)
             source = f"wind file {str(path)!r}"
         return WindProfile(
-            altitude=np.asarray(altitude, dtype=float),
-            speed=np.asarray(speed, dtype=float),
+            altitude=altitude,
+            speed=speed,
             gust=self.gust,
             rigid=self.rigid,
             source=source,

@@ -146,6 +146,7 @@ def analyse_wind(vehicle: Vehicle, atmosphere: Atmosphere | None = None) -> Wind
             "propulsion: the thrust's lateral effects (follower force, beam-column moment "
             "P w) are not in these loads (docs/loads.md)"
         )
+    assert cuts is not None  # a trajectory has a point in flight (case/trajectory.py)
     capacity = None if vehicle.bending_capacity is None else vehicle.bending_capacity.at(cuts)
     result_loads = wind_loads(
         time,
