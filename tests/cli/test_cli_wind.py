@@ -89,19 +89,36 @@ def test_the_csv_report_and_figure_are_written_and_listed(run_out):
     for name in ("wind_loads.csv", "wind_loads.png"):
         assert name in data["files"] and (run_out / name).is_file()
     rows = list(csv.reader((run_out / "wind_loads.csv").open()))
-    assert rows[0][:8] == [
+    assert rows[0][:9] == [
         "time (s)", "altitude (m)", "mach", "speed (m/s)", "dynamic_pressure (Pa)",
-        "wind_speed (m/s)", "angle_of_attack (rad)", "q_alpha (Pa rad)",
+        "wind_speed (m/s)", "angle_of_attack (rad)", "q_alpha (Pa rad)", "deflection (rad)",
     ]  # fmt: skip
     table = np.array(rows[1:], dtype=float)
     np.testing.assert_array_equal(table[:, 0], wind["time"])
     np.testing.assert_array_equal(table[:, 7], wind["q_alpha"])
-    np.testing.assert_array_equal(table[:, 8:], wind["bending_moment"])
+    np.testing.assert_array_equal(table[:, 8], 0.0)  # untrimmed
+    np.testing.assert_array_equal(table[:, 9:], wind["bending_moment"])
     report = (run_out / "report.md").read_text()
     assert "### Wind (q-alpha) loads" in report
     top = wind["max_q_alpha"]["value"] * 180.0 / math.pi / 1e3
     assert f"| max \\|q alpha_w\\| | {top:.5g} | kPa deg |" in report
     assert "wind_loads.png" in report
+
+
+def test_trim_and_gusts_on_top_are_schema_valid():
+    gust = "response.gust=[{velocity=10.0, gradient_length=30.0, start=0.05}]"
+    args = ["response", BOOST, "--json", *FAST, *WIND, "--set", gust]
+    args += ["--set", "response.duration=0.3", "--set", "response.wind.gust=true"]
+    args += ["--set", "response.wind.trim=true"]
+    result = RUNNER.invoke(cli_app.app, args)
+    assert result.exit_code == 0, result.output
+    doc = json.loads(result.stdout)
+    jsonschema.validate(doc, results_schema()["properties"]["response"])
+    wind = doc["wind"]
+    assert wind["trim"] and wind["gust"]["time"] == wind["max_q_alpha"]["time"]
+    assert wind["gust"]["minimum_margin_of_safety"]["value"] == pytest.approx(
+        min(m for m in wind["gust"]["margin_of_safety"] if m is not None), rel=1e-12
+    )
 
 
 def test_the_response_command_prints_the_q_alpha_table():

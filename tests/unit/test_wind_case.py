@@ -68,6 +68,16 @@ def test_bad_inline_profiles_are_one_line_naming_the_field(override, expected):
     assert expected in message and "\n" not in message
 
 
+def test_trim_needs_a_pitch_control_surface():
+    with pytest.raises(CaseError, match=r"^response.wind.trim = true: the case has no pitch "):
+        with_wind(
+            "aerodynamics.fin_set.0.control=[]",
+            "control.pitch.enabled=false",
+            "control.roll.enabled=false",
+            "response.wind={altitude=[0.0], speed=[1.0], trim=true}",
+        )
+
+
 def test_a_wind_profile_needs_a_trajectory():
     with pytest.raises(CaseError, match=r"^response.wind: .*needs a \[trajectory\] section"):
         load_case(None, ["response.wind={altitude=[0.0], speed=[1.0]}"])

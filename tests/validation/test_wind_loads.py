@@ -14,7 +14,10 @@ Sources of the expected values:
   every time (1e-12, rounding);
 - a linear wind profile ``w = a + b h`` is interpolated exactly (1e-12);
 - the gusts on top at the max-q-alpha point are the wind's moment there plus
-  ``servoelastic response``'s envelope on the case set at that point (1e-9 of the peak).
+  ``servoelastic response``'s envelope on the case set at that point (1e-9 of the peak);
+- trimmed, the pitch acceleration vanishes at every time (the definition of the trim, 1e-9
+  of the untrimmed one) and the loads are ``servoelastic loads --deflection`` at the trim
+  deflection (1e-10).
 """
 
 from __future__ import annotations
@@ -64,7 +67,7 @@ def rigid_constant() -> WindLoads:
     return wind_of(BOOST, [*CONSTANT, "response.wind.rigid=true"])
 
 
-def loads_command(wind: WindLoads, k: int, rigid: bool) -> dict:
+def loads_command(wind: WindLoads, k: int, rigid: bool, deflection: float = 0.0) -> dict:
     """``servoelastic loads --json`` at the trajectory point ``k`` of ``wind`` (the flight
     condition and the propellant set with ``--set``; the same Mach number, speed and
     remaining propellant as the trajectory's point)."""
@@ -82,6 +85,7 @@ def loads_command(wind: WindLoads, k: int, rigid: bool) -> dict:
         repr(float(wind.dynamic_pressure[k])),
     ]
     args += ["--rigid"] if rigid else []
+    args += ["--deflection", f"{deflection!r}rad"]
     for key, value in (
         ("flight.mach", history.mach[i]),
         ("flight.speed", history.speed[i]),
@@ -211,3 +215,21 @@ def test_gusts_on_top_add_the_response_envelope_at_the_max_q_alpha_point():
     np.testing.assert_allclose(
         w.gust.peak, np.maximum(np.abs(w.gust.maximum), np.abs(w.gust.minimum)), rtol=0
     )
+
+
+@pytest.mark.parametrize("rigid", [True, False])
+def test_trimmed_loads_have_no_pitch_acceleration_and_are_the_loads_at_that_deflection(
+    rigid, rigid_constant
+):
+    overrides = [*CONSTANT, "response.wind.trim=true", f"response.wind.rigid={str(rigid).lower()}"]
+    w = wind_of(BOOST, overrides)
+    assert w.trimmed and np.all(w.deflection != 0.0)
+    untrimmed = np.abs(rigid_constant.pitch_acceleration).max()
+    np.testing.assert_allclose(w.pitch_acceleration, 0.0, rtol=0, atol=1e-9 * untrimmed)
+    k = w.max_q_alpha_index
+    doc = loads_command(w, k, rigid=rigid, deflection=float(w.deflection[k]))
+    assert doc["pitch_acceleration"] == pytest.approx(0.0, abs=1e-9 * untrimmed)
+    scale = np.abs(doc["bending_moment"]).max()
+    np.testing.assert_allclose(w.bending_moment[k], doc["bending_moment"], atol=1e-10 * scale)
+    # a tail-controlled vehicle trims at positive alpha with the tail's lift down
+    assert np.all(w.deflection < 0.0)

@@ -288,7 +288,8 @@ def check_response_stations(case: CaseFile) -> None:
 
 
 def check_response_wind(case: CaseFile) -> None:
-    """``[response.wind]`` is flown along ``[trajectory]``; its ``gust = true`` needs gusts."""
+    """``[response.wind]`` is flown along ``[trajectory]``; its ``gust = true`` needs gusts and
+    its ``trim = true`` a pitch control surface."""
     wind = None if case.response is None else case.response.wind
     if wind is None:
         return
@@ -301,6 +302,15 @@ def check_response_wind(case: CaseFile) -> None:
         raise CaseError(
             "response.wind.gust = true: the case has no [[response.gust]] to apply on top "
             "of the wind"
+        )
+    aero = case.aerodynamics
+    surfaces = set() if aero is None else {ch for fin in aero.fin_set for ch in fin.control}
+    surfaces |= set() if aero is None else {c for s in aero.control_surface for c in s.channels}
+    if wind.trim and "pitch" not in surfaces:
+        raise CaseError(
+            "response.wind.trim = true: the case has no pitch control surface to trim with "
+            '(a fin set\'s control = ["pitch", ...] or an [[aerodynamics.control_surface]]; '
+            "a thrust gimbal is not in the loads)"
         )
 
 

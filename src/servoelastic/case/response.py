@@ -124,6 +124,7 @@ class WindSection(CaseModel):
     file: str | None = None  # CSV, columns altitude and speed, relative to the case file
     gust: bool = False
     rigid: bool = False
+    trim: bool = False
 
     @model_validator(mode="after")
     def _profile(self) -> WindSection:
@@ -163,6 +164,7 @@ class WindSection(CaseModel):
             speed=speed,
             gust=self.gust,
             rigid=self.rigid,
+            trim=self.trim,
             source=source,
         )
 

@@ -19,11 +19,17 @@ def print_wind(name: str, doc: dict[str, Any]) -> None:
 
     kind = "rigid body" if doc["rigid"] else f"flexible, {doc['bending_modes']} bending modes"
     top = doc["max_q_alpha"]
+    k = doc["time"].index(top["time"])
+    fins = (
+        f"trimmed, {math.degrees(doc['deflection'][k]):.4g} deg there"
+        if doc["trim"]
+        else "fins undeflected"
+    )
     console.print(
-        f"{name}: wind along the trajectory ({len(doc['time'])} points, {kind}, fins "
-        f"undeflected): max |q alpha_w| {top['value'] * 180.0 / math.pi / 1e3:.5g} kPa deg "
-        f"at {top['time']:.4g} s (alpha_w {math.degrees(top['angle_of_attack']):.4g} deg, "
-        f"qbar {top['dynamic_pressure'] / 1e3:.5g} kPa)"
+        f"{name}: wind along the trajectory ({len(doc['time'])} points, {kind}): max |q "
+        f"alpha_w| {top['value'] * 180.0 / math.pi / 1e3:.5g} kPa deg at {top['time']:.4g} s "
+        f"(alpha_w {math.degrees(top['angle_of_attack']):.4g} deg, qbar "
+        f"{top['dynamic_pressure'] / 1e3:.5g} kPa; {fins})"
     )
     gust = doc["gust"]
     capacity = doc["bending_capacity"]

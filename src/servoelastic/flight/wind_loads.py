@@ -4,8 +4,10 @@ Orchestration over :mod:`servoelastic.response.wind` (pure): at each analysed tr
 point (the trajectory analysis's points, ``[trajectory] every``) the vehicle at that time's
 Mach number, speed and propellant (:func:`~servoelastic.flight.history.vehicle_at`), its
 modes, its aerodynamics about that time's CG and its load model, then the quasi-static loads
-at that time's ``qbar`` and ``alpha_w = atan(w / V)``, fins undeflected, with inertia relief
-(:func:`~servoelastic.response.static.static_loads`, as ``servoelastic loads``). With
+at that time's ``qbar`` and ``alpha_w = atan(w / V)`` with inertia relief
+(:func:`~servoelastic.response.static.static_loads`, as ``servoelastic loads``), the fins
+undeflected or, with ``trim = true``, at the deflection that balances the pitch moment
+(:func:`~servoelastic.response.wind.trimmed_loads`). With
 ``gust = true`` the case's ``[[response.gust]]`` act on top at the time of largest
 ``|q alpha_w|`` (:func:`~servoelastic.analysis.response.analyse_response` at that point).
 docs/loads.md, "Wind along the trajectory".
@@ -32,6 +34,7 @@ from servoelastic.response.wind import (
     LINEAR_LIMIT_DEG,
     WindLoads,
     gust_on_top,
+    trimmed_loads,
     wind_angle_of_attack,
     wind_loads,
     wind_speed_at,
@@ -129,7 +132,9 @@ def analyse_wind(vehicle: Vehicle, atmosphere: Atmosphere | None = None) -> Wind
                 if spec.stations is not None:
                     cuts = spec.stations
             try:
-                result, found = _point_loads(point, modes, cuts, qbar[k], alpha[k], profile.rigid)
+                result, found = _point_loads(
+                    point, modes, cuts, qbar[k], alpha[k], profile.rigid, profile.trim
+                )
             except ValueError as exc:
                 raise CaseError(f"response.wind: at t = {time[k]:g} s, {exc}") from None
             warned += [f"aerodynamic validity: {w}" for w in found]
@@ -141,6 +146,13 @@ def analyse_wind(vehicle: Vehicle, atmosphere: Atmosphere | None = None) -> Wind
                     "equilibrium is unstable"
                 )
             loads.append(result)
+    deflection = np.array([s.deflection for s in loads])
+    large = np.abs(deflection) > math.radians(LINEAR_LIMIT_DEG)
+    if large.any():
+        warned.append(
+            f"the trim deflection is above {LINEAR_LIMIT_DEG:g} deg at t = "
+            f"{_times(time[large])}: the linear aerodynamics do not hold there"
+        )
     if vehicle.propulsion is not None:
         warned.append(
             "propulsion: the thrust's lateral effects (follower force, beam-column moment "
@@ -158,6 +170,7 @@ def analyse_wind(vehicle: Vehicle, atmosphere: Atmosphere | None = None) -> Wind
         loads,
         capacity,
         n,
+        profile.trim,
         tuple(dict.fromkeys(warned)),
     )
     if not profile.gust:
@@ -172,10 +185,11 @@ def _point_loads(
     dynamic_pressure: float,
     angle_of_attack: float,
     rigid: bool,
+    trim: bool,
 ) -> tuple[StaticLoads, tuple[str, ...]]:
     """The quasi-static loads of ``point`` (a vehicle at one flight point) at
-    ``dynamic_pressure`` (Pa) and ``angle_of_attack`` (rad), fins undeflected, and the
-    aerodynamic validity warnings; ValueError from a singular static problem."""
+    ``dynamic_pressure`` (Pa) and ``angle_of_attack`` (rad), fins undeflected or trimmed,
+    and the aerodynamic validity warnings; ValueError from a singular static problem."""
     from servoelastic.aero.model import aerodynamics
     from servoelastic.aero.ranges import aerodynamics_with_warnings
     from servoelastic.case.guards import stage
@@ -192,7 +206,10 @@ def _point_loads(
         model = load_model(point.structure, modes, aero, cuts)
     # a singular static problem is a ValueError naming the dynamic pressure: the caller
     # adds the time
-    loads = static_loads(model, modes, dynamic_pressure, angle_of_attack, 0.0, rigid)
+    if trim:
+        loads = trimmed_loads(model, modes, dynamic_pressure, angle_of_attack, rigid)
+    else:
+        loads = static_loads(model, modes, dynamic_pressure, angle_of_attack, 0.0, rigid)
     return loads, tuple(found)
 
 

@@ -23,8 +23,14 @@ def wind_blocks(doc: Mapping[str, Any], available: set[str]) -> list[Block]:
             f"The wind profile flown along the trajectory ({len(doc['time'])} points): at each "
             "time the wind at that altitude, normal to the body axis (a vertical flight path "
             "is assumed), gives alpha_w = atan(w / V); the quasi-static loads at that time's "
-            f"dynamic pressure and Mach number with inertia relief ({kind}), fins "
-            "undeflected (the autopilot's trim deflection is not modelled; docs/loads.md)."
+            f"dynamic pressure and Mach number with inertia relief ({kind}), "
+            + (
+                "the pitch surfaces at the deflection that balances the pitch moment (trim)"
+                if doc["trim"]
+                else "fins undeflected (no trim: the vehicle held at alpha_w, with its pitch "
+                "acceleration)"
+            )
+            + "; docs/loads.md."
         ),
     ]
     peak = doc["peak_bending_moment"]
@@ -38,6 +44,10 @@ def wind_blocks(doc: Mapping[str, Any], available: set[str]) -> list[Block]:
         ("peak |bending moment|", num(abs(peak["value"]), 5), "N m", num(peak["time"]),
          num(peak["station"])),
     ]  # fmt: skip
+    if doc["trim"]:
+        k = doc["time"].index(top["time"])
+        rows.insert(3, ("trim deflection there", num(math.degrees(doc["deflection"][k]), 4),
+                        "deg", num(top["time"]), ""))  # fmt: skip
     blocks.append(Table(("quantity", "value", "unit", "time (s)", "station (m)"), tuple(rows)))
     gust = doc["gust"]
     capacity = doc["bending_capacity"]

@@ -25,6 +25,9 @@ UNITS = {
     "wind_speed": "m/s (horizontal, pitch plane, positive raises alpha)",
     "angle_of_attack": "rad (atan(wind_speed / speed))",
     "q_alpha": "Pa rad",
+    "deflection": "rad, lift sense (the trim's; zeros when untrimmed)",
+    "normal_acceleration": "m/s^2, lift sense, at the CG (inertia relief)",
+    "pitch_acceleration": "rad/s^2, nose up (zero when trimmed)",
     "stations": "m",
     "bending_moment": "N m, [time][station]",
     "shear_force": "N, [time][station]",
@@ -81,6 +84,9 @@ def wind_document(wind: WindLoads) -> dict[str, Any]:
         "wind_speed": wind.wind_speed,
         "angle_of_attack": wind.angle_of_attack,
         "q_alpha": wind.q_alpha,
+        "deflection": wind.deflection,
+        "normal_acceleration": wind.normal_acceleration,
+        "pitch_acceleration": wind.pitch_acceleration,
         "max_q_alpha": {
             "value": wind.q_alpha[k],
             "time": wind.time[k],
@@ -104,6 +110,7 @@ def wind_document(wind: WindLoads) -> dict[str, Any]:
         "bending_utilisation": wind.bending_utilisation,
         "minimum_margin_of_safety": least,
         "rigid": wind.rigid,
+        "trim": wind.trimmed,
         "bending_modes": wind.bending_modes,
         "gust": _gust(wind.gust, wind.stations),
         "units": UNITS,
@@ -113,7 +120,8 @@ def wind_document(wind: WindLoads) -> dict[str, Any]:
 
 def write_wind_csv(path: Path, wind: WindLoads) -> Path:
     """One row per trajectory time: s, m, Mach, m/s, Pa, the wind (m/s), alpha_w (rad),
-    q alpha_w (Pa rad), then the bending moment (N m) at every station."""
+    q alpha_w (Pa rad), the deflection (rad), then the bending moment (N m) at every
+    station."""
     with path.open("w", newline="") as stream:
         w = csv.writer(stream)
         w.writerow(
@@ -126,6 +134,7 @@ def write_wind_csv(path: Path, wind: WindLoads) -> Path:
                 "wind_speed (m/s)",
                 "angle_of_attack (rad)",
                 "q_alpha (Pa rad)",
+                "deflection (rad)",
             ]
             + [f"bending_moment at {s:.6g} m (N m)" for s in wind.stations]
         )
@@ -139,6 +148,7 @@ def write_wind_csv(path: Path, wind: WindLoads) -> Path:
                 wind.wind_speed[k],
                 wind.angle_of_attack[k],
                 wind.q_alpha[k],
+                wind.deflection[k],
                 *wind.bending_moment[k],
             ]
             w.writerow([repr(float(v)) for v in row])

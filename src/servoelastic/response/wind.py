@@ -1,8 +1,8 @@
 """Wind along the trajectory: the quasi-steady angle of attack and its loads (q-alpha).
 
 Public API: ``wind_speed_at(profile, altitude) -> (speed, outside)``,
-``wind_angle_of_attack(wind_speed, flight_speed) -> alpha_w``, ``wind_loads(...) ->
-WindLoads``, ``gust_on_top(...) -> WindGust``.
+``wind_angle_of_attack(wind_speed, flight_speed) -> alpha_w``, ``trimmed_loads(...) ->
+StaticLoads``, ``wind_loads(...) -> WindLoads``, ``gust_on_top(...) -> WindGust``.
 
 At each trajectory time ``t`` (docs/loads.md, "Wind along the trajectory"; docs/theory.md,
 "Wind loads"):
@@ -12,9 +12,10 @@ At each trajectory time ``t`` (docs/loads.md, "Wind along the trajectory"; docs/
 * for a vertical flight path the wind is normal to the body axis, so the vehicle meets the
   air at ``alpha_w = atan(w / V)`` (rad), ``V`` the trajectory's speed (m/s);
 * ``q alpha_w`` (Pa rad), ``qbar`` the trajectory's ``rho V^2 / 2``;
-* the quasi-static loads at ``qbar(t)``, ``alpha_w(t)``, fins undeflected, with inertia relief
+* the quasi-static loads at ``qbar(t)``, ``alpha_w(t)``, with inertia relief
   (:func:`servoelastic.response.static.static_loads`, the path of ``servoelastic loads``), on
-  that time's load model (Mach number, propellant);
+  that time's load model (Mach number, propellant): fins undeflected, or trimmed
+  (:func:`trimmed_loads`: the deflection that balances the pitch moment);
 * the envelope over time: at each station the moment of largest magnitude and its time, and
   the margins against the allowable moment.
 
@@ -29,7 +30,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from servoelastic.response.static import StaticLoads, bending_margins
+from servoelastic.response.load_model import LoadModel
+from servoelastic.response.static import StaticLoads, bending_margins, static_loads
+from servoelastic.structure.modes import ModalResult
 from servoelastic.vehicle import FloatArray
 from servoelastic.vehicle.response import WindProfile
 
@@ -53,6 +56,46 @@ def wind_angle_of_attack(wind_speed: FloatArray, flight_speed: FloatArray) -> Fl
     """``alpha_w = atan(w / V)`` (rad) of a wind ``w`` (m/s) normal to the body axis of a
     vehicle flying at ``V`` (m/s, positive)."""
     return np.arctan2(np.asarray(wind_speed, dtype=float), np.asarray(flight_speed, dtype=float))
+
+
+def trim_deflection(
+    model: LoadModel,
+    modes: ModalResult,
+    dynamic_pressure: float,
+    angle_of_attack: float,
+    rigid: bool = False,
+) -> float:
+    """The pitch deflection (rad, lift sense) that makes the pitch moment about the CG zero
+    at ``angle_of_attack`` (rad) and ``dynamic_pressure`` (Pa), flexible unless ``rigid``.
+
+    The static loads are linear in ``(alpha, delta)`` at a fixed dynamic pressure (the
+    static aeroelastic problem is linear), so with ``P_a``, ``P_d`` the pitch moments of a
+    unit angle and a unit deflection, ``delta = -alpha P_a / P_d``.
+
+    Raises
+    ------
+    ValueError
+        When the deflection has no pitch moment (no pitch control input).
+    """
+    per_alpha = static_loads(model, modes, dynamic_pressure, 1.0, 0.0, rigid).pitch_moment
+    per_delta = static_loads(model, modes, dynamic_pressure, 0.0, 1.0, rigid).pitch_moment
+    if per_delta == 0.0:
+        raise ValueError("the pitch control inputs have no pitch moment: cannot trim")
+    return -angle_of_attack * per_alpha / per_delta
+
+
+def trimmed_loads(
+    model: LoadModel,
+    modes: ModalResult,
+    dynamic_pressure: float,
+    angle_of_attack: float,
+    rigid: bool = False,
+) -> StaticLoads:
+    """:func:`~servoelastic.response.static.static_loads` at ``angle_of_attack`` with the
+    trim deflection (:func:`trim_deflection`): no pitch acceleration, the normal
+    acceleration of the trimmed lift."""
+    delta = trim_deflection(model, modes, dynamic_pressure, angle_of_attack, rigid)
+    return static_loads(model, modes, dynamic_pressure, angle_of_attack, delta, rigid)
 
 
 @dataclass(frozen=True)
@@ -93,6 +136,10 @@ class WindLoads:
         s, m, -, m/s, Pa: the analysed trajectory points.
     wind_speed, angle_of_attack, q_alpha : ndarray, shape (T,)
         m/s, rad (``atan(w / V)``), Pa rad.
+    deflection : ndarray, shape (T,)
+        The pitch surfaces' deflection, rad, lift sense (zeros unless trimmed).
+    normal_acceleration, pitch_acceleration : ndarray, shape (T,)
+        The inertia relief: m/s^2 (lift sense) and rad/s^2 (nose up; zero when trimmed).
     stations : ndarray, shape (S,)
         m.
     bending_moment, shear_force : ndarray, shape (T, S)
@@ -103,7 +150,7 @@ class WindLoads:
         Its time, s.
     bending_capacity, margin_of_safety, bending_utilisation : ndarray or None
         N m; ``capacity / max_t |M| - 1``; ``max_t |M| / capacity``.
-    rigid : bool
+    rigid, trimmed : bool
     bending_modes : int
     gust : WindGust or None
     warnings : tuple of str
@@ -117,6 +164,9 @@ class WindLoads:
     wind_speed: FloatArray
     angle_of_attack: FloatArray
     q_alpha: FloatArray
+    deflection: FloatArray
+    normal_acceleration: FloatArray
+    pitch_acceleration: FloatArray
     stations: FloatArray
     bending_moment: FloatArray
     shear_force: FloatArray
@@ -128,6 +178,7 @@ class WindLoads:
     margin_of_safety: FloatArray | None
     bending_utilisation: FloatArray | None
     rigid: bool
+    trimmed: bool
     bending_modes: int
     gust: WindGust | None = None
     warnings: tuple[str, ...] = ()
@@ -156,6 +207,7 @@ def wind_loads(
     loads: Sequence[StaticLoads],
     capacity: FloatArray | None,
     bending_modes: int,
+    trimmed: bool = False,
     warnings: Sequence[str] = (),
 ) -> WindLoads:
     """Assemble the q-alpha loads from one :class:`StaticLoads` per time.
@@ -166,11 +218,13 @@ def wind_loads(
         s, m, -, m/s, Pa, m/s.
     loads : sequence of StaticLoads, length T
         Each at its time's ``dynamic_pressure`` and ``atan(wind_speed / speed)``, on the
-        same stations.
+        same stations (with its deflection: zero, or the trim's).
     capacity : ndarray or None
         The allowable moment at the stations, N m.
     bending_modes : int
         The modes of the static deformation (0: rigid).
+    trimmed : bool
+        The loads were trimmed (:func:`trimmed_loads`).
     """
     t = np.asarray(time, dtype=float)
     alpha = np.array([s.angle_of_attack for s in loads])
@@ -191,6 +245,9 @@ def wind_loads(
         wind_speed=np.asarray(wind_speed, dtype=float),
         angle_of_attack=alpha,
         q_alpha=qbar * alpha,
+        deflection=np.array([s.deflection for s in loads]),
+        normal_acceleration=np.array([s.normal_acceleration for s in loads]),
+        pitch_acceleration=np.array([s.pitch_acceleration for s in loads]),
         stations=loads[0].stations,
         bending_moment=moment,
         shear_force=shear,
@@ -202,6 +259,7 @@ def wind_loads(
         margin_of_safety=margin,
         bending_utilisation=utilisation,
         rigid=all(s.rigid for s in loads),
+        trimmed=trimmed,
         bending_modes=bending_modes,
         warnings=tuple(warnings),
     )
@@ -243,6 +301,8 @@ __all__ = [
     "WindLoads",
     "gust_on_top",
     "signed_peaks",
+    "trim_deflection",
+    "trimmed_loads",
     "wind_angle_of_attack",
     "wind_loads",
     "wind_speed_at",

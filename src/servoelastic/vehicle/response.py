@@ -132,6 +132,9 @@ class WindProfile:
         ``qbar alpha_w``, on top of the wind's quasi-steady loads.
     rigid : bool
         True: rigid-body loads (no static aeroelastic deformation).
+    trim : bool
+        True: the pitch surfaces take the deflection that balances the pitch moment (no
+        pitch acceleration); False: undeflected.
     source : str
         Where the profile came from (``"[response.wind]"`` or the file), for messages.
     """
@@ -140,6 +143,7 @@ class WindProfile:
     speed: NDArray[np.float64]
     gust: bool = False
     rigid: bool = False
+    trim: bool = False
     source: str = "[response.wind]"
 
 
