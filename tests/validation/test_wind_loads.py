@@ -13,6 +13,9 @@ Sources of the expected values:
   at the time of largest ``q alpha_w`` (exact) and the moment over ``q alpha`` is the same at
   every time (1e-12, rounding);
 - a linear wind profile ``w = a + b h`` is interpolated exactly (1e-12);
+- with ``flight_path = "trajectory"`` the flight path angle is ``asin((dh/dt) / V)`` with
+  the central difference of the case's altitudes, and ``alpha_w = atan(w sin gamma / (V +
+  w cos gamma))``, the headwind's components normal to and along the path, by hand (1e-13);
 - the gusts on top at the max-q-alpha point are the wind's moment there plus
   ``servoelastic response``'s envelope on the case set at that point (1e-9 of the peak);
 - trimmed, the pitch acceleration vanishes at every time (the definition of the trim, 1e-9
@@ -44,6 +47,9 @@ BOOST = bundled_case_path("boost.toml")
 BOOST_SPEED = [300, 458, 557, 641, 717, 787, 854, 917, 977, 1035, 1092, 1146, 1199, 1251, 1302]
 BOOST_SPEED += [1351, 1400, 1392, 1385, 1378, 1370, 1362, 1355, 1348, 1340, 1332, 1325]
 BOOST_SPEED += [1318, 1310]
+
+#: The first altitudes of boost.toml's [trajectory], m, every 0.5 s.
+BOOST_ALTITUDE = [15000, 15180, 15430, 15720, 16050, 16410, 16800]
 
 #: A constant 20 m/s wind over the whole flight, 9 cuts.
 CONSTANT = ["response.wind={altitude=[0.0, 40000.0], speed=[20.0, 20.0]}", "response.stations=9"]
@@ -233,3 +239,31 @@ def test_trimmed_loads_have_no_pitch_acceleration_and_are_the_loads_at_that_defl
     np.testing.assert_allclose(w.bending_moment[k], doc["bending_moment"], atol=1e-10 * scale)
     # a tail-controlled vehicle trims at positive alpha with the tail's lift down
     assert np.all(w.deflection < 0.0)
+
+
+def test_on_the_trajectory_flight_path_the_wind_splits_into_normal_and_axial_parts():
+    w = wind_of(BOOST, [*CONSTANT, "response.wind.flight_path='trajectory'"])
+    h, v = np.array(BOOST_ALTITUDE, dtype=float), np.array(BOOST_SPEED[:7], dtype=float)
+    for i in range(1, 6):  # interior points: central differences over 1 s
+        gamma = math.asin((h[i + 1] - h[i - 1]) / 1.0 / v[i])
+        assert w.flight_path_angle[i] == pytest.approx(gamma, rel=1e-13)
+        alpha = math.atan(20.0 * math.sin(gamma) / (v[i] + 20.0 * math.cos(gamma)))
+        assert w.angle_of_attack[i] == pytest.approx(alpha, rel=1e-13)
+    # boost.toml climbs at about 75 degrees (its comment): the angle is below the vertical one
+    assert 60.0 < math.degrees(w.flight_path_angle[8]) < 80.0
+    vertical = wind_of(BOOST, CONSTANT)
+    np.testing.assert_array_equal(vertical.flight_path_angle, 0.5 * np.pi)
+    assert np.all(w.angle_of_attack[1:] < vertical.angle_of_attack[1:])
+    # the first point's one-sided climb rate, (15180 - 15000) / 0.5 = 360 m/s, is above its
+    # 300 m/s: the ratio is clipped to a vertical path, and a warning says so
+    assert w.flight_path_angle[0] == 0.5 * np.pi
+    (message,) = [m for m in w.warnings if "climb rate" in m]
+    assert "at 1 of 29 points (t = 0 s)" in message
+
+
+def test_a_large_change_of_the_air_relative_dynamic_pressure_is_reported():
+    quiet = wind_of(BOOST, CONSTANT)  # (20 / 300)^2 = 0.44 % at most
+    assert not any("air-relative" in m for m in quiet.warnings)
+    strong = wind_of(BOOST, ["response.wind={altitude=[0.0, 4e4], speed=[50.0, 50.0]}"])
+    (message,) = [m for m in strong.warnings if "air-relative" in m]
+    assert "+2.78 % (t = 0 s)" in message  # (50 / 300)^2 on the vertical path

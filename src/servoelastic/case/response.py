@@ -125,6 +125,7 @@ class WindSection(CaseModel):
     gust: bool = False
     rigid: bool = False
     trim: bool = False
+    flight_path: Literal["vertical", "trajectory"] = "vertical"
 
     @model_validator(mode="after")
     def _profile(self) -> WindSection:
@@ -165,6 +166,7 @@ class WindSection(CaseModel):
             gust=self.gust,
             rigid=self.rigid,
             trim=self.trim,
+            flight_path=self.flight_path,
             source=source,
         )
 

@@ -26,7 +26,8 @@ def print_wind(name: str, doc: dict[str, Any]) -> None:
         else "fins undeflected"
     )
     console.print(
-        f"{name}: wind along the trajectory ({len(doc['time'])} points, {kind}): max |q "
+        f"{name}: wind along the trajectory ({len(doc['time'])} points, {kind}, "
+        f"{doc['flight_path']} flight path): max |q "
         f"alpha_w| {top['value'] * 180.0 / math.pi / 1e3:.5g} kPa deg at {top['time']:.4g} s "
         f"(alpha_w {math.degrees(top['angle_of_attack']):.4g} deg, qbar "
         f"{top['dynamic_pressure'] / 1e3:.5g} kPa; {fins})"

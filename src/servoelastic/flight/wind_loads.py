@@ -20,6 +20,7 @@ from dataclasses import replace
 from typing import TYPE_CHECKING
 
 import numpy as np
+from numpy.typing import NDArray
 
 from servoelastic.errors import CaseError
 from servoelastic.flight.history import (
@@ -33,6 +34,8 @@ from servoelastic.response.static import StaticLoads
 from servoelastic.response.wind import (
     LINEAR_LIMIT_DEG,
     WindLoads,
+    airspeed_ratio,
+    flight_path_angle,
     gust_on_top,
     trimmed_loads,
     wind_angle_of_attack,
@@ -40,6 +43,10 @@ from servoelastic.response.wind import (
     wind_speed_at,
 )
 from servoelastic.vehicle import FloatArray, Vehicle
+
+#: Above this relative change of the dynamic pressure by the wind (the air-relative speed's
+#: against the trajectory's) a warning says it is not in the loads.
+AIRSPEED_NOTE = 0.02
 
 if TYPE_CHECKING:
     from servoelastic.structure.modes import ModalResult
@@ -95,14 +102,25 @@ def analyse_wind(vehicle: Vehicle, atmosphere: Atmosphere | None = None) -> Wind
     time, altitude = history.time[index], history.altitude[index]
     speed, qbar = history.speed[index], history.dynamic_pressure[index]
     wind, outside = wind_speed_at(profile, altitude)
-    alpha = wind_angle_of_attack(wind, speed)
-    n = 0 if profile.rigid else vehicle.analysis.bending_modes
     warned: list[str] = []
+    gamma = np.full(time.shape, 0.5 * np.pi)
+    if profile.flight_path == "trajectory":
+        gamma = _path_angles(history, index, warned)
+    alpha = wind_angle_of_attack(wind, speed, gamma)
+    n = 0 if profile.rigid else vehicle.analysis.bending_modes
     if outside.any():
         warned.append(
             f"the trajectory leaves the wind profile ({profile.altitude[0]:g} .. "
             f"{profile.altitude[-1]:g} m) at {int(outside.sum())} of {outside.size} points "
             f"(t = {_times(time[outside])}): the end wind speeds are held there"
+        )
+    change = airspeed_ratio(wind, speed, gamma) - 1.0
+    if np.abs(change).max() > AIRSPEED_NOTE:
+        worst = int(np.argmax(np.abs(change)))
+        warned.append(
+            f"the wind changes the air-relative dynamic pressure by up to "
+            f"{100 * change[worst]:+.3g} % (t = {time[worst]:g} s): the trajectory's dynamic "
+            "pressure and Mach number are used"
         )
     steep = np.abs(alpha) > math.radians(LINEAR_LIMIT_DEG)
     if steep.any():
@@ -167,15 +185,33 @@ def analyse_wind(vehicle: Vehicle, atmosphere: Atmosphere | None = None) -> Wind
         speed,
         qbar,
         wind,
+        gamma,
         loads,
         capacity,
         n,
         profile.trim,
+        profile.flight_path,
         tuple(dict.fromkeys(warned)),
     )
     if not profile.gust:
         return result_loads
     return _with_gusts(vehicle, result_loads, history, kept)
+
+
+def _path_angles(history: FlightHistory, index: NDArray[np.intp], warned: list[str]) -> FloatArray:
+    """The flight path angle (rad) at the analysed points ``index`` from the whole history's
+    climb rate, with a warning (appended to ``warned``) where the climb rate exceeds the
+    speed and the path is clipped to the vertical."""
+    gamma = flight_path_angle(history.time, history.altitude, history.speed)[index]
+    climb = np.gradient(history.altitude, history.time)[index]
+    fast = np.abs(climb) > history.speed[index]
+    if fast.any():
+        warned.append(
+            f"flight path: the climb rate is above the speed at {int(fast.sum())} of "
+            f"{fast.size} points (t = {_times(history.time[index][fast])}): clipped to a "
+            "vertical path there"
+        )
+    return gamma
 
 
 def _point_loads(

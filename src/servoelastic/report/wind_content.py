@@ -21,8 +21,15 @@ def wind_blocks(doc: Mapping[str, Any], available: set[str]) -> list[Block]:
         Heading(3, "Wind (q-alpha) loads"),
         Paragraph(
             f"The wind profile flown along the trajectory ({len(doc['time'])} points): at each "
-            "time the wind at that altitude, normal to the body axis (a vertical flight path "
-            "is assumed), gives alpha_w = atan(w / V); the quasi-static loads at that time's "
+            "time the wind at that altitude gives "
+            + (
+                "alpha_w = atan(w / V), all of it normal to the body axis (a vertical flight "
+                "path is assumed)"
+                if doc["flight_path"] == "vertical"
+                else "alpha_w = atan2(w sin gamma, V + w cos gamma) on the trajectory's flight "
+                "path angle gamma = asin((dh/dt) / V)"
+            )
+            + "; the quasi-static loads at that time's "
             f"dynamic pressure and Mach number with inertia relief ({kind}), "
             + (
                 "the pitch surfaces at the deflection that balances the pitch moment (trim)"

@@ -9,8 +9,9 @@ At each trajectory time ``t`` (docs/loads.md, "Wind along the trajectory"; docs/
 
 * the wind at the vehicle's altitude ``h(t)``, linear in the profile, the end values held
   outside it: ``w(t)`` (m/s, horizontal, in the pitch plane, positive raising alpha);
-* for a vertical flight path the wind is normal to the body axis, so the vehicle meets the
-  air at ``alpha_w = atan(w / V)`` (rad), ``V`` the trajectory's speed (m/s);
+* with the body axis along a flight path at ``gamma`` from the horizontal (vertical by
+  default), the vehicle meets the air at ``alpha_w = atan2(w sin gamma, V + w cos gamma)``
+  (rad), ``V`` the trajectory's speed (m/s): ``atan(w / V)`` on a vertical path;
 * ``q alpha_w`` (Pa rad), ``qbar`` the trajectory's ``rho V^2 / 2``;
 * the quasi-static loads at ``qbar(t)``, ``alpha_w(t)``, with inertia relief
   (:func:`servoelastic.response.static.static_loads`, the path of ``servoelastic loads``), on
@@ -52,10 +53,41 @@ def wind_speed_at(profile: WindProfile, altitude: FloatArray) -> tuple[FloatArra
     return speed, outside
 
 
-def wind_angle_of_attack(wind_speed: FloatArray, flight_speed: FloatArray) -> FloatArray:
-    """``alpha_w = atan(w / V)`` (rad) of a wind ``w`` (m/s) normal to the body axis of a
-    vehicle flying at ``V`` (m/s, positive)."""
-    return np.arctan2(np.asarray(wind_speed, dtype=float), np.asarray(flight_speed, dtype=float))
+def wind_angle_of_attack(
+    wind_speed: FloatArray,
+    flight_speed: FloatArray,
+    flight_path_angle: FloatArray | float = 0.5 * np.pi,
+) -> FloatArray:
+    """The quasi-steady angle of attack (rad) of a horizontal wind ``w`` (m/s, positive
+    raising alpha: a headwind) on a vehicle flying at ``V`` (m/s, positive) with its body
+    axis along a flight path at ``gamma`` (rad) above the horizontal:
+    ``atan2(w sin gamma, V + w cos gamma)``; ``atan(w / V)`` on a vertical path (default).
+    """
+    w = np.asarray(wind_speed, dtype=float)
+    gamma = np.asarray(flight_path_angle, dtype=float)
+    return np.arctan2(w * np.sin(gamma), np.asarray(flight_speed, dtype=float) + w * np.cos(gamma))
+
+
+def flight_path_angle(time: FloatArray, altitude: FloatArray, speed: FloatArray) -> FloatArray:
+    """``gamma = asin((dh/dt) / V)`` (rad) at each trajectory point: the climb rate by
+    central differences (one-sided at the ends, ``numpy.gradient``), the ratio clipped to
+    ``[-1, 1]`` (a speed below the climb rate is rounding in the data)."""
+    climb = np.gradient(np.asarray(altitude, dtype=float), np.asarray(time, dtype=float))
+    v = np.asarray(speed, dtype=float)
+    ratio = np.divide(climb, v, out=np.ones_like(climb), where=v > 0.0)
+    return np.arcsin(np.clip(ratio, -1.0, 1.0))
+
+
+def airspeed_ratio(
+    wind_speed: FloatArray, flight_speed: FloatArray, flight_path_angle: FloatArray | float
+) -> FloatArray:
+    """``|V_air|^2 / V^2``: the air-relative speed's dynamic pressure over the trajectory's
+    (``(V + w cos gamma)^2 + (w sin gamma)^2``, over ``V^2``); not applied to the loads,
+    reported when it departs from 1."""
+    w = np.asarray(wind_speed, dtype=float)
+    v = np.asarray(flight_speed, dtype=float)
+    gamma = np.asarray(flight_path_angle, dtype=float)
+    return ((v + w * np.cos(gamma)) ** 2 + (w * np.sin(gamma)) ** 2) / v**2
 
 
 def trim_deflection(
@@ -134,8 +166,8 @@ class WindLoads:
     ----------
     time, altitude, mach, speed, dynamic_pressure : ndarray, shape (T,)
         s, m, -, m/s, Pa: the analysed trajectory points.
-    wind_speed, angle_of_attack, q_alpha : ndarray, shape (T,)
-        m/s, rad (``atan(w / V)``), Pa rad.
+    wind_speed, flight_path_angle, angle_of_attack, q_alpha : ndarray, shape (T,)
+        m/s, rad (from the horizontal), rad (:func:`wind_angle_of_attack`), Pa rad.
     deflection : ndarray, shape (T,)
         The pitch surfaces' deflection, rad, lift sense (zeros unless trimmed).
     normal_acceleration, pitch_acceleration : ndarray, shape (T,)
@@ -151,6 +183,8 @@ class WindLoads:
     bending_capacity, margin_of_safety, bending_utilisation : ndarray or None
         N m; ``capacity / max_t |M| - 1``; ``max_t |M| / capacity``.
     rigid, trimmed : bool
+    flight_path : str
+        ``"vertical"`` or ``"trajectory"`` (where ``flight_path_angle`` came from).
     bending_modes : int
     gust : WindGust or None
     warnings : tuple of str
@@ -162,6 +196,7 @@ class WindLoads:
     speed: FloatArray
     dynamic_pressure: FloatArray
     wind_speed: FloatArray
+    flight_path_angle: FloatArray
     angle_of_attack: FloatArray
     q_alpha: FloatArray
     deflection: FloatArray
@@ -179,6 +214,7 @@ class WindLoads:
     bending_utilisation: FloatArray | None
     rigid: bool
     trimmed: bool
+    flight_path: str
     bending_modes: int
     gust: WindGust | None = None
     warnings: tuple[str, ...] = ()
@@ -204,10 +240,12 @@ def wind_loads(
     speed: FloatArray,
     dynamic_pressure: FloatArray,
     wind_speed: FloatArray,
+    flight_path: FloatArray,
     loads: Sequence[StaticLoads],
     capacity: FloatArray | None,
     bending_modes: int,
     trimmed: bool = False,
+    path: str = "vertical",
     warnings: Sequence[str] = (),
 ) -> WindLoads:
     """Assemble the q-alpha loads from one :class:`StaticLoads` per time.
@@ -216,8 +254,10 @@ def wind_loads(
     ----------
     time, altitude, mach, speed, dynamic_pressure, wind_speed : ndarray, shape (T,)
         s, m, -, m/s, Pa, m/s.
+    flight_path : ndarray, shape (T,)
+        The flight path angle, rad.
     loads : sequence of StaticLoads, length T
-        Each at its time's ``dynamic_pressure`` and ``atan(wind_speed / speed)``, on the
+        Each at its time's ``dynamic_pressure`` and :func:`wind_angle_of_attack`, on the
         same stations (with its deflection: zero, or the trim's).
     capacity : ndarray or None
         The allowable moment at the stations, N m.
@@ -225,6 +265,8 @@ def wind_loads(
         The modes of the static deformation (0: rigid).
     trimmed : bool
         The loads were trimmed (:func:`trimmed_loads`).
+    path : str
+        Where ``flight_path`` came from (``"vertical"`` or ``"trajectory"``).
     """
     t = np.asarray(time, dtype=float)
     alpha = np.array([s.angle_of_attack for s in loads])
@@ -243,6 +285,7 @@ def wind_loads(
         speed=np.asarray(speed, dtype=float),
         dynamic_pressure=qbar,
         wind_speed=np.asarray(wind_speed, dtype=float),
+        flight_path_angle=np.asarray(flight_path, dtype=float),
         angle_of_attack=alpha,
         q_alpha=qbar * alpha,
         deflection=np.array([s.deflection for s in loads]),
@@ -260,6 +303,7 @@ def wind_loads(
         bending_utilisation=utilisation,
         rigid=all(s.rigid for s in loads),
         trimmed=trimmed,
+        flight_path=path,
         bending_modes=bending_modes,
         warnings=tuple(warnings),
     )
@@ -299,6 +343,8 @@ __all__ = [
     "LINEAR_LIMIT_DEG",
     "WindGust",
     "WindLoads",
+    "airspeed_ratio",
+    "flight_path_angle",
     "gust_on_top",
     "signed_peaks",
     "trim_deflection",

@@ -135,6 +135,9 @@ class WindProfile:
     trim : bool
         True: the pitch surfaces take the deflection that balances the pitch moment (no
         pitch acceleration); False: undeflected.
+    flight_path : str
+        ``"vertical"``: the whole wind is normal to the flight path; ``"trajectory"``: the
+        flight path angle from the trajectory, ``sin gamma = (dh/dt) / V``.
     source : str
         Where the profile came from (``"[response.wind]"`` or the file), for messages.
     """
@@ -144,6 +147,7 @@ class WindProfile:
     gust: bool = False
     rigid: bool = False
     trim: bool = False
+    flight_path: str = "vertical"
     source: str = "[response.wind]"
 
 
