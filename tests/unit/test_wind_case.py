@@ -78,6 +78,12 @@ def test_trim_needs_a_pitch_control_surface():
         )
 
 
+def test_a_staged_vehicle_is_refused_at_load():
+    two_stage = Path(__file__).resolve().parents[1] / "data" / "two_stage.toml"
+    with pytest.raises(CaseError, match=r"^response.wind: the wind loads of a staged vehicle"):
+        load_case(two_stage, ["response.wind={altitude=[0.0], speed=[1.0]}"])
+
+
 def test_a_wind_profile_needs_a_trajectory():
     with pytest.raises(CaseError, match=r"^response.wind: .*needs a \[trajectory\] section"):
         load_case(None, ["response.wind={altitude=[0.0], speed=[1.0]}"])

@@ -288,8 +288,8 @@ def check_response_stations(case: CaseFile) -> None:
 
 
 def check_response_wind(case: CaseFile) -> None:
-    """``[response.wind]`` is flown along ``[trajectory]``; its ``gust = true`` needs gusts and
-    its ``trim = true`` a pitch control surface."""
+    """``[response.wind]`` is flown along ``[trajectory]`` of an unstaged vehicle; its ``gust =
+    true`` needs gusts and its ``trim = true`` a pitch control surface."""
     wind = None if case.response is None else case.response.wind
     if wind is None:
         return
@@ -297,6 +297,11 @@ def check_response_wind(case: CaseFile) -> None:
         raise CaseError(
             "response.wind: a wind profile is applied along the flight: the case needs a "
             "[trajectory] section (time, altitude, speed or Mach; docs/trajectory.md)"
+        )
+    if case.phase:
+        raise CaseError(
+            "response.wind: the wind loads of a staged vehicle ([[phase]]) are not computed "
+            "yet; give the wind to a case per stage"
         )
     if wind.gust and case.response is not None and not case.response.gust:
         raise CaseError(

@@ -43,6 +43,7 @@ from servoelastic.response.wind import (
     wind_speed_at,
 )
 from servoelastic.vehicle import FloatArray, Vehicle
+from servoelastic.vehicle.response import WindProfile
 
 #: Above this relative change of the dynamic pressure by the wind (the air-relative speed's
 #: against the trajectory's) a warning says it is not in the loads.
@@ -79,8 +80,6 @@ def analyse_wind(vehicle: Vehicle, atmosphere: Atmosphere | None = None) -> Wind
     from threadpoolctl import threadpool_limits
 
     from servoelastic.case.guards import stage
-    from servoelastic.response.load_model import default_stations
-    from servoelastic.structure.modes import free_free_modes
 
     spec, trajectory = vehicle.response, vehicle.trajectory
     profile = None if spec is None else spec.wind
@@ -107,7 +106,55 @@ def analyse_wind(vehicle: Vehicle, atmosphere: Atmosphere | None = None) -> Wind
     if profile.flight_path == "trajectory":
         gamma = _path_angles(history, index, warned)
     alpha = wind_angle_of_attack(wind, speed, gamma)
+    warned += _condition_warnings(profile, time, outside, alpha, wind, speed, gamma)
     n = 0 if profile.rigid else vehicle.analysis.bending_modes
+    with threadpool_limits(1):
+        loads, cuts = _loads_along(vehicle, history, kept, n, alpha, warned)
+    deflection = np.array([s.deflection for s in loads])
+    large = np.abs(deflection) > math.radians(LINEAR_LIMIT_DEG)
+    if large.any():
+        warned.append(
+            f"the trim deflection is above {LINEAR_LIMIT_DEG:g} deg at t = "
+            f"{_times(time[large])}: the linear aerodynamics do not hold there"
+        )
+    if vehicle.propulsion is not None:
+        warned.append(
+            "propulsion: the thrust's lateral effects (follower force, beam-column moment "
+            "P w) are not in these loads (docs/loads.md)"
+        )
+    capacity = None if vehicle.bending_capacity is None else vehicle.bending_capacity.at(cuts)
+    result_loads = wind_loads(
+        time,
+        altitude,
+        history.mach[index],
+        speed,
+        qbar,
+        wind,
+        gamma,
+        loads,
+        capacity,
+        n,
+        profile.trim,
+        profile.flight_path,
+        tuple(dict.fromkeys(warned)),
+    )
+    if not profile.gust:
+        return result_loads
+    return _with_gusts(vehicle, result_loads, history, kept)
+
+
+def _condition_warnings(
+    profile: WindProfile,
+    time: FloatArray,
+    outside: NDArray[np.bool_],
+    alpha: FloatArray,
+    wind: FloatArray,
+    speed: FloatArray,
+    gamma: FloatArray,
+) -> list[str]:
+    """The profile left (held end values), the air-relative dynamic pressure off by more
+    than :data:`AIRSPEED_NOTE`, ``|alpha_w|`` beyond the linear aerodynamics."""
+    warned = []
     if outside.any():
         warned.append(
             f"the trajectory leaves the wind profile ({profile.altitude[0]:g} .. "
@@ -128,74 +175,62 @@ def analyse_wind(vehicle: Vehicle, atmosphere: Atmosphere | None = None) -> Wind
             f"|alpha_w| above {LINEAR_LIMIT_DEG:g} deg at t = {_times(time[steep])}: the "
             "linear aerodynamics do not hold there (the loads are linear in alpha)"
         )
+    return warned
+
+
+def _loads_along(
+    vehicle: Vehicle,
+    history: FlightHistory,
+    kept: list[int],
+    bending_modes: int,
+    alpha: FloatArray,
+    warned: list[str],
+) -> tuple[list[StaticLoads], FloatArray]:
+    """The static loads at each analysed point ``kept[k]`` at its dynamic pressure and
+    ``alpha[k]``, and the cuts; warnings appended to ``warned``."""
+    from servoelastic.case.guards import stage
+    from servoelastic.response.load_model import default_stations
+    from servoelastic.structure.modes import free_free_modes
+
+    spec = vehicle.response
+    assert spec is not None and spec.wind is not None
+    profile = spec.wind
     loads: list[StaticLoads] = []
     solved: dict[float, ModalResult] = {}  # by propellant fraction (the modes' only input)
     cuts = None
-    with threadpool_limits(1):
-        for k, i in enumerate(kept):
-            point = vehicle_at(
-                vehicle,
-                history.mach[i],
-                history.speed[i],
-                history.propellant_fraction[i],
-                None if history.thrust is None else float(history.thrust[i]),
+    for k, i in enumerate(kept):
+        point = vehicle_at(
+            vehicle,
+            history.mach[i],
+            history.speed[i],
+            history.propellant_fraction[i],
+            None if history.thrust is None else float(history.thrust[i]),
+        )
+        fraction = float(history.propellant_fraction[i])
+        if fraction not in solved:  # the coast's points share the burnt-out modes
+            with stage("modes"):
+                solved[fraction] = free_free_modes(point.structure, bending_modes)
+        modes = solved[fraction]
+        if cuts is None:
+            cuts = default_stations(modes, spec.station_count)
+            cuts = cuts if spec.stations is None else spec.stations
+        qbar, t = float(history.dynamic_pressure[i]), float(history.time[i])
+        try:
+            result, found = _point_loads(
+                point, modes, cuts, qbar, float(alpha[k]), profile.rigid, profile.trim
             )
-            fraction = float(history.propellant_fraction[i])
-            if fraction not in solved:  # the coast's points share the burnt-out modes
-                with stage("modes"):
-                    solved[fraction] = free_free_modes(point.structure, n)
-            modes = solved[fraction]
-            if cuts is None:
-                cuts = default_stations(modes, spec.station_count)
-                if spec.stations is not None:
-                    cuts = spec.stations
-            try:
-                result, found = _point_loads(
-                    point, modes, cuts, qbar[k], alpha[k], profile.rigid, profile.trim
-                )
-            except ValueError as exc:
-                raise CaseError(f"response.wind: at t = {time[k]:g} s, {exc}") from None
-            warned += [f"aerodynamic validity: {w}" for w in found]
-            divergence = result.restrained_divergence_dynamic_pressure
-            if divergence is not None and qbar[k] >= divergence:
-                warned.append(
-                    f"t = {time[k]:g} s: dynamic pressure {qbar[k]:g} Pa is above the "
-                    f"restrained elastic divergence {divergence:g} Pa: the static "
-                    "equilibrium is unstable"
-                )
-            loads.append(result)
-    deflection = np.array([s.deflection for s in loads])
-    large = np.abs(deflection) > math.radians(LINEAR_LIMIT_DEG)
-    if large.any():
-        warned.append(
-            f"the trim deflection is above {LINEAR_LIMIT_DEG:g} deg at t = "
-            f"{_times(time[large])}: the linear aerodynamics do not hold there"
-        )
-    if vehicle.propulsion is not None:
-        warned.append(
-            "propulsion: the thrust's lateral effects (follower force, beam-column moment "
-            "P w) are not in these loads (docs/loads.md)"
-        )
+        except ValueError as exc:
+            raise CaseError(f"response.wind: at t = {t:g} s, {exc}") from None
+        warned += [f"aerodynamic validity: {w}" for w in found]
+        divergence = result.restrained_divergence_dynamic_pressure
+        if divergence is not None and qbar >= divergence:
+            warned.append(
+                f"t = {t:g} s: dynamic pressure {qbar:g} Pa is above the restrained elastic "
+                f"divergence {divergence:g} Pa: the static equilibrium is unstable"
+            )
+        loads.append(result)
     assert cuts is not None  # a trajectory has a point in flight (case/trajectory.py)
-    capacity = None if vehicle.bending_capacity is None else vehicle.bending_capacity.at(cuts)
-    result_loads = wind_loads(
-        time,
-        altitude,
-        history.mach[index],
-        speed,
-        qbar,
-        wind,
-        gamma,
-        loads,
-        capacity,
-        n,
-        profile.trim,
-        profile.flight_path,
-        tuple(dict.fromkeys(warned)),
-    )
-    if not profile.gust:
-        return result_loads
-    return _with_gusts(vehicle, result_loads, history, kept)
+    return loads, cuts
 
 
 def _path_angles(history: FlightHistory, index: NDArray[np.intp], warned: list[str]) -> FloatArray:

@@ -30,6 +30,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import NDArray
 
 from servoelastic.response.load_model import LoadModel
 from servoelastic.response.static import StaticLoads, bending_margins, static_loads
@@ -42,7 +43,9 @@ from servoelastic.vehicle.response import WindProfile
 LINEAR_LIMIT_DEG = 30.0
 
 
-def wind_speed_at(profile: WindProfile, altitude: FloatArray) -> tuple[FloatArray, FloatArray]:
+def wind_speed_at(
+    profile: WindProfile, altitude: FloatArray
+) -> tuple[FloatArray, NDArray[np.bool_]]:
     """Wind speed (m/s) at each altitude (m), and whether it lies outside the profile.
 
     Linear between the profile's altitudes; below the first and above the last the end
