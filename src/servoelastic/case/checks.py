@@ -287,6 +287,38 @@ def check_response_stations(case: CaseFile) -> None:
         check_on_body(f"response.stations[{i}]", station, case)
 
 
+def check_response_wind(case: CaseFile) -> None:
+    """``[response.wind]`` is flown along ``[trajectory]`` of an unstaged vehicle; its ``gust =
+    true`` needs gusts and its ``trim = true`` a pitch control surface."""
+    wind = None if case.response is None else case.response.wind
+    if wind is None:
+        return
+    if case.trajectory is None:
+        raise CaseError(
+            "response.wind: a wind profile is applied along the flight: the case needs a "
+            "[trajectory] section (time, altitude, speed or Mach; docs/trajectory.md)"
+        )
+    if case.phase:
+        raise CaseError(
+            "response.wind: the wind loads of a staged vehicle ([[phase]]) are not computed "
+            "yet; give the wind to a case per stage"
+        )
+    if wind.gust and case.response is not None and not case.response.gust:
+        raise CaseError(
+            "response.wind.gust = true: the case has no [[response.gust]] to apply on top "
+            "of the wind"
+        )
+    aero = case.aerodynamics
+    surfaces = set() if aero is None else {ch for fin in aero.fin_set for ch in fin.control}
+    surfaces |= set() if aero is None else {c for s in aero.control_surface for c in s.channels}
+    if wind.trim and "pitch" not in surfaces:
+        raise CaseError(
+            "response.wind.trim = true: the case has no pitch control surface to trim with "
+            '(a fin set\'s control = ["pitch", ...] or an [[aerodynamics.control_surface]]; '
+            "a thrust gimbal is not in the loads)"
+        )
+
+
 CROSS_CHECKS: list[Callable[[CaseFile], None]] = [
     check_torsion_data,
     check_mode_counts,
@@ -305,6 +337,7 @@ CROSS_CHECKS: list[Callable[[CaseFile], None]] = [
     check_propulsion,
     check_axisymmetric_fins,
     check_response_stations,
+    check_response_wind,
     check_phases,
 ]
 
