@@ -5,6 +5,9 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
+import pytest
+
 from ork_fixtures import design, nose, tube, write
 from servoelastic.io.materials import load_table
 from servoelastic.io.openrocket.case import import_ork
@@ -61,3 +64,63 @@ def test_wood_without_poisson_ratio_warns_and_thin_fins_stay_rigid(tmp_path: Pat
     rigid = _imported(tmp_path, _fins(GLASS, thickness="0.0"))
     assert "plate" not in rigid.document["aerodynamics"]["fin_set"][0]
     assert any("no fin thickness" in n for n in rigid.notes)
+
+
+def test_the_written_tables_hold_the_plates_roll_inertia(tmp_path: Path) -> None:
+    """The coupled fins need the structure tables to hold the plates' rigid inertia
+    (docs/fins.md, "Coupled with the body"): the roll inertia the import writes at the fins
+    (point masses over the root chord) is the four plates' own ``N int rho h (r + y)^2 dA``,
+    here integrated independently on the plate's Gauss rule over the planform (exact for this
+    quadratic integrand), not from the import's closed form. The centroid's radius alone
+    (``m (r + y_c)^2``, what the import wrote before) falls short by ``m var(y)``, 5.3 % on
+    this panel: the relative tolerance 1e-9 catches it (and a dropped ``2 r A y_c``)."""
+    from servoelastic.aero.body import body_radius_at
+    from servoelastic.case.load import load_case
+    from servoelastic.fins.modes import fin_set_modes
+    from servoelastic.fins.plate_ritz import thickness
+    from servoelastic.io.openrocket.writer import render
+
+    imported = _imported(tmp_path, _fins(GLASS))
+    case = tmp_path / "d.toml"
+    case.write_text(render(imported, "d.ork", None))
+    vehicle = load_case(case)
+    aero = vehicle.aerodynamics
+    assert aero is not None and aero.body is not None
+    (fs,) = aero.fin_sets
+    assert fs.plate is not None
+    modes = fin_set_modes(fs)
+    assert modes is not None
+    x, y, weight = modes.quadrature(12)
+    rho_h = fs.plate.density * thickness(fs.plate, y / fs.span) * weight
+    radius = body_radius_at(aero.body, fs.root_leading_edge + 0.5 * fs.root_chord)
+    plates = fs.panels * float(np.sum(rho_h * (radius + y) ** 2))
+    lo, hi = fs.root_leading_edge, fs.root_leading_edge + fs.root_chord
+    at_fins = sum(p.roll_inertia for p in vehicle.structure.point_masses if lo <= p.station <= hi)
+    assert at_fins == pytest.approx(plates, rel=1e-9)
+    centroid_only = fs.panels * float(np.sum(rho_h)) * (radius + np.sum(rho_h * y) / np.sum(rho_h)) ** 2
+    assert plates / centroid_only - 1.0 > 0.05
+
+
+def test_elliptical_and_freeform_fins_carry_their_spanwise_spread(tmp_path: Path) -> None:
+    """The fin lump's roll inertia about the axis, ``N rho t int (r + y)^2 c(y) dy``,
+    against scipy's adaptive quadrature of the outline's chord ``c(y)`` (independent of the
+    closed forms: ``pi c_r b^3 / 16`` for the ellipse's ``int y^2 dA``, the polygon's
+    second-moment sum for a freeform outline); tolerance 1e-9, the quadrature's."""
+    from scipy.integrate import quad
+
+    root, span, t, rho, r, n = 0.08, 0.05, 0.003, 1900.0, 0.02, 4
+    elliptical = f"""<ellipticalfinset><name>Fins</name><fincount>4</fincount>
+      <axialoffset method="bottom">0.0</axialoffset>{GLASS}<thickness>{t}</thickness>
+      <rootchord>{root}</rootchord><height>{span}</height></ellipticalfinset>"""
+    freeform = f"""<freeformfinset><name>Fins</name><fincount>4</fincount>
+      <axialoffset method="bottom">0.0</axialoffset>{GLASS}<thickness>{t}</thickness>
+      <finpoints><point x="0.0" y="0.0"/><point x="0.05" y="{span}"/>
+      <point x="0.07" y="{span}"/><point x="{root}" y="0.0"/></finpoints></freeformfinset>"""
+    # int (r + y)^2 dA: the ellipse in y = b sin(u) (chord c_r cos(u), smooth), the
+    # freeform outline's chord 0.08 - 0.06 y/b (leading edge 0.05 y/b, trailing 0.08 - 0.01 y/b)
+    ellipse = quad(lambda u: (r + span * np.sin(u)) ** 2 * root * span * np.cos(u) ** 2, 0, np.pi / 2)
+    polygon = quad(lambda y: (r + y) ** 2 * (root - 0.06 * y / span), 0.0, span)
+    for name, fins, radial in (("ellipse", elliptical, ellipse), ("freeform", freeform, polygon)):
+        doc = _imported(tmp_path, fins).document
+        (lump,) = [p for p in doc["structure"]["point_mass"] if p["_name"].endswith("Fins")]
+        assert lump["roll_inertia"] == pytest.approx(n * rho * t * radial[0], rel=1e-9), name

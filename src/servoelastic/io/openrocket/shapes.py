@@ -85,6 +85,25 @@ def polygon(points: list[tuple[float, float]]) -> tuple[float, float, float]:
     return abs(signed), float(cx), float(cy)
 
 
+def span_second_moment(
+    root: float, tip: float, span: float, points: list[tuple[float, float]] | None = None
+) -> float:
+    """``int y^2 dA`` (m^4) of one fin panel about its root chord (``y`` outward).
+
+    A trapezoid: ``span^3 (root + 3 tip) / 12``; with ``points`` (a freeform outline, root on
+    ``y = 0``) the polygon's own, ``sum (x_i y_i+1 - x_i+1 y_i)(y_i^2 + y_i y_i+1 + y_i+1^2)
+    / 12``. With the centroid's ``y`` it gives the panel's spread about its own centroid,
+    which a roll inertia taken at the centroid's radius alone leaves out.
+    """
+    if points is None:
+        return span**3 * (root + 3.0 * tip) / 12.0
+    xs = np.array([p[0] for p in points] + [points[0][0]])
+    ys = np.array([p[1] for p in points] + [points[0][1]])
+    cross = xs[:-1] * ys[1:] - xs[1:] * ys[:-1]
+    moment = (cross * (ys[:-1] ** 2 + ys[:-1] * ys[1:] + ys[1:] ** 2)).sum() / 12.0
+    return float(abs(moment))
+
+
 def equivalent_trapezoid(
     area: float, root: float, span: float, centroid_x: float
 ) -> tuple[float, float]:

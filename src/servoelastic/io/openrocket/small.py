@@ -13,7 +13,12 @@ from typing import Any
 
 from servoelastic.errors import CaseError
 from servoelastic.io.openrocket.design import Part
-from servoelastic.io.openrocket.shapes import equivalent_trapezoid, polygon, trapezoid
+from servoelastic.io.openrocket.shapes import (
+    equivalent_trapezoid,
+    polygon,
+    span_second_moment,
+    trapezoid,
+)
 from servoelastic.io.openrocket.xml_tree import is_auto, number
 
 
@@ -187,16 +192,19 @@ def fins(part: Part, notes: list[str], found: list[FinGeometry]) -> list[Lump]:
         span = number(e, "height", part.path)
         sweep = number(e, "sweeplength", part.path, default=0.0, minimum=-math.inf)
         area, cx, cy = trapezoid(root, tip, span, sweep)
+        second = span_second_moment(root, tip, span)
     else:
         if part.kind == "ellipticalfinset":
             root, span = number(e, "rootchord", part.path), number(e, "height", part.path)
             area, cx, cy = math.pi * root * span / 4, root / 2, 4 * span / (3 * math.pi)
+            second = math.pi * root * span**3 / 16  # int y^2 root sqrt(1 - (y/b)^2) dy
         else:
             points = [(float(p.get("x", "0")), float(p.get("y", "0"))) for p in e.iter("point")]
             if len(points) < 3:
                 raise CaseError(f"component {part.path}: a freeform fin needs 3 finpoints or more")
             x0 = points[0][0]  # the root leading edge
             area, cx, cy = polygon(points)
+            second = span_second_moment(0.0, 0.0, 0.0, points)
             cx -= x0
             root, span = part.length, max(p[1] for p in points)
         tip, sweep = equivalent_trapezoid(area, root, span, cx) if span > 0 else (0.0, 0.0)
@@ -212,8 +220,11 @@ def fins(part: Part, notes: list[str], found: list[FinGeometry]) -> list[Lump]:
         angle = number(e, tag, part.path, default=0.0, minimum=-math.inf)
         found.append(FinGeometry(part.path, count, part.top, root, tip, span, sweep, angle, t, rho))
         mass = count * rho * area * t
-        arm = part.outer_radius + cy
-        lumps.append(Lump(part.path, part.top + cx, mass, mass * root**2 / 12, mass * arm**2))
+        # about the axis: int (R + y)^2 dA = R^2 A + 2 R A y_c + int y^2 dA (the panels' spread
+        # in span, not only their centroid's radius: the plates' roll inertia, docs/fins.md)
+        r = part.outer_radius
+        roll = count * rho * t * (r**2 * area + 2.0 * r * area * cy + second)
+        lumps.append(Lump(part.path, part.top + cx, mass, mass * root**2 / 12, roll))
     tab_h = number(e, "tabheight", part.path, default=0.0)
     tab_l = number(e, "tablength", part.path, default=0.0)
     if tab_h > 0 and tab_l > 0:
