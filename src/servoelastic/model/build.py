@@ -102,6 +102,22 @@ def _build_pitch_yaw(
 def channel_model(
     vehicle: Vehicle, modes: ModalResult, aero: AeroResult | None, channel: str
 ) -> ChannelModel:
+    """One channel's model (:func:`_channel_model`); an indefinite coupled mass matrix is
+    refused in one line that gives the plates' rigid inertia to add to the tables."""
+    from servoelastic.model.fin_coupling import IndefiniteFinMass
+
+    try:
+        return _channel_model(vehicle, modes, aero, channel)
+    except IndefiniteFinMass as error:
+        from servoelastic.model.fin_mass import missing_plates
+
+        hint = missing_plates(vehicle, error.index)
+        raise ValueError(f"{error.head}{hint}{error.advice}") from None
+
+
+def _channel_model(
+    vehicle: Vehicle, modes: ModalResult, aero: AeroResult | None, channel: str
+) -> ChannelModel:
     """One channel's model (``"pitch"``, ``"yaw"``, ``"roll"`` or ``"pitch_yaw"``, whose
     model carries the break of the ``analysis.gain_sweep`` loop, else of the pitch loop,
     with the other loop closed) with the case's loop.

@@ -190,6 +190,23 @@ def couple_fins(airframe: Airframe, body: BodyRows, fins: tuple[FinTerms, ...]) 
     )
 
 
+class IndefiniteFinMass(ValueError):
+    """The coupled mass matrix of a channel is not positive definite (one line; ``index`` is
+    the fin set's place among ``[[aerodynamics.fin_set]]``, ``-1`` when not known): the
+    structure tables do not hold the plates (:mod:`servoelastic.model.build` adds the
+    numbers to add)."""
+
+    def __init__(self, head: str, advice: str, index: int) -> None:
+        super().__init__(f"{head}{advice}")
+        self.head, self.advice, self.index = head, advice, index
+
+
+def _index(where: str) -> int:
+    """``aerodynamics.fin_set[3]`` -> 3 (-1 without an index)."""
+    head, _, tail = where.partition("[")
+    return int(tail.rstrip("]")) if head and tail.rstrip("]").isdigit() else -1
+
+
 #: Smallest eigenvalue of ``I - D^-1/2 P D^-1/2`` (``P`` the plates' participation) the mass
 #: coupling accepts: below it the coupled mass matrix is indefinite or nearly singular.
 SCHUR_TOLERANCE = 1.0e-6
@@ -208,7 +225,7 @@ def check_mass_coupling(channel: str, body: BodyRows, fins: tuple[FinTerms, ...]
 
     Raises
     ------
-    ValueError
+    IndefiniteFinMass
         One line naming the first fin set whose participation makes the complement lose
         definiteness (relative tolerance :data:`SCHUR_TOLERANCE`), the channel, the body's
         and the plates' inertia along the motion it fails on, with units.
@@ -229,13 +246,15 @@ def check_mass_coupling(channel: str, body: BodyRows, fins: tuple[FinTerms, ...]
         plates = float(motion @ participation @ motion)
         name = body.names[k] if body.names else f"row {k}"
         unit = f" {body.units[k]}" if body.units else ""
-        raise ValueError(
+        raise IndefiniteFinMass(
             f"{f.where}.plate.coupled = true: in the {channel} channel the fin plates' modal "
             f"inertia {plates:.4g}{unit} reaches the body's {body_inertia:.4g}{unit} (in the "
             f"motion led by {name}): the coupled mass matrix is not positive definite; the "
-            "fins' mass and inertia belong in the structure tables "
-            "(structure.roll_inertia_per_length, structure.mass_per_length, "
-            "[[structure.point_mass]]), or set plate.coupled = false"
+            "structure tables are the whole vehicle, fins included: add the plates' mass and "
+            "inertia (structure.roll_inertia_per_length, structure.mass_per_length, "
+            "[[structure.point_mass]])",
+            f", or set {f.where}.plate.coupled = false",
+            _index(f.where),
         )
 
 
@@ -276,6 +295,7 @@ def _restrained(
 
 __all__ = [
     "SCHUR_TOLERANCE",
+    "IndefiniteFinMass",
     "BodyRows",
     "FinTerms",
     "check_mass_coupling",

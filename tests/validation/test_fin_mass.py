@@ -1,0 +1,92 @@
+"""The plates' rigid inertia and the refusal of a coupled mass matrix whose structure
+tables lack it (docs/fins.md, "Coupled with the body": the tables are the whole vehicle,
+fins included).
+
+The plates' inertia is checked against the closed forms of a uniform trapezoidal plate
+(area ``(c_r + c_t) b / 2``, centroid ``y_c = b (c_r + 2 c_t) / (3 (c_r + c_t))``, ``int
+y^2 dA = b^3 (c_r + 3 c_t) / 12``), not the Gauss rule the code uses; the point mass the
+refusal suggests is then checked to make the same case pass.
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import pytest
+
+from servoelastic.analysis.models import build_channel_models
+from servoelastic.case import CaseError, load_case
+from servoelastic.model.fin_mass import plate_inertia, tables_roll_inertia
+from servoelastic.vehicle import PointMass, Vehicle
+from servoelastic.vehicle.fins import FinPlate
+
+def six_mm(coupled: bool = True) -> FinPlate:
+    return FinPlate.isotropic(0.006, 18.6e9, 0.12, 1850.0, modes=8, coupled=coupled)
+
+
+def with_plate(vehicle: Vehicle, plate: FinPlate) -> Vehicle:
+    aero = vehicle.aerodynamics
+    assert aero is not None
+    sets = tuple(replace(fs, plate=plate) for fs in aero.fin_sets)
+    return replace(vehicle, aerodynamics=replace(aero, fin_sets=sets), control={})
+
+
+def test_the_plates_rigid_inertia_is_the_trapezoids_closed_form() -> None:
+    """The bundled example's tail (4 panels, c_r 0.42, c_t 0.19, b 0.36, sweep 0.23 m) with
+    a 6 mm plate of 1850 kg/m^3 on a body of radius 0.075 m: mass, centroid station and roll
+    inertia to 1e-12 (the Gauss rule is exact on these polynomials)."""
+    vehicle = with_plate(load_case(None), six_mm())
+    assert vehicle.aerodynamics is not None
+    fs = vehicle.aerodynamics.fin_sets[0]
+    c_r, c_t, b, sweep, r, rho_t = 0.42, 0.19, 0.36, 0.23, 0.075, 1850.0 * 0.006
+    area = (c_r + c_t) * b / 2
+    y_c = b * (c_r + 2 * c_t) / (3 * (c_r + c_t))
+    x_c = (sweep * (c_r + 2 * c_t) + c_r**2 + c_r * c_t + c_t**2) / (3 * (c_r + c_t))
+    second = b**3 * (c_r + 3 * c_t) / 12
+    own = plate_inertia(fs, r)
+    assert own.mass == pytest.approx(4 * rho_t * area, rel=1e-12)
+    assert own.station == pytest.approx(4.95 + x_c, rel=1e-12)
+    roll = 4 * rho_t * (r**2 * area + 2 * r * area * y_c + second)
+    assert own.roll_inertia == pytest.approx(roll, rel=1e-12)
+    # the in-plane part: N/2 of one panel's int rho h (r + y)^2 dA for four panels
+    assert own.pitch_inertia > 0.5 * roll
+
+
+def test_tables_roll_inertia_integrates_the_table_and_the_lumps() -> None:
+    """The bundled example between 4.95 and 5.37 m: its roll-inertia table integrated by
+    hand (linear between stations) plus the 0.04 kg m^2 lump at 5.14 m."""
+    import numpy as np
+
+    structure = load_case(None).structure
+    assert structure.roll_inertia_per_length is not None
+    s = np.linspace(4.95, 5.37, 20001)
+    table = np.interp(s, structure.station, structure.roll_inertia_per_length)
+    by_hand = float(np.sum(0.5 * (table[1:] + table[:-1]) * np.diff(s))) + 0.04
+    assert tables_roll_inertia(structure, 4.95, 5.37) == pytest.approx(by_hand, rel=1e-6)
+
+
+def test_the_refusal_gives_the_point_mass_to_add_and_it_is_enough() -> None:
+    """The 6 mm plates on the bundled body, whose tables lack them: refused in one line
+    naming the field path, the plates' mass and inertia with units and the way out; the
+    point mass it names, added to the tables, makes every coupled channel build."""
+    vehicle = with_plate(load_case(None), six_mm())
+    with pytest.raises(CaseError) as caught:
+        build_channel_models(vehicle, "test")
+    message = str(caught.value)
+    assert "\n" not in message
+    assert message.startswith("aerodynamics.fin_set[0].plate.coupled = true: in the roll")
+    # the boattail, 0.075 m at 5.14 m to 0.066 m at 5.40 m, at the mid-root chord 5.16 m
+    radius = 0.075 - 0.009 * 0.02 / 0.26
+    own = plate_inertia(vehicle.aerodynamics.fin_sets[0], radius)  # type: ignore[union-attr]
+    assert f"weigh {own.mass:.4g} kg with a roll inertia of {own.roll_inertia:.4g} kg m^2" in (
+        message
+    )
+    assert f"[[structure.point_mass]] station = {own.station:.4g} (m)" in message
+    assert message.endswith("or set aerodynamics.fin_set[0].plate.coupled = false")
+    lump = PointMass(own.station, own.mass, own.pitch_inertia, own.roll_inertia)
+    structure = vehicle.structure
+    carried = replace(
+        vehicle, structure=replace(structure, point_masses=(*structure.point_masses, lump))
+    )
+    models = build_channel_models(carried, "test")
+    assert any(name.startswith("fin-tail-") for name in models["roll"].state_names)
