@@ -90,14 +90,15 @@ def test_the_written_tables_hold_the_plates_roll_inertia(tmp_path: Path) -> None
     assert fs.plate is not None
     modes = fin_set_modes(fs)
     assert modes is not None
-    x, y, weight = modes.quadrature(12)
+    _, y, weight = modes.quadrature(12)
     rho_h = fs.plate.density * thickness(fs.plate, y / fs.span) * weight
     radius = body_radius_at(aero.body, fs.root_leading_edge + 0.5 * fs.root_chord)
     plates = fs.panels * float(np.sum(rho_h * (radius + y) ** 2))
     lo, hi = fs.root_leading_edge, fs.root_leading_edge + fs.root_chord
     at_fins = sum(p.roll_inertia for p in vehicle.structure.point_masses if lo <= p.station <= hi)
     assert at_fins == pytest.approx(plates, rel=1e-9)
-    centroid_only = fs.panels * float(np.sum(rho_h)) * (radius + np.sum(rho_h * y) / np.sum(rho_h)) ** 2
+    centroid = radius + np.sum(rho_h * y) / np.sum(rho_h)
+    centroid_only = fs.panels * float(np.sum(rho_h)) * centroid**2
     assert plates / centroid_only - 1.0 > 0.05
 
 
@@ -117,8 +118,9 @@ def test_elliptical_and_freeform_fins_carry_their_spanwise_spread(tmp_path: Path
       <finpoints><point x="0.0" y="0.0"/><point x="0.05" y="{span}"/>
       <point x="0.07" y="{span}"/><point x="{root}" y="0.0"/></finpoints></freeformfinset>"""
     # int (r + y)^2 dA: the ellipse in y = b sin(u) (chord c_r cos(u), smooth), the
-    # freeform outline's chord 0.08 - 0.06 y/b (leading edge 0.05 y/b, trailing 0.08 - 0.01 y/b)
-    ellipse = quad(lambda u: (r + span * np.sin(u)) ** 2 * root * span * np.cos(u) ** 2, 0, np.pi / 2)
+    # freeform outline's chord 0.08 - 0.06 y/b (edges at 0.05 y/b and 0.08 - 0.01 y/b)
+    quarter = np.pi / 2
+    ellipse = quad(lambda u: (r + span * np.sin(u)) ** 2 * root * span * np.cos(u) ** 2, 0, quarter)
     polygon = quad(lambda y: (r + y) ** 2 * (root - 0.06 * y / span), 0.0, span)
     for name, fins, radial in (("ellipse", elliptical, ellipse), ("freeform", freeform, polygon)):
         doc = _imported(tmp_path, fins).document

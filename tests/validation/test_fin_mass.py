@@ -20,6 +20,7 @@ from servoelastic.model.fin_mass import plate_inertia, tables_roll_inertia
 from servoelastic.vehicle import PointMass, Vehicle
 from servoelastic.vehicle.fins import FinPlate
 
+
 def six_mm(coupled: bool = True) -> FinPlate:
     return FinPlate.isotropic(0.006, 18.6e9, 0.12, 1850.0, modes=8, coupled=coupled)
 

@@ -295,9 +295,9 @@ def _restrained(
 
 __all__ = [
     "SCHUR_TOLERANCE",
-    "IndefiniteFinMass",
     "BodyRows",
     "FinTerms",
+    "IndefiniteFinMass",
     "check_mass_coupling",
     "couple_fins",
     "fin_state_names",
