@@ -21,7 +21,7 @@ from servoelastic.vehicle.fins import FinPlate
 cli._register()
 runner = CliRunner()
 
-G10 = FinPlate.isotropic(0.0032, 18.6e9, 0.12, 1850.0, damping_ratio=0.02, modes=8)
+G10 = FinPlate.isotropic(0.0032, 18.6e9, 0.12, 1850.0, damping_ratio=0.02, modes=8, coupled=False)
 KEYS = {
     "name",
     "modes",

@@ -4,7 +4,10 @@ and the envelope, through the real command on the bundled cases with a plate.
 The cases are the bundled example and boost with ``plate = {...}`` on their tail fin set
 (the plate of docs/fins.md: 3.2 mm G10, the "soft" plate; 6 mm the "stiff" one). The notch of
 docs/margins.md makes the example's channels pass (tests/cli/test_cli_run_notch.py), so the
-fins alone decide the verdict.
+fins alone decide the verdict. The plates are ``coupled = false``: the channel models keep
+rigid fins (the bundled tables do not hold these plates, and a coupled run costs several
+times a rigid one: docs/fins.md, "Coupled with the body"), so what is tested here is the
+isolated fin analysis inside the run.
 """
 
 from __future__ import annotations
@@ -37,7 +40,7 @@ def plated(tmp: Path, bundled: str, thickness: float) -> Path:
     text = (CASES / f"{bundled}.toml").read_text(encoding="utf-8")
     plate = (
         f'plate = {{ thickness = {thickness!r}, material = "G10", damping_ratio = 0.02, '
-        "modes = 8 }\n"
+        "modes = 8, coupled = false }\n"
     )
     assert CONTROL in text
     case = tmp / f"{bundled}-{thickness}.toml"
@@ -106,9 +109,9 @@ def test_results_carry_fins_schema_valid_and_equal_to_the_fins_command(soft) -> 
 
 def test_a_soft_plate_fails_the_vehicle_naming_the_fin_set(soft) -> None:
     """The soft fin's isolated flutter at 105.1 kPa, below 1.3225 x 80 kPa = 105.8 kPa, fails
-    the fin set with a reason naming it. (With the fin modes coupled into the channels this
-    plate also fails pitch, a body bending-3 flutter near 65 kPa: docs/fins.md, "Coupled
-    with the body"; so the channels are not asserted to pass here.)"""
+    the fin set with a reason naming it. (With the fin modes coupled into the channels, the
+    default, this plate also fails pitch, a body bending-3 flutter near 65 kPa: docs/fins.md,
+    "Coupled with the body"; so the channels are not asserted to pass here.)"""
     _, results, stdout = soft
     verdict = results["verdict"]
     assert verdict["pass"] is False

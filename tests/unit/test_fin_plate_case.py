@@ -73,26 +73,49 @@ def test_orthotropic_and_hinged() -> None:
     assert (plate.actuator_stiffness, plate.hinge_inertia) == (2e4, 1e-4)
 
 
-@pytest.mark.parametrize(
-    ("plate", "message"),
-    [
-        ({"thickness": 0.003, "material": "Unobtainium"}, "plate.material = 'Unobtainium'"),
-        ({"thickness": 0.003, "material": "Balsa"}, "plate.poisson_ratio = None: not in the"),
-        ({"thickness": -0.003, "material": "G10"}, "plate.thickness = -0.003"),
-        ({"thickness": {"root": 0.003}, "material": "G10"}, "plate.thickness.tip: required"),
-        ({"thickness": 0.003, "youngs_modulus": 3e9}, "plate.poisson_ratio = None: missing"),
-        ({"thickness": 0.003, "material": "G10", "root": "hinged"}, "plate.hinge_station"),
-        ({"thickness": 0.003, "material": "G10", "actuator_stiffness": 3.0}, "only for a hinged"),
-        ({"thickness": 0.003, "material": "G10", "modes": 0}, "plate.modes = 0"),
-        ({"thickness": 0.003, "material": "G10", "colour": 1}, "plate.colour: unknown key"),
-        (
-            {"thickness": 0.003, "e1": 3e9, "e2": 30e9, "nu12": 0.4, "density": 1e3},
-            "nu12^2 e2/e1 must be < 1",
-        ),
-    ],
-)
+BAD_PLATES = [
+    ({"thickness": 0.003, "material": "Unobtainium"}, "plate.material = 'Unobtainium'"),
+    ({"thickness": 0.003, "material": "Balsa"}, "plate.poisson_ratio = None: not in the"),
+    ({"thickness": -0.003, "material": "G10"}, "plate.thickness = -0.003"),
+    ({"thickness": {"root": 0.003}, "material": "G10"}, "plate.thickness.tip: required"),
+    ({"thickness": 0.003, "youngs_modulus": 3e9}, "plate.poisson_ratio = None: missing"),
+    ({"thickness": 0.003, "material": "G10", "root": "hinged"}, "plate.hinge_station"),
+    (
+        {"thickness": 0.003, "material": "G10", "actuator_stiffness": 3.0},
+        "plate.actuator_stiffness = 3.0: only for a hinged",
+    ),
+    ({"thickness": 0.003, "material": "G10", "modes": 0}, "plate.modes = 0"),
+    ({"thickness": 0.003, "material": "G10", "colour": 1}, "plate.colour: unknown key"),
+    (
+        {"thickness": 0.003, "e1": 3e9, "e2": 30e9, "nu12": 0.4, "density": 1e3},
+        "plate.nu12 = 0.4: with e1 = 3e+09 Pa and e2 = 3e+10 Pa, nu12^2 e2/e1 must be < 1",
+    ),
+]
+
+
+@pytest.mark.parametrize(("plate", "message"), BAD_PLATES)
 def test_bad_plates_name_the_field(plate: dict[str, Any], message: str) -> None:
     with pytest.raises(CaseError) as info:
         _plate(**plate)
     assert message in str(info.value)
     assert "\n" not in str(info.value)
+
+
+@pytest.mark.parametrize(("plate", "message"), BAD_PLATES)
+def test_a_bad_plate_names_its_fin_sets_index(plate: dict[str, Any], message: str) -> None:
+    """Two fin sets, the first with a good plate, the second with the bad one: the line
+    names ``aerodynamics.fin_set[1].plate.<field>`` whether the schema (a bound, a missing
+    or unknown key) or the plate's own validator (the material, the hinge, the orthotropic
+    bound: it knows its section, not its index) finds the fault."""
+    doc = copy.deepcopy(EXAMPLE)
+    sets = doc["aerodynamics"]["fin_set"]
+    canard = {**copy.deepcopy(sets[0]), "name": "canard", "root_leading_edge": 1.0}
+    canard["control"] = []
+    sets[0]["plate"] = {"thickness": 0.003, "material": "G10"}
+    sets.append({**canard, "plate": plate})
+    with pytest.raises(CaseError) as info:
+        load_case_document(doc, "plate")
+    text = str(info.value)
+    field = message.split(" ", 1)[0].split(":", 1)[0]  # plate.material, plate.thickness.tip
+    assert text.startswith(f"aerodynamics.fin_set[1].{field}"), text
+    assert "\n" not in text

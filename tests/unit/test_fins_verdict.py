@@ -22,7 +22,7 @@ from servoelastic.job.verdict_fins import fin_set_verdict
 from servoelastic.vehicle import Requirements
 from servoelastic.vehicle.fins import FinPlate
 
-G10 = FinPlate.isotropic(0.0032, 18.6e9, 0.12, 1850.0, damping_ratio=0.02, modes=8)
+G10 = FinPlate.isotropic(0.0032, 18.6e9, 0.12, 1850.0, damping_ratio=0.02, modes=8, coupled=False)
 FACTOR = 1.3225  # the default stability factor on the limit dynamic pressure (1.15^2)
 
 

@@ -126,3 +126,28 @@ def test_elliptical_and_freeform_fins_carry_their_spanwise_spread(tmp_path: Path
         doc = _imported(tmp_path, fins).document
         (lump,) = [p for p in doc["structure"]["point_mass"] if p["_name"].endswith("Fins")]
         assert lump["roll_inertia"] == pytest.approx(n * rho * t * radial[0], rel=1e-9), name
+
+
+def test_an_imported_rocket_has_coupled_flexible_fins_by_default(tmp_path: Path) -> None:
+    """The imported case's plate is coupled (the default): every channel model carries the
+    fin modes (``fin-Fins-bending-1``), the tables holding the plates pass the mass check,
+    and with its loops open at qbar = 0 no root of ``A0`` has a positive real part (a
+    passive structure; bound 1e-9 of the spectral radius, round-off)."""
+    from servoelastic.analysis.models import build_channel_models
+    from servoelastic.case.load import load_case
+    from servoelastic.io.openrocket.writer import render
+
+    imported = _imported(tmp_path, _fins(GLASS))
+    case = tmp_path / "d.toml"
+    case.write_text(render(imported, "d.ork", None))
+    vehicle = load_case(case)
+    assert vehicle.aerodynamics is not None
+    assert vehicle.aerodynamics.fin_sets[0].plate is not None
+    assert vehicle.aerodynamics.fin_sets[0].plate.coupled
+    assert not vehicle.control
+    models = build_channel_models(vehicle, "test")
+    assert set(models) >= {"pitch", "roll"}
+    for channel, model in models.items():
+        assert "fin-Fins-bending-1" in model.state_names, channel
+        roots = np.linalg.eigvals(model.A0)
+        assert roots.real.max() <= 1e-9 * np.abs(roots).max(), (channel, roots.real.max())

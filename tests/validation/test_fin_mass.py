@@ -91,3 +91,19 @@ def test_the_refusal_gives_the_point_mass_to_add_and_it_is_enough() -> None:
     )
     models = build_channel_models(carried, "test")
     assert any(name.startswith("fin-tail-") for name in models["roll"].state_names)
+
+
+def test_a_spinning_vehicle_with_a_coupled_plate_is_refused_with_the_way_out() -> None:
+    """A spinning vehicle (``flight.roll_rate != 0``) with a coupled plate, now the default:
+    not modelled, refused in one line naming ``plate.coupled = false``; with it the isolated
+    analysis judges the fins and the channels (``pitch_yaw``) build with rigid fins."""
+    vehicle = with_plate(load_case(None), six_mm())
+    assert vehicle.flight is not None
+    spinning = replace(vehicle, flight=replace(vehicle.flight, roll_rate=20.0))
+    with pytest.raises(CaseError) as caught:
+        build_channel_models(spinning, "test")
+    assert "aerodynamics.fin_set[0].plate.coupled = false" in str(caught.value)
+    loose = with_plate(spinning, six_mm(coupled=False))
+    models = build_channel_models(loose, "test")
+    assert "pitch_yaw" in models
+    assert not any(n.startswith("fin-") for m in models.values() for n in m.state_names)

@@ -85,7 +85,7 @@ class FinPlateSection(CaseModel):
     hinge_station: Annotated[float, Field(ge=0.0, le=1.0, allow_inf_nan=False)] | None = None
     actuator_stiffness: Annotated[float, Field(gt=0.0, le=1e12, allow_inf_nan=False)] | None = None
     hinge_inertia: Annotated[float, Field(ge=0.0, le=1e6, allow_inf_nan=False)] = 0.0
-    coupled: bool = False
+    coupled: bool = True
 
     @model_validator(mode="after")
     def _complete(self) -> FinPlateSection:

@@ -139,6 +139,7 @@ def format_validation_error(error: ValidationError) -> str:
             value = item.get("input")
             # a field's own validator (a scalar's bound) says why, not where: add the path
             # and the value; a section's validator names its fields itself
+            msg = _indexed(msg, loc, path)
             if loc and not isinstance(value, dict | list) and not msg.startswith(path):
                 msg = f"{path} = {format_value(value)}: {msg}"
             lines.append(msg)
@@ -154,6 +155,16 @@ def format_validation_error(error: ValidationError) -> str:
 
 
 _UNION_TAGS = {"int", "float", "str", "bool", "none", "literal", "list", "dict"}
+
+
+def _indexed(msg: str, loc: Sequence[int | str], path: str) -> str:
+    """A section validator's message that names its section without the list index (a
+    plate knows ``aerodynamics.fin_set.plate``, not which fin set) with the index put in:
+    ``aerodynamics.fin_set[1].plate.thickness = ...``."""
+    bare = _location([p for p in loc if not isinstance(p, int)])
+    if bare != path and (msg.startswith(bare + ".") or msg.startswith(bare + " ")):
+        return path + msg[len(bare) :]
+    return msg
 
 
 def load_case_document(

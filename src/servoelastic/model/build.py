@@ -136,8 +136,10 @@ def _channel_model(
         if fins:
             raise ValueError(
                 f"flight.roll_rate = {vehicle.flight.roll_rate!r}: flexible fins (fin set "
-                f"{fins[0].name!r} has a plate) on a spinning vehicle are not modelled yet: "
-                "give either the plate or a roll rate"
+                f"{fins[0].name!r} has a coupled plate) on a spinning vehicle are not "
+                "modelled yet: give either the plate or a roll rate, or set "
+                f"aerodynamics.fin_set[{fins[0].index}].plate.coupled = false (the isolated "
+                "fin analysis only)"
             )
         if vehicle.propulsion is not None:
             raise ValueError(

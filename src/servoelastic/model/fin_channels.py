@@ -31,7 +31,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from servoelastic.fins.aero import analysed, pressure_factors
+from servoelastic.fins.aero import SUPERSONIC_MIN_MACH, pressure_factors
 from servoelastic.fins.coupling import FinCouplingIntegrals, fin_set_coupling
 from servoelastic.model.fin_coupling import BodyRows, FinTerms, couple_fins
 from servoelastic.model.loop import Airframe
@@ -101,7 +101,9 @@ def flexible_fins(vehicle: Vehicle) -> tuple[FlexibleFin, ...]:
 
 
 def _factors(mach: float) -> tuple[float, float]:
-    return pressure_factors(mach) if analysed(mach) else (0.0, 0.0)
+    # supersonic only: below Mach 1.2 (the doublet lattice's range included) the coupled
+    # modes join by inertia and structure only (module notes)
+    return pressure_factors(mach) if mach >= SUPERSONIC_MIN_MACH else (0.0, 0.0)
 
 
 def _terms(

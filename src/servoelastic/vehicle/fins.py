@@ -47,9 +47,10 @@ class FinPlate:
     hinge_inertia : float
         Rotor inertia of the actuator and shaft about the hinge line, kg m^2 (hinged).
     coupled : bool
-        Join the fin's modes to the pitch, yaw and roll channel models (experimental, docs/
-        fins.md "Coupled with the body"; the structure tables must then hold the plates' mass
-        and inertia). ``False``: the fin set is judged by the isolated fin analysis only.
+        Join the fin's modes to the pitch, yaw and roll channel models (the default; docs/
+        fins.md "Coupled with the body": the structure tables are the whole vehicle, the
+        plates' mass and inertia included). ``False``: the channel models keep rigid fins and
+        the fin set is judged by the isolated fin analysis only (as it is in any case).
     """
 
     root_thickness: float
@@ -65,7 +66,7 @@ class FinPlate:
     hinge_station: float = 0.5
     actuator_stiffness: float = 0.0
     hinge_inertia: float = 0.0
-    coupled: bool = False
+    coupled: bool = True
 
     @classmethod
     def isotropic(
