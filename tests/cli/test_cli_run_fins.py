@@ -256,3 +256,30 @@ def test_envelope_fin_onsets_are_fixed_points_on_the_speed(soft) -> None:
         assert done.returncode == 0, done.stderr
         (alone,) = json.loads(done.stdout)["fin_sets"]
         assert alone["flutter_dynamic_pressure"] == pytest.approx(low["dynamic_pressure"], rel=1e-6)
+
+
+def test_envelope_csv_carries_the_fin_rows_of_results_json(soft) -> None:
+    """``envelope.csv`` has, after each Mach number's channel rows, the fin set's isolated
+    matched crossings as channel ``fin-tail``: the same crossings, values and order as
+    results.json ``envelope[i].fins.tail`` (the csv at full precision)."""
+    case, results, _ = soft
+    with (case.parent / "out" / "envelope.csv").open(encoding="utf-8") as handle:
+        rows = list(csv.DictReader(handle))
+    fin_rows = [r for r in rows if r["channel"] == "fin-tail"]
+    expected = [
+        (point["mach"], c)
+        for point in results["envelope"]
+        if point["fins"]["tail"] is not None
+        for c in point["fins"]["tail"]["instabilities"]
+    ]
+    assert len(fin_rows) == len(expected) > 0
+    for row, (mach, c) in zip(fin_rows, expected, strict=True):
+        assert float(row["mach"]) == mach
+        assert (row["kind"], row["onset"]) == (c["kind"], "true" if c["onset"] else "false")
+        assert float(row["dynamic_pressure"]) == c["dynamic_pressure"]
+        assert float(row["speed"]) == c["speed"]
+        assert row["branch"] == c["branch"]
+    # at each Mach the channels' rows come first
+    for mach in {r["mach"] for r in fin_rows}:
+        kinds = [r["channel"].startswith("fin-") for r in rows if r["mach"] == mach]
+        assert kinds == sorted(kinds)

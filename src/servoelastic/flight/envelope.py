@@ -83,6 +83,14 @@ class EnvelopeMach:
         default_factory=lambda: MappingProxyType({})
     )
 
+    def crossings(self) -> dict[str, tuple[MatchedCrossing, ...]]:
+        """The channels' crossings, then each fin set analysed at this Mach as ``fin-<name>``
+        (its isolated matched crossings; a fin set not analysed here is left out): what
+        ``envelope.csv`` and the envelope figure show."""
+        out = dict(self.channels)
+        out.update({f"fin-{n}": found for n, found in self.fins.items() if found is not None})
+        return out
+
     def to_dict(self) -> dict[str, Any]:
         """``{mach, channels: {channel: {instabilities: [...]}}}``."""
         return {

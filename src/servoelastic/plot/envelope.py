@@ -1,4 +1,5 @@
-"""Envelope figure: critical dynamic pressure and altitude versus Mach, per channel.
+"""Envelope figure: critical dynamic pressure and altitude versus Mach, per channel (and per
+flexible fin set, ``fin-<name>``: its isolated matched crossings, docs/fins.md).
 
 Built without ``pyplot``; the caller saves the returned figure.
 """
@@ -32,7 +33,8 @@ def envelope_figure(envelope: Envelope, requirements: Requirements | None = None
 
     from servoelastic.atmosphere import matched_dynamic_pressure
 
-    names = list(dict.fromkeys(name for p in envelope.points for name in p.channels))
+    groups = [p.crossings() for p in envelope.points]
+    names = list(dict.fromkeys(name for g in groups for name in g))
     rows = max(len(names), 1)
     # fixed margins (inches), not the constrained layout engine: it costs a second draw
     # and a layout pass per saved figure (docs/performance.md)
@@ -49,7 +51,7 @@ def envelope_figure(envelope: Envelope, requirements: Requirements | None = None
     mach = np.array([p.mach for p in envelope.points])
     dense = np.linspace(float(mach.min()), float(mach.max()), 100) if mach.size else mach
     q_max = max(
-        (c.dynamic_pressure for p in envelope.points for cs in p.channels.values() for c in cs),
+        (c.dynamic_pressure for g in groups for cs in g.values() for c in cs),
         default=1.0,
     )
     for row, name in enumerate(names):
@@ -73,8 +75,8 @@ def envelope_figure(envelope: Envelope, requirements: Requirements | None = None
             for onset in (True, False):
                 pts = [
                     (p.mach, c)
-                    for p in envelope.points
-                    for c in p.channels.get(name, ())
+                    for p, g in zip(envelope.points, groups, strict=True)
+                    for c in g.get(name, ())
                     if c.kind == kind and c.onset == onset
                 ]
                 if not pts:

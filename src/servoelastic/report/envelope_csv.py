@@ -1,5 +1,9 @@
 """``envelope.csv``: the matched-point envelope, one row per (Mach, channel, crossing).
 
+A flexible fin set's isolated matched crossings (docs/fins.md, "Across the envelope") are
+rows with the channel ``fin-<name>`` after the channels' at each Mach number analysed for
+the fins (none where it is not, between Mach 0.8 and 1.2).
+
 Columns and units: ``mach`` (-), ``channel``, ``kind`` (flutter or divergence), ``onset``
 (true: onset, false: recovery), ``dynamic_pressure`` (Pa), ``altitude`` (m, geometric; empty
 below sea level or above 86 km), ``speed`` (m/s), ``frequency_hz`` (Hz), ``branch``,
@@ -37,7 +41,7 @@ def _flag(value: bool) -> str:
 def envelope_rows(envelope: Envelope) -> Iterator[tuple[str, ...]]:
     """Rows of ``envelope.csv`` (columns :data:`ENVELOPE_COLUMNS`), floats at full precision."""
     for point in envelope.points:
-        for channel, crossings in point.channels.items():
+        for channel, crossings in point.crossings().items():
             for c in crossings:
                 altitude = c.point.altitude
                 yield (
