@@ -72,7 +72,7 @@ def test_the_written_tables_hold_the_plates_roll_inertia(tmp_path: Path) -> None
     (point masses over the root chord) is the four plates' own ``N int rho h (r + y)^2 dA``,
     here integrated independently on the plate's Gauss rule over the planform (exact for this
     quadratic integrand), not from the import's closed form. The centroid's radius alone
-    (``m (r + y_c)^2``, what the import wrote before) falls short by ``m var(y)``, 5.3 % on
+    (``m (r + y_c)^2``, what the import wrote before) falls short by ``m var(y)``, 10 % on
     this panel: the relative tolerance 1e-9 catches it (and a dropped ``2 r A y_c``)."""
     from servoelastic.aero.body import body_radius_at
     from servoelastic.case.load import load_case

@@ -387,8 +387,9 @@ def test_an_indefinite_mass_coupling_is_refused_naming_the_fin_set() -> None:
 
 
 def test_an_uncoupled_plate_leaves_the_channel_models_rigid(example, body) -> None:
-    """``coupled = false`` (the default): the plate is judged by the isolated fin analysis
-    only; the channel models are the rigid-fin ones, state for state and entry for entry."""
+    """``coupled = false`` (the default is true): the plate is judged by the isolated fin
+    analysis only; the channel models are the rigid-fin ones, state for state and entry for
+    entry."""
     modes, aero = body
     loose = with_plate(example, plate(thick=0.006, coupled=False))
     assert flexible_fins(loose) == ()
