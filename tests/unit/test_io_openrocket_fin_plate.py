@@ -90,13 +90,19 @@ def test_the_written_tables_hold_the_plates_roll_inertia(tmp_path: Path) -> None
     assert fs.plate is not None
     modes = fin_set_modes(fs)
     assert modes is not None
-    _, y, weight = modes.quadrature(12)
+    _x, y, weight = modes.quadrature(12)
     rho_h = fs.plate.density * thickness(fs.plate, y / fs.span) * weight
     radius = body_radius_at(aero.body, fs.root_leading_edge + 0.5 * fs.root_chord)
     plates = fs.panels * float(np.sum(rho_h * (radius + y) ** 2))
     lo, hi = fs.root_leading_edge, fs.root_leading_edge + fs.root_chord
     at_fins = sum(p.roll_inertia for p in vehicle.structure.point_masses if lo <= p.station <= hi)
     assert at_fins == pytest.approx(plates, rel=1e-9)
+    # pitch, about a lateral axis through the centroid: chordwise spread + N/2 of the radial
+    x_c = np.sum(rho_h * _x) / np.sum(rho_h)
+    pitch = fs.panels * float(np.sum(rho_h * (_x - x_c) ** 2)) + 0.5 * plates
+    (lump,) = [p for p in vehicle.structure.point_masses if lo <= p.station <= hi]
+    assert lump.pitch_inertia == pytest.approx(pitch, rel=1e-9)
+    assert lump.station == pytest.approx(lo + x_c, rel=1e-12)
     centroid = radius + np.sum(rho_h * y) / np.sum(rho_h)
     centroid_only = fs.panels * float(np.sum(rho_h)) * centroid**2
     assert plates / centroid_only - 1.0 > 0.05
@@ -122,10 +128,28 @@ def test_elliptical_and_freeform_fins_carry_their_spanwise_spread(tmp_path: Path
     quarter = np.pi / 2
     ellipse = quad(lambda u: (r + span * np.sin(u)) ** 2 * root * span * np.cos(u) ** 2, 0, quarter)
     polygon = quad(lambda y: (r + y) ** 2 * (root - 0.06 * y / span), 0.0, span)
+    # the chordwise spread about the centroid, int [(x_te - x_c)^3 - (x_le - x_c)^3] / 3 dy
+    edges = {
+        "ellipse": lambda y: (
+            root / 2 * (1 - np.sqrt(max(1 - (y / span) ** 2, 0.0))),
+            root / 2 * (1 + np.sqrt(max(1 - (y / span) ** 2, 0.0))),
+        ),
+        "freeform": lambda y: (0.05 * y / span, root - 0.01 * y / span),
+    }
     for name, fins, radial in (("ellipse", elliptical, ellipse), ("freeform", freeform, polygon)):
         doc = _imported(tmp_path, fins).document
         (lump,) = [p for p in doc["structure"]["point_mass"] if p["_name"].endswith("Fins")]
         assert lump["roll_inertia"] == pytest.approx(n * rho * t * radial[0], rel=1e-9), name
+        edge = edges[name]
+        area = quad(lambda y, e=edge: e(y)[1] - e(y)[0], 0.0, span, limit=200)[0]
+        moment = quad(lambda y, e=edge: (e(y)[1] ** 2 - e(y)[0] ** 2) / 2, 0.0, span, limit=200)
+        x_c = moment[0] / area
+        spread = quad(
+            lambda y, e=edge, c=x_c: ((e(y)[1] - c) ** 3 - (e(y)[0] - c) ** 3) / 3,
+            0.0, span, limit=200,
+        )[0]  # fmt: skip
+        pitch = n * rho * t * spread + 0.5 * n * rho * t * radial[0]
+        assert lump["pitch_inertia"] == pytest.approx(pitch, rel=1e-6), name
 
 
 def test_an_imported_rocket_has_coupled_flexible_fins_by_default(tmp_path: Path) -> None:

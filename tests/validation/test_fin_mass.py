@@ -34,8 +34,8 @@ def with_plate(vehicle: Vehicle, plate: FinPlate) -> Vehicle:
 
 def test_the_plates_rigid_inertia_is_the_trapezoids_closed_form() -> None:
     """The bundled example's tail (4 panels, c_r 0.42, c_t 0.19, b 0.36, sweep 0.23 m) with
-    a 6 mm plate of 1850 kg/m^3 on a body of radius 0.075 m: mass, centroid station and roll
-    inertia to 1e-12 (the Gauss rule is exact on these polynomials)."""
+    a 6 mm plate of 1850 kg/m^3 on a body of radius 0.075 m: mass, centroid station, roll and
+    pitch inertia to 1e-12 (the Gauss rule is exact on these polynomials)."""
     vehicle = with_plate(load_case(None), six_mm())
     assert vehicle.aerodynamics is not None
     fs = vehicle.aerodynamics.fin_sets[0]
@@ -49,8 +49,12 @@ def test_the_plates_rigid_inertia_is_the_trapezoids_closed_form() -> None:
     assert own.station == pytest.approx(4.95 + x_c, rel=1e-12)
     roll = 4 * rho_t * (r**2 * area + 2 * r * area * y_c + second)
     assert own.roll_inertia == pytest.approx(roll, rel=1e-12)
-    # the in-plane part: N/2 of one panel's int rho h (r + y)^2 dA for four panels
-    assert own.pitch_inertia > 0.5 * roll
+    # pitch: the chordwise spread (import-ork's closed form, a y-integral of the chord's
+    # cubes: another route than this code's planform Gauss rule) and N/2 of the radial part
+    from servoelastic.io.openrocket.shapes import chord_spread
+
+    pitch = 4 * rho_t * chord_spread(c_r, c_t, b, sweep, x_c) + 0.5 * roll
+    assert own.pitch_inertia == pytest.approx(pitch, rel=1e-12)
 
 
 def test_tables_roll_inertia_integrates_the_table_and_the_lumps() -> None:

@@ -35,10 +35,10 @@ class PlateInertia:
     mass : float
         ``N int rho h dA``, kg.
     pitch_inertia : float
-        About a lateral axis through ``station``: ``N int rho h (s - s_c)^2 dA + (sum_k
-        sin^2 phi_k) int rho h (r + y)^2 dA``, the second term the panels' reach off the
-        pitch plane (``sum sin^2 phi_k = N/2`` for ``N >= 3`` evenly spaced panels, 0 for a
-        pair, which lifts in the pitch plane), kg m^2.
+        About a lateral axis through ``station``: ``N int rho h (s - s_c)^2 dA + (N/2) int
+        rho h (r + y)^2 dA``, the second term the panels' reach off the plane (``sum_k
+        sin^2 phi_k = N/2`` for ``N >= 3`` evenly spaced panels; for a pair the mean of
+        pitch and yaw, the beam being axisymmetric), as ``import-ork`` writes it, kg m^2.
     roll_inertia : float
         About the body's axis: ``N int rho h (r + y)^2 dA``, ``r`` the body radius at the
         mid-root chord, kg m^2.
@@ -64,11 +64,10 @@ def plate_inertia(fin_set: FinSet, radius: float) -> PlateInertia:
     station = fin_set.root_leading_edge + float(np.sum(rho_h * x)) / one
     s = fin_set.root_leading_edge + x
     radial = float(np.sum(rho_h * (radius + y) ** 2))
-    off_plane = 0.0 if n == 2 else 0.5 * n
     return PlateInertia(
         station=station,
         mass=n * one,
-        pitch_inertia=n * float(np.sum(rho_h * (s - station) ** 2)) + off_plane * radial,
+        pitch_inertia=n * float(np.sum(rho_h * (s - station) ** 2)) + 0.5 * n * radial,
         roll_inertia=n * radial,
     )
 

@@ -104,6 +104,37 @@ def span_second_moment(
     return float(abs(moment))
 
 
+def chord_spread(
+    root: float,
+    tip: float,
+    span: float,
+    sweep: float,
+    centroid_x: float,
+    points: list[tuple[float, float]] | None = None,
+) -> float:
+    """``int (x - x_c)^2 dA`` (m^4) of one fin panel about its centroid's station ``x_c``
+    (``x`` aft from the root leading edge, as ``centroid_x``).
+
+    A trapezoid (leading edge ``sweep y / span``): ``int [(x_te - x_c)^3 - (x_le -
+    x_c)^3] / 3 dy``, a cubic in ``y`` integrated by a 2-point Gauss rule (exact); with
+    ``points`` (root on ``y = 0``, ``x`` from its first point) the polygon's ``sum (x_i
+    y_i+1 - x_i+1 y_i)(x_i^2 + x_i x_i+1 + x_i+1^2) / 12 - A x_c^2``.
+    """
+    if points is None:
+        t, w = np.polynomial.legendre.leggauss(2)
+        y = 0.5 * span * (t + 1.0)
+        lead = sweep * y / span - centroid_x
+        trail = lead + root + (tip - root) * y / span
+        return float(0.5 * span * np.sum(w * (trail**3 - lead**3) / 3.0))
+    xs = np.array([p[0] for p in points] + [points[0][0]]) - points[0][0]
+    ys = np.array([p[1] for p in points] + [points[0][1]])
+    cross = xs[:-1] * ys[1:] - xs[1:] * ys[:-1]
+    sign = 1.0 if cross.sum() >= 0 else -1.0
+    second = sign * (cross * (xs[:-1] ** 2 + xs[:-1] * xs[1:] + xs[1:] ** 2)).sum() / 12.0
+    area = abs(cross.sum()) / 2.0
+    return float(second - area * centroid_x**2)
+
+
 def equivalent_trapezoid(
     area: float, root: float, span: float, centroid_x: float
 ) -> tuple[float, float]:

@@ -14,6 +14,7 @@ from typing import Any
 from servoelastic.errors import CaseError
 from servoelastic.io.openrocket.design import Part
 from servoelastic.io.openrocket.shapes import (
+    chord_spread,
     equivalent_trapezoid,
     polygon,
     span_second_moment,
@@ -193,11 +194,13 @@ def fins(part: Part, notes: list[str], found: list[FinGeometry]) -> list[Lump]:
         sweep = number(e, "sweeplength", part.path, default=0.0, minimum=-math.inf)
         area, cx, cy = trapezoid(root, tip, span, sweep)
         second = span_second_moment(root, tip, span)
+        spread = chord_spread(root, tip, span, sweep, cx)
     else:
         if part.kind == "ellipticalfinset":
             root, span = number(e, "rootchord", part.path), number(e, "height", part.path)
             area, cx, cy = math.pi * root * span / 4, root / 2, 4 * span / (3 * math.pi)
             second = math.pi * root * span**3 / 16  # int y^2 root sqrt(1 - (y/b)^2) dy
+            spread = math.pi * root**3 * span / 64  # int c(y)^3 / 12 dy, chord about root/2
         else:
             points = [(float(p.get("x", "0")), float(p.get("y", "0"))) for p in e.iter("point")]
             if len(points) < 3:
@@ -206,6 +209,7 @@ def fins(part: Part, notes: list[str], found: list[FinGeometry]) -> list[Lump]:
             area, cx, cy = polygon(points)
             second = span_second_moment(0.0, 0.0, 0.0, points)
             cx -= x0
+            spread = chord_spread(0.0, 0.0, 0.0, 0.0, cx, points)
             root, span = part.length, max(p[1] for p in points)
         tip, sweep = equivalent_trapezoid(area, root, span, cx) if span > 0 else (0.0, 0.0)
         notes.append(
@@ -223,8 +227,11 @@ def fins(part: Part, notes: list[str], found: list[FinGeometry]) -> list[Lump]:
         # about the axis: int (R + y)^2 dA = R^2 A + 2 R A y_c + int y^2 dA (the panels' spread
         # in span, not only their centroid's radius: the plates' roll inertia, docs/fins.md)
         r = part.outer_radius
-        roll = count * rho * t * (r**2 * area + 2.0 * r * area * cy + second)
-        lumps.append(Lump(part.path, part.top + cx, mass, mass * root**2 / 12, roll))
+        radial = rho * t * (r**2 * area + 2.0 * r * area * cy + second)  # one panel
+        # about a lateral axis through the centroid: the chordwise spread, and the panels'
+        # reach off the plane, sum sin^2 = N/2 (the mean of pitch and yaw for a pair)
+        pitch = count * rho * t * spread + 0.5 * count * radial
+        lumps.append(Lump(part.path, part.top + cx, mass, pitch, count * radial))
     tab_h = number(e, "tabheight", part.path, default=0.0)
     tab_l = number(e, "tablength", part.path, default=0.0)
     if tab_h > 0 and tab_l > 0:
