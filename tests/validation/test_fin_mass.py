@@ -111,3 +111,35 @@ def test_a_spinning_vehicle_with_a_coupled_plate_is_refused_with_the_way_out() -
     models = build_channel_models(loose, "test")
     assert "pitch_yaw" in models
     assert not any(n.startswith("fin-") for m in models.values() for n in m.state_names)
+
+
+def test_a_coupled_plate_below_mach_1_2_warns_that_it_joins_by_inertia_only() -> None:
+    """The coupled channels have no fin aerodynamics below Mach 1.2 (docs/fins.md): the case
+    loads with one warning naming ``aerodynamics.fin_set[0].plate.coupled`` and the Mach
+    number; none at the example's Mach 4.7, none with ``coupled = false``."""
+    import copy
+    import tomllib
+    import warnings
+    from importlib import resources
+
+    from servoelastic.case.load import load_case_document
+    from servoelastic.errors import CaseWarning
+
+    text = (resources.files("servoelastic") / "cases" / "example.toml").read_text()
+    example = tomllib.loads(text)
+
+    def caught(mach: float, speed: float, coupled: bool) -> list[str]:
+        doc = copy.deepcopy(example)
+        doc["flight"].update(mach=mach, speed=speed)
+        plate = {"thickness": 0.003, "material": "G10", "coupled": coupled}
+        doc["aerodynamics"]["fin_set"][0]["plate"] = plate
+        with warnings.catch_warnings(record=True) as found:
+            warnings.simplefilter("always", CaseWarning)
+            load_case_document(doc, "x")
+        return [str(w.message) for w in found if "plate.coupled" in str(w.message)]
+
+    (message,) = caught(0.5, 170.0, True)
+    assert message.startswith("aerodynamics.fin_set[0].plate.coupled = true (the default): ")
+    assert "flight.mach = 0.5 < 1.2" in message and "inertia and structure only" in message
+    assert caught(4.7, 1400.0, True) == []
+    assert caught(0.5, 170.0, False) == []

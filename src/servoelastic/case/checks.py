@@ -11,6 +11,7 @@ from collections.abc import Callable
 from servoelastic.case.checks_aero import (
     check_aero_stations,
     check_body_table,
+    check_coupled_fin_range,
     check_envelope_fins,
     check_fin_methods,
     check_fin_spans,
@@ -297,6 +298,7 @@ CROSS_CHECKS: list[Callable[[CaseFile], None]] = [
     check_fin_spans,
     check_lift_sizes,
     check_fin_methods,
+    check_coupled_fin_range,
     check_sensor_stations,
     check_actuated,
     check_roll_inertia,

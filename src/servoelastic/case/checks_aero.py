@@ -245,6 +245,35 @@ def check_fin_methods(case: CaseFile) -> None:
     check_fins_at_mach(case, case.flight.to_flight(offset).mach, "flight")
 
 
+def check_coupled_fin_range(case: CaseFile) -> None:
+    """Warn when a coupled plate's ``[flight]`` Mach number is below 1.2: there its modes join
+    the channel models by inertia and structure only (docs/fins.md, "Why on by default, and
+    below Mach 1.2")."""
+    import warnings
+
+    from servoelastic.aero.ranges import SUPERSONIC_MIN_MACH
+    from servoelastic.errors import CaseWarning
+
+    aero = case.aerodynamics
+    if aero is None or case.flight is None:
+        return
+    offset = 0.0 if case.atmosphere is None else case.atmosphere.temperature_offset
+    mach = case.flight.to_flight(offset).mach
+    if mach >= SUPERSONIC_MIN_MACH:
+        return
+    for i, fin in enumerate(aero.fin_set):
+        if fin.plate is not None and fin.plate.coupled:
+            warnings.warn(
+                f"aerodynamics.fin_set[{i}].plate.coupled = true (the default): at flight.mach "
+                f"= {mach:.4g} < {SUPERSONIC_MIN_MACH:g} the fin modes join the channel models "
+                "by inertia and structure only (the coupled channels have no fin aerodynamics "
+                "below Mach 1.2; the isolated fin analysis has its own); coupled = false keeps "
+                "rigid fins in the channels",
+                CaseWarning,
+                stacklevel=2,
+            )
+
+
 def check_fins_at_mach(case: CaseFile, mach: float, where: str) -> None:
     """A panel method applies to every fin set at ``mach`` (``where`` names its source)."""
     from servoelastic.aero.fin_set import panel_geometry
