@@ -85,6 +85,56 @@ def polygon(points: list[tuple[float, float]]) -> tuple[float, float, float]:
     return abs(signed), float(cx), float(cy)
 
 
+def span_second_moment(
+    root: float, tip: float, span: float, points: list[tuple[float, float]] | None = None
+) -> float:
+    """``int y^2 dA`` (m^4) of one fin panel about its root chord (``y`` outward).
+
+    A trapezoid: ``span^3 (root + 3 tip) / 12``; with ``points`` (a freeform outline, root on
+    ``y = 0``) the polygon's own, ``sum (x_i y_i+1 - x_i+1 y_i)(y_i^2 + y_i y_i+1 + y_i+1^2)
+    / 12``. With the centroid's ``y`` it gives the panel's spread about its own centroid,
+    which a roll inertia taken at the centroid's radius alone leaves out.
+    """
+    if points is None:
+        return span**3 * (root + 3.0 * tip) / 12.0
+    xs = np.array([p[0] for p in points] + [points[0][0]])
+    ys = np.array([p[1] for p in points] + [points[0][1]])
+    cross = xs[:-1] * ys[1:] - xs[1:] * ys[:-1]
+    moment = (cross * (ys[:-1] ** 2 + ys[:-1] * ys[1:] + ys[1:] ** 2)).sum() / 12.0
+    return float(abs(moment))
+
+
+def chord_spread(
+    root: float,
+    tip: float,
+    span: float,
+    sweep: float,
+    centroid_x: float,
+    points: list[tuple[float, float]] | None = None,
+) -> float:
+    """``int (x - x_c)^2 dA`` (m^4) of one fin panel about its centroid's station ``x_c``
+    (``x`` aft from the root leading edge, as ``centroid_x``).
+
+    A trapezoid (leading edge ``sweep y / span``): ``int [(x_te - x_c)^3 - (x_le -
+    x_c)^3] / 3 dy``, a cubic in ``y`` integrated by a 2-point Gauss rule (exact); with
+    ``points`` (root on ``y = 0``, ``x`` from its first point) the polygon's ``sum (x_i
+    y_i+1 - x_i+1 y_i)(x_i^2 + x_i x_i+1 + x_i+1^2) / 12 - A x_c^2``.
+    """
+    if points is None:
+        t, w = np.polynomial.legendre.leggauss(2)
+        y = 0.5 * span * (t + 1.0)
+        lead = sweep * y / span - centroid_x
+        trail = lead + root + (tip - root) * y / span
+        return float(0.5 * span * np.sum(w * (trail**3 - lead**3) / 3.0))
+    xs = np.array([p[0] for p in points] + [points[0][0]]) - points[0][0]
+    ys = np.array([p[1] for p in points] + [points[0][1]])
+    cross = xs[:-1] * ys[1:] - xs[1:] * ys[:-1]
+    sign = 1.0 if cross.sum() >= 0 else -1.0
+    second = sign * (cross * (xs[:-1] ** 2 + xs[:-1] * xs[1:] + xs[1:] ** 2)).sum() / 12.0
+    area = abs(cross.sum()) / 2.0
+    return float(second - area * centroid_x**2)
+
+
 def equivalent_trapezoid(
     area: float, root: float, span: float, centroid_x: float
 ) -> tuple[float, float]:
