@@ -12,7 +12,8 @@ modes (``analysis.bending_modes``), once each, and a table prints every stage's 
 against the pitch channel's state count, with each stage's growth: the log-log slope of
 its time against the state count over the last three mode counts.
 
-Run: ``python benchmarks/bench_stages.py [--repeats N] [--example boost]`` (best of N,
+Run: ``python benchmarks/bench_stages.py [--repeats N] [--example boost] [--set K=V ...]``
+(``--set flight.roll_rate=20``: the spinning case; best of N,
 default 3, of the total; the stages of that run), or
 ``python benchmarks/bench_stages.py --modes 2 4 8 16 30``.
 """
@@ -40,6 +41,9 @@ STAGES = (
     ("servoelastic.margins.crossing_roots", "name_crossings"),
     ("servoelastic.flight.envelope", "envelope_analysis"),
     ("servoelastic.stability.sweep", "tracked_roots"),
+    ("servoelastic.margins.continuation", "continued_roots"),
+    ("servoelastic.margins.crossing_roots", "gain_row_branch"),
+    ("servoelastic.flight.spin", "vehicle_spin_verdict"),
 )
 
 
@@ -67,6 +71,13 @@ def main() -> None:
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--example", default=None, help="a bundled case, e.g. boost")
     parser.add_argument("--modes", type=int, nargs="*", default=None, help="bending modes")
+    parser.add_argument(
+        "--set",
+        dest="sets",
+        action="append",
+        default=[],
+        help="a case override, e.g. flight.roll_rate=20 (the spinning case)",
+    )
     args = parser.parse_args()
 
     from servoelastic.case.load import load_case
@@ -77,11 +88,11 @@ def main() -> None:
         by_modes(sorted(args.modes), totals)
         return
     if args.example is None:
-        vehicle = load_case(None)
+        vehicle = load_case(None, args.sets)
     else:
         from servoelastic.case.load import bundled_case_path
 
-        vehicle = load_case(bundled_case_path(f"{args.example}.toml"))
+        vehicle = load_case(bundled_case_path(f"{args.example}.toml"), args.sets)
     run_pipeline(vehicle)  # warm-up: imports, caches
     for module, name in STAGES:
         wrap(module, name, totals)

@@ -38,12 +38,46 @@ Factors = Callable[[np.ndarray], np.ndarray]
 
 def tracked_roots(loop: OpenLoop, factors: np.ndarray) -> np.ndarray:
     """Roots (1/s) of ``A + factors[k] gain B C`` in branch order (sweep tracker)."""
-    from servoelastic.stability.tracking import track
+    return _tracked(_roots(loop, factors))
 
+
+def _roots(loop: OpenLoop, factors: np.ndarray) -> np.ndarray:
+    """Roots (1/s) of ``A + factors[k] gain B C`` in LAPACK's order, shape (k, n)."""
     loop_product = loop.gain * np.outer(loop.B, loop.C)
     stack = loop.A[None] + factors[:, None, None] * loop_product[None]
-    values = np.linalg.eigvals(stack).astype(complex)
+    return np.asarray(np.linalg.eigvals(stack).astype(complex))
+
+
+def _tracked(values: np.ndarray) -> np.ndarray:
+    from servoelastic.stability.tracking import track
+
     return np.asarray(np.take_along_axis(values, track(values), axis=-1))
+
+
+class _Solved:
+    """The roots of one path's points already solved, by the path parameter ``u``: a
+    refined path keeps its points and adds some (:func:`_split`), so each pass of
+    :func:`continued_roots` solves only the new ones. The matrix of a point is the same
+    array whatever path holds it, so its roots are the same numbers
+    (``tests/unit/test_margins_continuation_cache.py``)."""
+
+    def __init__(self, loop: OpenLoop) -> None:
+        self.loop = loop
+        self.u = np.zeros(0)
+        self.values: np.ndarray | None = None
+
+    def tracked(self, u: np.ndarray, factors: np.ndarray) -> np.ndarray:
+        """:func:`tracked_roots` of ``factors`` (the factors at the points ``u``)."""
+        known = np.isin(u, self.u)
+        new = _roots(self.loop, factors[~known])
+        if self.values is None:
+            values = new
+        else:
+            values = np.empty((u.size, new.shape[1]), dtype=complex)
+            values[~known] = new
+            values[known] = self.values[np.searchsorted(self.u, u[known])]
+        self.u, self.values = u, values
+        return _tracked(values)
 
 
 def unclear_steps(tracked: np.ndarray, j: int) -> np.ndarray:
@@ -107,8 +141,9 @@ def continued_roots(
         u = np.linspace(0.0, 1.0, max(int(np.ceil(far / (COARSE * step))), 2) + 1)
         u = np.unique(np.concatenate([u, list(ends.values())]))
         pending = list(rows)
+        solved = _Solved(loop)
         while pending and u.size < fine:
-            tracked = tracked_roots(loop, factor_of(sign * far * u))
+            tracked = solved.tracked(u, factor_of(sign * far * u))
             split: list[int] = []
             still = []
             for i in pending:

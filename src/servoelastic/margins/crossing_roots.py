@@ -212,13 +212,12 @@ def _gain_row_name(
     row: tuple[float, float, complex],
     path: FloatArray,
 ) -> str:
-    # the continuation's name where its label is the only branch of its mode; a label with
-    # siblings ("bending-1 forward" and "bending-1 backward", or "bending-1" and
-    # "bending-1 #2": the two whirls of a spinning vehicle, the actuators) is told apart by
-    # the path taken, so those rows take the definition's sweep
+    # the continuation's name where its label is the only branch of its mode, or a whirl
+    # named by its sense; a numbered sibling ("bending-1" and "bending-1 #2", the
+    # actuators) is told apart by the path taken, so those rows take the definition's sweep
     db, omega, start = row
     name = _name_at(sweep, index, start)
-    if _siblings(sweep.branch_labels, name):
+    if _path_named(sweep.branch_labels, name):
         return gain_row_branch(model, loop.dynamic_pressure, db, omega, path)
     return name
 
@@ -232,12 +231,33 @@ def _siblings(labels: tuple[str, ...], name: str) -> bool:
     return any(m != name and mode_family(m) == base for m in modes) or " #" in name
 
 
+def _sense_named(name: str) -> bool:
+    """Whether ``name`` is an elastic whirl named by its sense (``"bending-1 forward"``,
+    ``"bending-1 backward"``; :func:`~servoelastic.stability.whirl.whirl_names`).
+
+    The sense is read from the root's eigenvector (which way its pitch and yaw motions
+    turn), not from the order of the roots at the first point, so it is the same whichever
+    way round the rectangle of (``qbar``, gain) a root is followed, as for a mode without
+    siblings: the two whirls of a mode are not exchanged by a path on which neither passes
+    through the other (a coalescence, where no continuous naming is unique). The rigid
+    pair's ``"nutation"`` and ``"precession"`` are not: they are told apart by the order of
+    their whirl rates (both may turn with the spin), like ``"actuator #2"``."""
+    return name.endswith((" forward", " backward"))
+
+
+def _path_named(labels: tuple[str, ...], name: str) -> bool:
+    """Whether a gain row whose root is ``name`` is named by its definition's sweep: ``name``
+    has a sibling branch (:func:`_siblings`) told apart by the order of the roots at the
+    path's first point (``"actuator #2"``), not by a whirl sense (:func:`_sense_named`)."""
+    return _siblings(labels, name) and not _sense_named(name)
+
+
 def _all_siblings(labels: tuple[str, ...]) -> bool:
-    """Whether every branch name of ``labels`` has a sibling (:func:`_siblings`), so that no
-    gain row can be named from its continuation's start."""
+    """Whether every branch name of ``labels`` is named by its path (:func:`_path_named`),
+    so that no gain row can be named from its continuation's start."""
     from servoelastic.stability.crossings import mode_name
 
-    return all(_siblings(labels, name) for name in {mode_name(label) for label in labels})
+    return all(_path_named(labels, name) for name in {mode_name(label) for label in labels})
 
 
 def name_crossings(
@@ -275,9 +295,9 @@ def name_crossings(
     # every gain row's continuation on one shared path, and every phase row's on another
     gains = margins.gain_margins
     if _all_siblings(sweep.branch_labels):
-        # every name has a sibling (a spinning vehicle's two whirls of each mode): whatever
-        # root a row's continuation started from, the row takes its definition's sweep, so
-        # the continuation is not computed (the same names, docs/performance.md)
+        # every name is a numbered sibling (a spinning channel whose whirl senses are not
+        # told): whatever root a row's continuation started from, the row takes its
+        # definition's sweep, so the continuation is not computed (docs/performance.md)
         gain_rows = tuple(
             replace(g, branch=gain_row_branch(model, q, g.db, g.frequency, path)) for g in gains
         )

@@ -1,0 +1,101 @@
+"""A continuation solves each point of its path once (``continuation._Solved``).
+
+``continued_roots`` refines its shared path pass by pass (the unclear steps split, every
+point kept); each pass used to solve the eigenvalues of every point again. Now the points
+already solved keep their roots. Independent computation: the same continuations with the
+roots of every pass solved afresh (``continuation.tracked_roots``, the path before); the
+starts are eigenvalues of the same nominal matrices, so they are compared exactly, on every
+gain and phase row of the spinning channel's margin study on a small grid (whose whirls
+are close in frequency, so that paths are refined), and the cache must save work.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from servoelastic.margins import continuation
+from servoelastic.margins import crossing_roots as cr
+from servoelastic.margins.frequency_response import open_loop
+from servoelastic.margins.margins import loop_margins
+
+SMALL = [
+    "flight.roll_rate=20",
+    "analysis.bending_modes=2",
+    "analysis.dynamic_pressure={start=0.0, stop=3.0e5, points=61}",
+]
+
+
+def _coupled():
+    from servoelastic.aero.model import aerodynamics
+    from servoelastic.case.load import load_case
+    from servoelastic.model.build import channel_models
+    from servoelastic.structure.modes import free_free_modes
+
+    vehicle = load_case(None, SMALL)
+    modes = free_free_modes(vehicle.structure, 2, vehicle.analysis.torsion_modes)
+    aero = aerodynamics(vehicle.aerodynamics, vehicle.flight, modes.cg_station)
+    return vehicle, channel_models(vehicle, modes, aero)["pitch_yaw"]
+
+
+def _starts(model, qs):
+    out = []
+    for q in qs:
+        loop = open_loop(model, q)
+        margins = loop_margins(loop)
+        for factors, step, pairs in (
+            (
+                cr._gain_factors,
+                cr.GAIN_STEP_DB,
+                [(g.db, g.frequency) for g in margins.gain_margins],
+            ),
+            (
+                cr._phase_factors,
+                cr.PHASE_STEP_DEG,
+                [(p.deg, p.frequency) for p in margins.phase_margins],
+            ),
+        ):
+            spans, omegas = [s for s, _ in pairs], [w for _, w in pairs]
+            out += continuation.continued_roots(loop, factors, spans, step, omegas)
+    return out
+
+
+def test_cached_points_give_the_uncached_starts(monkeypatch: pytest.MonkeyPatch) -> None:
+    vehicle, model = _coupled()
+    qs = vehicle.analysis.dynamic_pressure.values()[4::8]
+    solved = [0]
+    real = continuation._roots
+
+    def counted(loop, factors):
+        solved[0] += len(factors)
+        return real(loop, factors)
+
+    monkeypatch.setattr(continuation, "_roots", counted)
+    cached = _starts(model, qs)
+    with_cache = solved[0]
+
+    def afresh(self, u, factors):
+        return continuation.tracked_roots(self.loop, factors)
+
+    solved[0] = 0
+    monkeypatch.setattr(continuation._Solved, "tracked", afresh)
+    fresh = _starts(model, qs)
+    assert len(cached) >= 20
+    assert cached == fresh  # exact: the same eigenvalues of the same matrices
+    assert with_cache < 0.9 * solved[0], (with_cache, solved[0])
+
+
+def test_a_refined_path_reuses_its_points() -> None:
+    """Solving a path, then the path with points added, solves only the added ones and
+    returns what solving the longer path afresh returns."""
+    _, model = _coupled()
+    loop = open_loop(model, 1.5e5)
+    u = np.linspace(0.0, 1.0, 5)
+    finer = np.sort(np.concatenate([u, [0.1, 0.6, 0.65]]))
+    solved = continuation._Solved(loop)
+    solved.tracked(u, cr._phase_factors(90.0 * u))
+    np.testing.assert_array_equal(
+        solved.tracked(finer, cr._phase_factors(90.0 * finer)),
+        continuation.tracked_roots(loop, cr._phase_factors(90.0 * finer)),
+    )
+    np.testing.assert_array_equal(solved.u, finer)
