@@ -144,11 +144,18 @@ def loop_margins(
     omega_min: float | None = None,
     omega_max: float | None = None,
     response: FrequencyResponse | None = None,
+    *,
+    label: bool = True,
 ) -> LoopMargins:
     """Every gain and phase crossover of ``loop`` in ``omega_min .. omega_max`` (rad/s).
 
     Each crossing is bracketed on the adaptive grid of :func:`frequency_response` and then
     solved to machine precision by Brent's method on the exact ``L(j omega)``.
+
+    ``label=False`` leaves each row's ``branch`` empty (""), for a caller that names every
+    row itself (:func:`servoelastic.margins.study.analyse_loop`, by
+    :func:`~servoelastic.margins.crossing_roots.name_crossings`): the local reading costs a
+    participation analysis of the changed closed loop per row.
 
     Returns
     -------
@@ -168,7 +175,7 @@ def loop_margins(
             PhaseMargin(
                 deg,
                 w,
-                _crossing_label(loop, branches, phase_factor(deg), w),
+                _crossing_label(loop, branches, phase_factor(deg), w) if label else "",
                 dominant(w),
             )
         )
@@ -179,7 +186,7 @@ def loop_margins(
             GainMargin(
                 db,
                 w,
-                _crossing_label(loop, branches, gain_factor(db), w),
+                _crossing_label(loop, branches, gain_factor(db), w) if label else "",
                 dominant(w),
             )
         )

@@ -83,9 +83,9 @@ def analyse_loop(
     """
     check_dynamic_pressure(dynamic_pressure)
     loop = open_loop(model, dynamic_pressure)
-    margins = name_crossings(
-        model, loop, loop_margins(loop, omega_min, omega_max), naming_grid, nominal
-    )
+    # every row is named here: the local label of each (loop_margins) is not computed
+    found = loop_margins(loop, omega_min, omega_max, label=False)
+    margins = name_crossings(model, loop, found, naming_grid, nominal)
     return LoopAnalysis(
         channel=model.channel,
         dynamic_pressure=float(dynamic_pressure),
