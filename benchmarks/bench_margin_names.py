@@ -17,7 +17,8 @@ channel, both loops (each broken with the other closed), over the run's margin p
 the limit point, on the run's naming grid: every gain row named by the study's rule
 (``name_crossings``) and by its definition's sweep (``crossing_roots.gain_row_branch``),
 printing the rows, how many the rule names by a whirl's sense without a sweep, how many of
-those and of all differ from the definition, and the naming CPU of the rule, of the rule
+those and of all differ from the definition, how many would if every row took its
+continuation's name (no sibling rule), and the naming CPU of the rule, of the rule
 before (every sibling row swept) and of the definition's sweeps alone.
 """
 
@@ -111,7 +112,7 @@ def spinning(roll_rate: float) -> None:
     }
     naming = thinned_grid(grid, NAMING_POINTS)
     qbars = [*margin_dynamic_pressures(grid), vehicle.requirements.limit_dynamic_pressure]
-    rows = by_sense = differ = differ_by_sense = 0
+    rows = by_sense = differ = differ_by_sense = differ_continued = 0
     rule_cpu = definition_cpu = swept_cpu = 0.0
     with threadpool_limits(1):
         for loop_model in models.values():
@@ -136,6 +137,16 @@ def spinning(roll_rate: float) -> None:
                 finally:
                     cr._path_named = sense_rule  # type: ignore[assignment]
                 t3 = time.process_time()
+                # every row by its continuation's name (no sibling rule)
+                cr._path_named = lambda labels, name: False  # type: ignore[assignment]
+                try:
+                    continued = cr.name_crossings(loop_model, loop, margins, naming, nominal)
+                finally:
+                    cr._path_named = sense_rule  # type: ignore[assignment]
+                differ_continued += sum(
+                    g.branch != name
+                    for g, name in zip(continued.gain_margins, defined, strict=True)
+                )
                 rule_cpu += t1 - t0
                 definition_cpu += t2 - t1
                 swept_cpu += t3 - t2
@@ -148,6 +159,7 @@ def spinning(roll_rate: float) -> None:
     print(f"spinning example, roll rate {roll_rate:g} rad/s, loops {', '.join(models)}")
     print(f"gain rows {rows}, named by sense {by_sense}")
     print(f"differ from the definition: {differ} (named by sense: {differ_by_sense})")
+    print(f"if every row took its continuation's name: {differ_continued} would differ")
     print(
         f"naming CPU (with the phase rows): the study's rule {rule_cpu:.2f} s, every "
         f"sibling row swept (the rule before) {swept_cpu:.2f} s; the gain rows' "
