@@ -16,8 +16,10 @@ With ``--fin-plate`` the case is the bundled example with ``benchmarks/bench_fin
 3.2 mm, 8-mode plate on its tail fins, coupled (``--fin-plate N``: ``coupled_modes = N``;
 ``--fin-plate 0``: the plate uncoupled), for the coupled fins' stage costs (docs/fins.md).
 
-Run: ``python benchmarks/bench_stages.py [--repeats N] [--example boost] [--fin-plate [N]]``
-(best of N, default 3, of the total; the stages of that run), or
+Run: ``python benchmarks/bench_stages.py [--repeats N] [--example boost] [--fin-plate [N]]
+[--set K=V ...]``
+(``--set flight.roll_rate=20``: the spinning case; best of N,
+default 3, of the total; the stages of that run), or
 ``python benchmarks/bench_stages.py --modes 2 4 8 16 30``.
 """
 
@@ -46,6 +48,9 @@ STAGES = (
     ("servoelastic.flight.envelope_fins", "fin_envelope_crossings"),
     ("servoelastic.analysis.fins", "analyse_fin_sets"),
     ("servoelastic.stability.sweep", "tracked_roots"),
+    ("servoelastic.margins.continuation", "continued_roots"),
+    ("servoelastic.margins.crossing_roots", "gain_row_branch"),
+    ("servoelastic.flight.spin", "vehicle_spin_verdict"),
 )
 
 
@@ -74,6 +79,13 @@ def main() -> None:
     parser.add_argument("--example", default=None, help="a bundled case, e.g. boost")
     parser.add_argument("--modes", type=int, nargs="*", default=None, help="bending modes")
     parser.add_argument("--fin-plate", type=int, nargs="?", const=-1, default=None)
+    parser.add_argument(
+        "--set",
+        dest="sets",
+        action="append",
+        default=[],
+        help="a case override, e.g. flight.roll_rate=20 (the spinning case)",
+    )
     args = parser.parse_args()
 
     from servoelastic.case.load import load_case
@@ -86,11 +98,11 @@ def main() -> None:
     if args.fin_plate is not None:
         vehicle = _fin_plate(args.fin_plate)
     elif args.example is None:
-        vehicle = load_case(None)
+        vehicle = load_case(None, args.sets)
     else:
         from servoelastic.case.load import bundled_case_path
 
-        vehicle = load_case(bundled_case_path(f"{args.example}.toml"))
+        vehicle = load_case(bundled_case_path(f"{args.example}.toml"), args.sets)
     run_pipeline(vehicle)  # warm-up: imports, caches
     for module, name in STAGES:
         wrap(module, name, totals)
