@@ -35,8 +35,10 @@ from dataclasses import dataclass
 from typing import Literal
 
 import numpy as np
-import scipy.linalg
 
+from servoelastic.stability import bialternate
+from servoelastic.stability.bialternate import bialternate_sum
+from servoelastic.stability.eigen import eig_lr
 from servoelastic.stability.real_crossings import pencil_roots
 from servoelastic.stability.structural import ZERO_RTOL, Deflation
 from servoelastic.vehicle import FloatArray
@@ -75,29 +77,6 @@ class ExactCrossing:
     onset: bool | None
 
 
-def bialternate_sum(A: FloatArray) -> FloatArray:
-    """``2A (.) I``, shape ``(n(n-1)/2,) * 2``: its eigenvalues are ``lambda_i + lambda_j``,
-    ``i < j``.
-
-    Built as the Kronecker sum ``A (x) I + I (x) A`` restricted to the antisymmetric
-    matrices, on the orthonormal basis ``(E_pq - E_qp)/sqrt 2`` (``p > q``): the Kronecker
-    sum maps ``X`` to ``A X + X A^T``, which keeps ``X`` antisymmetric. Entry by entry
-    (``p > q``, ``r > s``) this is Govaerts' formula ``a_pr d_qs + a_qs d_pr - a_ps d_qr -
-    a_qr d_ps``, evaluated here all at once.
-    """
-    n = A.shape[0]
-    p, q = np.tril_indices(n, -1)
-    eye = np.eye(n)
-    # (A X + X A^T)_{pq} for X = E_rs - E_sr, the four Kronecker-delta terms of the formula
-    out = (
-        A[p][:, p] * eye[q][:, q]
-        + A[q][:, q] * eye[p][:, p]
-        - A[p][:, q] * eye[q][:, p]
-        - A[q][:, p] * eye[p][:, q]
-    )
-    return np.asarray(out)
-
-
 def divergence_crossings(
     A0: FloatArray, A1: FloatArray, q_min: float, q_max: float
 ) -> list[ExactCrossing]:
@@ -115,19 +94,20 @@ def divergence_crossings(
 
 
 def flutter_crossings(
-    A0: FloatArray, A1: FloatArray, q_min: float, q_max: float
+    A0: FloatArray, A1: FloatArray, q_min: float, q_max: float, *, reduced: bool = False
 ) -> list[ExactCrossing]:
     """Every pair on the imaginary axis for ``q_min <= qbar <= q_max`` (Pa), ascending.
 
     ``A0``, ``A1`` must be deflated of their structural zeros. Pairs at the origin and real
     pairs ``+-sigma`` (also roots of the bialternate pencil) are not flutter and are left out.
+    ``reduced``: the candidates from the bialternate pencil without its structurally
+    infinite eigenvalues (:func:`servoelastic.stability.bialternate.reduced_pencil`; the
+    same crossings, polished from candidates that differ at rounding).
     """
     n = A0.shape[0]
     if n < 2:
         return []
-    B0, B1 = bialternate_sum(A0), bialternate_sum(A1)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        candidates = scipy.linalg.eigvals(B0, -B1)
+    candidates = bialternate.candidates(A0, A1, reduced=reduced)
     finite = np.isfinite(candidates)
     real = finite & (
         np.abs(candidates.imag) <= REAL_RTOL * np.maximum(np.abs(candidates.real), 1.0)
@@ -166,12 +146,14 @@ def _newton(
 ) -> tuple[float | None, complex, complex | None]:
     """``Re lambda(qbar) = 0`` by Newton's method from ``(q, root)``: the crossing (Pa), the
     root there (1/s) and its slope ``d lambda/d qbar`` (None where defective)."""
+    # eig_lr: scipy.linalg.eig(..., left=True, right=True) to the bit, a third of its cost
     lam, slope = root, None
     for _ in range(NEWTON_STEPS + 1):
-        values, left, right = scipy.linalg.eig(A0 + q * A1, left=True, right=True)
+        eigen = eig_lr(A0 + q * A1)
+        values = eigen.values
         k = int(np.argmin(np.abs(values - lam)))
         lam = complex(values[k])
-        w, v = left[:, k], right[:, k]
+        w, v = eigen.left(k), eigen.right(k)
         overlap = complex(np.vdot(w, v))
         if abs(overlap) <= 1e-8 * np.linalg.norm(w) * np.linalg.norm(v):
             return q, lam, None
@@ -182,7 +164,9 @@ def _newton(
         q -= step
         if abs(step) <= 1e-15 * max(abs(q), 1.0):
             break
-    values, left, right = scipy.linalg.eig(A0 + q * A1, left=True, right=True)
+    # dgeev's eigenvalues are the same with any eigenvectors asked for (the Schur form is
+    # computed whenever one side is): the right ones only
+    values = eig_lr(A0 + q * A1, left=False).values
     k = int(np.argmin(np.abs(values - lam)))
     return float(q), complex(values[k]), slope
 
@@ -203,12 +187,13 @@ def _unique(crossings: list[ExactCrossing]) -> list[ExactCrossing]:
 
 
 def exact_crossings(
-    deflation: Deflation, q_min: float, q_max: float
+    deflation: Deflation, q_min: float, q_max: float, *, reduced: bool = False
 ) -> tuple[list[ExactCrossing], list[ExactCrossing]]:
     """Every flutter and every divergence crossing of a deflated pencil on
-    ``[q_min, q_max]`` (Pa), each list ascending in dynamic pressure."""
+    ``[q_min, q_max]`` (Pa), each list ascending in dynamic pressure (``reduced``: see
+    :func:`flutter_crossings`)."""
     return (
-        flutter_crossings(deflation.A0, deflation.A1, q_min, q_max),
+        flutter_crossings(deflation.A0, deflation.A1, q_min, q_max, reduced=reduced),
         divergence_crossings(deflation.A0, deflation.A1, q_min, q_max),
     )
 
@@ -220,7 +205,7 @@ EDGE_RTOL = 1e-9
 
 
 def lowest_onsets(
-    deflation: Deflation, q_min: float, q_max: float
+    deflation: Deflation, q_min: float, q_max: float, *, reduced: bool = False
 ) -> tuple[ExactCrossing | None, ExactCrossing | None]:
     """The lowest flutter onset and the lowest divergence onset on ``[q_min, q_max]`` (Pa).
 
@@ -229,10 +214,13 @@ def lowest_onsets(
     grid point that then moves right, e.g. the rigid double zero root at ``qbar = 0`` splitting into
     ``+-sigma``); a crossing whose first-order slope is undefined (a defective root) is an
     onset when more roots of its kind are in the right half plane just after it than just
-    before (``SIDE_RTOL`` of the range either side).
+    before (``SIDE_RTOL`` of the range either side). ``reduced``: see
+    :func:`flutter_crossings` (a study's samples use it).
     """
     span = max(abs(q_max - q_min), 1.0)
-    flutter, divergence = exact_crossings(deflation, q_min - EDGE_RTOL * span, q_max)
+    flutter, divergence = exact_crossings(
+        deflation, q_min - EDGE_RTOL * span, q_max, reduced=reduced
+    )
     found = []
     for crossings in (flutter, divergence):
         onsets = (_classified(deflation, c, q_min, span) for c in crossings)

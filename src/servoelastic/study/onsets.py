@@ -60,7 +60,11 @@ def lowest_onsets(model: ChannelModel, dynamic_pressure: FloatArray) -> Onsets:
         raise ValueError("dynamic_pressure must be a finite ascending grid of >= 2 points (Pa)")
     deflation = deflate_structural(model.A0, model.A1)
     if deflation.A0.shape[0] <= exact.EXACT_MAX_STATES:
-        flutter, divergence = exact.lowest_onsets(deflation, float(q[0]), float(q[-1]))
+        # the bialternate pencil reduced of its structurally infinite eigenvalues (its QZ
+        # the largest single cost of a sample; the same onsets, docs/study.md)
+        flutter, divergence = exact.lowest_onsets(
+            deflation, float(q[0]), float(q[-1]), reduced=True
+        )
         return Onsets(
             flutter_dynamic_pressure=None if flutter is None else flutter.dynamic_pressure,
             flutter_frequency_hz=None if flutter is None else flutter.frequency / (2 * np.pi),

@@ -1,0 +1,118 @@
+"""The bialternate pencil whose real eigenvalues are the flutter candidates, and the same
+pencil with its structurally infinite eigenvalues removed first.
+
+``2A (.) I`` of ``A = A0 + qbar A1`` is the pencil ``B0 + qbar B1`` (``B_k = 2A_k (.) I``,
+:func:`bialternate_sum`), whose real finite generalised eigenvalues are every ``qbar`` at
+which two roots of ``A`` sum to zero (:mod:`servoelastic.stability.exact`). Its QZ is most
+of the cost of the exact onsets, and a part of it is spent on eigenvalues that are infinite
+by structure: ``A1`` (the aerodynamics) acts on a few states only (the bundled pitch
+channel: rank 7 of 15 deflated states), and every pair ``(p, q)`` of directions that
+``A1`` does not reach gives a zero row of ``B1``.
+
+:func:`reduced_pencil` removes them exactly, by orthogonal transformations only:
+
+1. ``A1 = U S V^T``; the similarity ``U^T A U`` (orthogonal, so ``2A (.) I`` is similar
+   too and its eigenvalues are unchanged) makes the rows ``r..n-1`` of ``U^T A1 U`` the
+   products ``s_i v_i^T U`` of the singular values below :data:`RANK_RTOL` of the largest;
+   they are set to zero (a change of ``A1`` below its own rounding);
+2. then ``B1`` has a zero row for every pair of those ``n - r`` directions,
+   ``(n - r)(n - r - 1)/2`` rows (28 of 105 for the bundled pitch channel). On those rows
+   the pencil is ``B0`` alone, ``B0[zero] x = 0``: with the full QR ``B0[zero]^T = Q R``,
+   ``x = Q[:, m:] y``, and the finite eigenvalues of ``(B0, -B1)`` are those of
+   ``(B0[rest] Q[:, m:], -B1[rest] Q[:, m:])``, a pencil of ``m`` fewer rows and columns
+   (77 for the bundled pitch channel: its QZ 1.4 ms against 2.5 ms, ``python
+   benchmarks/bench_study.py``'s stage table).
+
+If ``B0[zero]`` has not full row rank the pencil is singular on those rows for every
+``qbar``, the reduction would drop eigenvalues the full QZ returns, and the full pencil is
+used. The candidates then differ from the full pencil's at rounding; they are only starting
+points of Newton's method (:func:`servoelastic.stability.exact._axis_pairs`), which polishes
+both to the same crossing (``tests/unit/test_stability_bialternate.py``).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.linalg
+
+from servoelastic.vehicle import FloatArray
+
+#: Singular values of ``A1`` below this fraction of the largest are rounding (the bundled
+#: pitch channel: 6.5e-12 is the smallest kept, 8.6e-20 the largest dropped).
+RANK_RTOL = 1e-15
+
+#: ``|R_ii|`` below this fraction of ``max |B0|`` marks ``B0[zero]`` rank deficient.
+ROW_RANK_RTOL = 1e-10
+
+
+def bialternate_sum(A: FloatArray) -> FloatArray:
+    """``2A (.) I``, shape ``(n(n-1)/2,) * 2``: its eigenvalues are ``lambda_i + lambda_j``,
+    ``i < j``.
+
+    Built as the Kronecker sum ``A (x) I + I (x) A`` restricted to the antisymmetric
+    matrices, on the orthonormal basis ``(E_pq - E_qp)/sqrt 2`` (``p > q``): the Kronecker
+    sum maps ``X`` to ``A X + X A^T``, which keeps ``X`` antisymmetric. Entry by entry
+    (``p > q``, ``r > s``) this is Govaerts' formula ``a_pr d_qs + a_qs d_pr - a_ps d_qr -
+    a_qr d_ps``, evaluated here all at once.
+    """
+    n = A.shape[0]
+    p, q = np.tril_indices(n, -1)
+    eye = np.eye(n)
+    # (A X + X A^T)_{pq} for X = E_rs - E_sr, the four Kronecker-delta terms of the formula
+    out = (
+        A[p][:, p] * eye[q][:, q]
+        + A[q][:, q] * eye[p][:, p]
+        - A[p][:, q] * eye[q][:, p]
+        - A[q][:, p] * eye[p][:, q]
+    )
+    return np.asarray(out)
+
+
+def full_pencil(A0: FloatArray, A1: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """``(2A0 (.) I, 2A1 (.) I)``."""
+    return bialternate_sum(A0), bialternate_sum(A1)
+
+
+def reduced_pencil(A0: FloatArray, A1: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """A pencil with the finite generalised eigenvalues of :func:`full_pencil`, without the
+    infinite ones that the rank of ``A1`` implies (the module notes); the full pencil when
+    no row goes or the rows that would go are dependent."""
+    n = A0.shape[0]
+    if n < 3 or not np.any(A1):
+        return full_pencil(A0, A1)
+    U, S, _ = scipy.linalg.svd(A1)
+    rank = int(np.count_nonzero(S > RANK_RTOL * S[0]))
+    if n - rank < 2:  # no pair of unreached directions, no zero row
+        return full_pencil(A0, A1)
+    a0 = U.T @ A0 @ U
+    a1 = U.T @ A1 @ U
+    a1[rank:, :] = 0.0
+    B0, B1 = bialternate_sum(a0), bialternate_sum(a1)
+    zero = ~np.any(B1, axis=1)
+    m = int(np.count_nonzero(zero))
+    Q, R = scipy.linalg.qr(B0[zero].T)
+    diagonal = np.abs(np.diag(R))
+    scale = max(float(np.max(np.abs(B0))), np.finfo(float).tiny)
+    if diagonal.size < m or not np.all(diagonal > ROW_RANK_RTOL * scale):
+        return full_pencil(A0, A1)
+    rest = Q[:, m:]
+    return B0[~zero] @ rest, B1[~zero] @ rest
+
+
+def candidates(A0: FloatArray, A1: FloatArray, *, reduced: bool = False) -> np.ndarray:
+    """Generalised eigenvalues ``mu`` of the bialternate pencil, ``det(B0 + mu B1) = 0``
+    (Pa; ``inf``/``nan`` for infinite ones): of the full pencil, or of
+    :func:`reduced_pencil` when ``reduced`` (the same finite ones, to rounding)."""
+    B0, B1 = reduced_pencil(A0, A1) if reduced else full_pencil(A0, A1)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.asarray(scipy.linalg.eigvals(B0, -B1))
+
+
+__all__ = [
+    "RANK_RTOL",
+    "ROW_RANK_RTOL",
+    "bialternate_sum",
+    "candidates",
+    "full_pencil",
+    "reduced_pencil",
+]

@@ -1,0 +1,101 @@
+"""``scipy.linalg.eig(A, left=True, right=True)`` of a small real matrix, without its
+per-call overhead, to the bit.
+
+Newton's method on an axis crossing (:func:`servoelastic.stability.exact._newton`) needs
+the eigenvalues and one left and one right eigenvector of a 10-20 state matrix, five times
+per crossing. ``scipy.linalg.eig`` spends more than half of such a call outside LAPACK
+(validation, the workspace query, and a Python loop that unpacks every complex pair of
+eigenvectors, of which one is used): measured 151 us against 64 us for its ``dgeev`` on
+15 states (one BLAS thread). :func:`eig_lr` calls the same LAPACK routine with the same
+workspace and unpacks only the columns asked for, the way scipy unpacks them, so values
+and vectors are scipy's bit for bit (``tests/unit/test_stability_eigen.py``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cache
+
+import numpy as np
+from scipy.linalg import lapack
+
+from servoelastic.vehicle import FloatArray
+
+_GEEV, _GEEV_LWORK = lapack.get_lapack_funcs(("geev", "geev_lwork"), (np.zeros((1, 1)),))
+
+
+@cache
+def _lwork(n: int, left: bool) -> int:
+    # scipy's workspace: the LAPACK query, truncated to an integer (float64)
+    work, info = _GEEV_LWORK(n, compute_vl=int(left), compute_vr=1)
+    if info != 0:  # pragma: no cover - LAPACK refuses only a negative size
+        raise ValueError(f"dgeev workspace query failed (info={info})")
+    return int(work.real)
+
+
+@dataclass(frozen=True)
+class Eigen:
+    """Eigenvalues of a real matrix and LAPACK's packed real eigenvectors.
+
+    Attributes
+    ----------
+    values : ndarray of complex, shape (n,)
+        As ``scipy.linalg.eig`` returns them (1/s for a state matrix).
+    packed_left, packed_right : ndarray, shape (n, n)
+        ``dgeev``'s real eigenvectors (a complex pair as its real and imaginary columns);
+        ``packed_left`` is empty when left vectors were not computed.
+    """
+
+    values: np.ndarray
+    packed_left: FloatArray
+    packed_right: FloatArray
+
+    def left(self, k: int) -> np.ndarray:
+        """Left eigenvector ``k``, equal to column ``k`` of scipy's ``vl``."""
+        return _column(self.values, self.packed_left, k)
+
+    def right(self, k: int) -> np.ndarray:
+        """Right eigenvector ``k``, equal to column ``k`` of scipy's ``vr``."""
+        return _column(self.values, self.packed_right, k)
+
+
+def eig_lr(A: FloatArray, left: bool = True) -> Eigen:
+    """Eigenvalues and eigenvectors of the real square ``A`` by LAPACK ``dgeev``, as
+    ``scipy.linalg.eig(A, left=left, right=True)`` computes them.
+
+    Raises
+    ------
+    ValueError
+        For a matrix that is not finite, or when ``dgeev`` does not converge.
+    """
+    a = np.asarray_chkfinite(A, dtype=float)
+    n = a.shape[0]
+    wr, wi, vl, vr, info = _GEEV(
+        a, lwork=_lwork(n, left), compute_vl=int(left), compute_vr=1, overwrite_a=False
+    )
+    if info != 0:
+        raise ValueError(f"eig algorithm (geev) did not converge (info={info})")
+    return Eigen(values=wr + 1j * wi, packed_left=vl, packed_right=vr)
+
+
+def _column(values: np.ndarray, packed: FloatArray, k: int) -> np.ndarray:
+    """Column ``k`` of scipy's ``_make_complex_eigvecs(values, packed)``: real when every
+    eigenvalue is real (scipy then returns LAPACK's real vectors), else complex, a pair
+    ``j, j + 1`` (``Im values[j] > 0``) being ``packed[:, j] +- 1j packed[:, j + 1]``."""
+    imag = values.imag
+    if np.all(imag == 0.0):
+        return np.array(packed[:, k])
+    n = values.size
+    pair_start = (imag > 0.0) | np.append(imag[1:] < 0.0, False)  # scipy's mask
+    if np.any(pair_start[:-1] & pair_start[1:]):  # pragma: no cover - not LAPACK's order
+        raise ValueError("eigenvalues not in conjugate pairs")
+    out = np.array(packed[:, k], dtype=complex)
+    if pair_start[k] and k + 1 < n:
+        out.imag = packed[:, k + 1]
+    elif k > 0 and pair_start[k - 1]:
+        out.real = packed[:, k - 1]
+        out.imag = -packed[:, k]
+    return out
+
+
+__all__ = ["Eigen", "eig_lr"]

@@ -1,0 +1,80 @@
+"""``eig_lr`` is ``scipy.linalg.eig(A, left=True, right=True)`` to the bit, and Newton's
+method on an axis crossing built on it gives the same crossing, to the bit, as with scipy's
+``eig``."""
+
+import numpy as np
+import pytest
+import scipy.linalg
+
+from servoelastic.stability import exact
+from servoelastic.stability.eigen import eig_lr
+from servoelastic.stability.structural import deflate_structural
+from servoelastic.stability.synthetic import vehicle_like_model
+
+
+def _matrices():
+    rng = np.random.default_rng(11)
+    general = rng.standard_normal((15, 15))  # complex pairs and real roots
+    symmetric = general + general.T  # every eigenvalue real: scipy keeps real vectors
+    defective = np.array([[0.0, 1.0, 0.0], [0.0, 0.0, 0.0], [0.0, 0.0, -2.0]])
+    rotation = np.array([[0.0, -3.0], [3.0, 0.0]])  # one pair, nothing else
+    model = vehicle_like_model(4)
+    return [general, symmetric, defective, rotation, model.A0 + 2e5 * model.A1]
+
+
+@pytest.mark.parametrize("index", range(5))
+def test_eig_lr_equals_scipy_eig_bit_for_bit(index):
+    A = _matrices()[index]
+    values, left, right = scipy.linalg.eig(A, left=True, right=True)
+    eigen = eig_lr(A)
+    assert np.array_equal(eigen.values, values)
+    for k in range(A.shape[0]):
+        assert eigen.left(k).dtype == left.dtype and eigen.right(k).dtype == right.dtype
+        assert np.array_equal(eigen.left(k), left[:, k])
+        assert np.array_equal(eigen.right(k), right[:, k])
+    # the eigenvalues do not depend on which vectors are computed (dgeev's Schur form)
+    assert np.array_equal(eig_lr(A, left=False).values, values)
+    _, right_only = scipy.linalg.eig(A, right=True)
+    assert all(np.array_equal(eig_lr(A, left=False).right(k), right_only[:, k]) for k in [0, 1])
+
+
+def test_eig_lr_refuses_a_matrix_that_is_not_finite():
+    with pytest.raises(ValueError):
+        eig_lr(np.array([[np.nan, 0.0], [0.0, 1.0]]))
+
+
+def _scipy_newton(A0, A1, q, root):
+    # exact._newton as it was written on scipy.linalg.eig
+    lam, slope = root, None
+    for _ in range(exact.NEWTON_STEPS + 1):
+        values, left, right = scipy.linalg.eig(A0 + q * A1, left=True, right=True)
+        k = int(np.argmin(np.abs(values - lam)))
+        lam = complex(values[k])
+        w, v = left[:, k], right[:, k]
+        overlap = complex(np.vdot(w, v))
+        if abs(overlap) <= 1e-8 * np.linalg.norm(w) * np.linalg.norm(v):
+            return q, lam, None
+        slope = complex(np.vdot(w, A1 @ v)) / overlap
+        if slope.real == 0.0:
+            return None, lam, None
+        step = lam.real / slope.real
+        q -= step
+        if abs(step) <= 1e-15 * max(abs(q), 1.0):
+            break
+    values, left, right = scipy.linalg.eig(A0 + q * A1, left=True, right=True)
+    k = int(np.argmin(np.abs(values - lam)))
+    return float(q), complex(values[k]), slope
+
+
+@pytest.mark.parametrize("bending_modes", [2, 4, 6])
+def test_newton_on_eig_lr_is_newton_on_scipy_eig(bending_modes):
+    model = vehicle_like_model(bending_modes)
+    d = deflate_structural(model.A0, model.A1)
+    flutter = exact.flutter_crossings(d.A0, d.A1, 0.0, 4e5)
+    assert flutter  # the synthetic models flutter on this range
+    for crossing in flutter:
+        # start off the crossing, on the pair near the axis there
+        q0 = crossing.dynamic_pressure * (1.0 + 1e-4)
+        values = np.linalg.eigvals(d.A0 + q0 * d.A1)
+        root = complex(values[np.argmin(np.abs(values - 1j * crossing.frequency))])
+        assert exact._newton(d.A0, d.A1, q0, root) == _scipy_newton(d.A0, d.A1, q0, root)
