@@ -50,3 +50,24 @@ def test_no_phase_crossover_is_none() -> None:
 def test_gain_margin_sign() -> None:
     assert gain_margin_db(-0.1 + 0j) == pytest.approx(20.0)
     assert gain_margin_db(-10.0 + 0j) == pytest.approx(-20.0)
+
+
+def test_the_grid_and_its_evaluator_are_frequency_responses(pitch) -> None:
+    # response_and_evaluator: frequency_response's grid and the Schur form it evaluated,
+    # both to the bit, so the study refines on the grid's own evaluator
+    from servoelastic.margins.frequency_response import (
+        SchurLoop,
+        frequency_response,
+        response_and_evaluator,
+    )
+
+    loop = open_loop(pitch, 6.0e4)
+    response, evaluate = response_and_evaluator(loop)
+    plain = frequency_response(loop)
+    assert np.array_equal(response.omega, plain.omega)
+    assert np.array_equal(response.response, plain.response)
+    fresh = SchurLoop.from_loop(loop)
+    assert np.array_equal(evaluate.T, fresh.T) and np.array_equal(evaluate.b, fresh.b)
+    assert np.array_equal(evaluate.c, fresh.c) and evaluate.gain == fresh.gain
+    narrow = response_and_evaluator(loop, 1.0, 100.0)[0]
+    assert np.array_equal(narrow.omega, frequency_response(loop, 1.0, 100.0).omega)

@@ -19,7 +19,7 @@ from servoelastic.margins.frequency_response import (
     ComplexArray,
     OpenLoop,
     SchurLoop,
-    frequency_response,
+    response_and_evaluator,
 )
 from servoelastic.vehicle import FloatArray
 
@@ -125,8 +125,8 @@ def smallest_gain_margin_db(
     :func:`~servoelastic.margins.margins.loop_margins`'s gain margins, without naming them,
     the phase margins or the modes' stabilisation.
     """
-    response = frequency_response(loop, omega_min, omega_max)
-    evaluate = SchurLoop.from_loop(loop)
+    # the grid's Schur form serves the refinement too (SchurLoop.from_loop of the same loop)
+    response, evaluate = response_and_evaluator(loop, omega_min, omega_max)
     crossings = phase_crossovers(evaluate, response.omega, response.response)
     return min((abs(gain_margin_db(value)) for _, value in crossings), default=None)
 

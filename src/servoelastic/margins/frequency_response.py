@@ -249,16 +249,19 @@ class FrequencyResponse:
         return phase_deg
 
 
-def pole_frequencies(A: FloatArray) -> FloatArray:
-    """Frequencies (rad/s) a grid must resolve: ``|Im|`` of oscillatory poles, ``|p|`` of real."""
-    poles = np.linalg.eigvals(A)
+def pole_frequencies(A: FloatArray, poles: ComplexArray | None = None) -> FloatArray:
+    """Frequencies (rad/s) a grid must resolve: ``|Im|`` of oscillatory poles, ``|p|`` of real
+    (``poles``: ``A``'s eigenvalues if already computed)."""
+    poles = np.linalg.eigvals(A) if poles is None else poles
     freq = np.where(np.abs(poles.imag) > 1e-9 * np.abs(poles), np.abs(poles.imag), np.abs(poles))
     return np.asarray(freq[freq > 0.0], dtype=float)
 
 
-def default_frequency_range(loop: OpenLoop) -> tuple[float, float]:
+def default_frequency_range(
+    loop: OpenLoop, poles: ComplexArray | None = None
+) -> tuple[float, float]:
     """A range (rad/s) two decades beyond the slowest and fastest pole of the loop."""
-    freq = pole_frequencies(loop.A)
+    freq = pole_frequencies(loop.A, poles)
     if freq.size == 0:
         return 1e-2, 1e2
     return float(max(freq.min(), 1e-6) / 100.0), float(freq.max() * 100.0)
@@ -295,7 +298,19 @@ def frequency_response(
     ValueError
         For an empty, inverted or non-positive range.
     """
-    lo, hi = default_frequency_range(loop)
+    steps = (points_per_decade, max_points, phase_step_deg, magnitude_step_db)
+    return response_and_evaluator(loop, omega_min, omega_max, *steps)[0]
+
+
+def response_and_evaluator(
+    loop: OpenLoop, omega_min: float | None = None, omega_max: float | None = None,
+    points_per_decade: int = 40, max_points: int = 20000, phase_step_deg: float = 5.0,
+    magnitude_step_db: float = 1.0,
+) -> tuple[FrequencyResponse, SchurLoop]:  # fmt: skip
+    """:func:`frequency_response` and the :class:`SchurLoop` it evaluated (no second Schur
+    form for the refinement of the crossings; ``A``'s eigenvalues computed once)."""
+    poles = np.linalg.eigvals(loop.A)
+    lo, hi = default_frequency_range(loop, poles)
     omega_min = lo if omega_min is None else float(omega_min)
     omega_max = hi if omega_max is None else float(omega_max)
     check_frequency_range(omega_min, omega_max)
@@ -304,7 +319,7 @@ def frequency_response(
     grid = np.logspace(
         np.log10(omega_min), np.log10(omega_max), max(int(points_per_decade * decades), 16) + 1
     )
-    features = np.concatenate([np.linalg.eigvals(loop.A), loop_zeros(loop)])
+    features = np.concatenate([poles, loop_zeros(loop)])
     clusters = [grid]
     for p in features:
         if p.imag > 0.0 and omega_min < p.imag < omega_max:
@@ -328,7 +343,7 @@ def frequency_response(
         response = np.concatenate([response, evaluate(1j * mid)])
         order = np.argsort(omega)
         omega, response = omega[order], response[order]
-    return FrequencyResponse(omega=omega, response=response)
+    return FrequencyResponse(omega=omega, response=response), evaluate
 
 
 def loop_zeros(loop: OpenLoop) -> np.ndarray:
@@ -367,4 +382,5 @@ __all__ = [
     "loop_zeros",
     "open_loop",
     "pole_frequencies",
+    "response_and_evaluator",
 ]
