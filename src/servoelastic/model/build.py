@@ -10,7 +10,7 @@ from servoelastic.model.channel import ChannelModel, yaw_state_name
 from servoelastic.model.pitch import build_pitch_model
 from servoelastic.model.roll import build_roll_model
 from servoelastic.structure.modes import ModalResult
-from servoelastic.vehicle import ControlLoop, Flight, Vehicle
+from servoelastic.vehicle import ControlLoop, Flight, FloatArray, Vehicle
 
 if TYPE_CHECKING:
     from servoelastic.model.fin_channels import FlexibleFin
@@ -25,6 +25,7 @@ def build_yaw_model(
     loop: ControlLoop | None = None,
     thrust: ThrustTerms | None = None,
     fins: tuple[FlexibleFin, ...] = (),
+    aero_matrix: FloatArray | None = None,
 ) -> ChannelModel:
     """The yaw plane: for a non-spinning symmetric vehicle the pitch equations with
     ``beta, r, eta_i`` (docs/theory.md, "Yaw equals pitch"), driven by the yaw control inputs and
@@ -36,7 +37,7 @@ def build_yaw_model(
         ``channel="yaw"``, ``mirrored_from="pitch"``.
     """
     model = build_pitch_model(
-        modes, aero, flight, loop, control_channel="yaw", thrust=thrust, fins=fins
+        modes, aero, flight, loop, "yaw", thrust=thrust, fins=fins, aero_matrix=aero_matrix
     )
     return replace(
         model,
@@ -100,11 +101,16 @@ def _build_pitch_yaw(
 
 
 def channel_model(
-    vehicle: Vehicle, modes: ModalResult, aero: AeroResult | None, channel: str
+    vehicle: Vehicle,
+    modes: ModalResult,
+    aero: AeroResult | None,
+    channel: str,
+    aero_matrix: FloatArray | None = None,
 ) -> ChannelModel:
     """One channel's model (``"pitch"``, ``"yaw"``, ``"roll"`` or ``"pitch_yaw"``, whose
     model carries the break of the ``analysis.gain_sweep`` loop, else of the pitch loop,
-    with the other loop closed) with the case's loop.
+    with the other loop closed) with the case's loop. ``aero_matrix``: for pitch and yaw,
+    ``pitch_aero_matrix(modes, aero, vehicle.flight.speed)`` if already computed.
 
     Raises
     ------
@@ -140,7 +146,9 @@ def channel_model(
         from servoelastic.propulsion.modal import thrust_terms
 
         thrust = thrust_terms(vehicle.structure, vehicle.propulsion, modes, channel)
-    return builder(modes, aero, vehicle.flight, loop, thrust=thrust, fins=fins)
+    return builder(
+        modes, aero, vehicle.flight, loop, thrust=thrust, fins=fins, aero_matrix=aero_matrix
+    )
 
 
 __all__ = [

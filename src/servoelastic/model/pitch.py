@@ -72,6 +72,7 @@ def pitch_airframe(
     sensor_station: float | None = None,
     control_channel: str = "pitch",
     thrust: ThrustTerms | None = None,
+    aero_matrix: FloatArray | None = None,
 ) -> Airframe:
     """The open pitch-plane airframe at speed ``speed`` (m/s).
 
@@ -93,6 +94,9 @@ def pitch_airframe(
         generalised stiffness, offset moment, follower force, flight-path term and gimbals,
         all in ``A0``
         (none scales with the dynamic pressure). See docs/thrust.md.
+    aero_matrix : ndarray, optional
+        ``pitch_aero_matrix(modes, aero, speed)`` when already computed (a study reuses it
+        while the shapes, the CG and the aerodynamics are unchanged); computed otherwise.
     """
     if not speed > 0.0:
         raise ValueError(f"speed = {speed!r}: the flight speed must be positive (m/s)")
@@ -111,7 +115,7 @@ def pitch_airframe(
     A0[izd, iz] = -np.diag(w**2)
     A0[izd, izd] = -np.diag(2.0 * mu * w)
 
-    Q = pitch_aero_matrix(modes, aero, u)
+    Q = pitch_aero_matrix(modes, aero, u) if aero_matrix is None else aero_matrix
     A1 = np.zeros((nx, nx))
     A1[0, :] = -Q[0] / (m * u)
     A1[1, :] = -Q[1] / inertia
@@ -196,6 +200,7 @@ def build_pitch_model(
     control_channel: str = "pitch",
     thrust: ThrustTerms | None = None,
     fins: tuple[FlexibleFin, ...] = (),
+    aero_matrix: FloatArray | None = None,
 ) -> ChannelModel:
     """The pitch channel ``A0 + qbar*A1`` (closed loop when ``loop`` is given).
 
@@ -213,6 +218,8 @@ def build_pitch_model(
     fins : tuple of FlexibleFin
         Flexible fin sets (:mod:`servoelastic.model.fin_channels`): their pitch patterns'
         modes join the airframe at ``flight.mach``.
+    aero_matrix : ndarray, optional
+        :func:`pitch_aero_matrix` if already computed (:func:`pitch_airframe`).
 
     Returns
     -------
@@ -227,6 +234,7 @@ def build_pitch_model(
         None if loop is None else loop.sensor_station,
         control_channel=control_channel,
         thrust=thrust,
+        aero_matrix=aero_matrix,
     )
     if fins:
         from servoelastic.model.fin_channels import couple_pitch

@@ -27,13 +27,17 @@ from servoelastic.study.reuse import (
     Reuse,
     channel_names,
     model_key,
+    pitch_aero_key,
     process_reuse,
+    roll_model_key,
 )
 from servoelastic.study.sampling import Design, sample_values
 from servoelastic.vehicle import FloatArray, Vehicle
 
 if TYPE_CHECKING:
+    from servoelastic.aero.result import AeroResult
     from servoelastic.model.channel import ChannelModel
+    from servoelastic.structure.modes import ModalResult
 
 #: Per-channel result columns, after ``<channel>.``.
 QUANTITIES = ("flutter_dynamic_pressure", "divergence_dynamic_pressure", "min_gain_margin_db")
@@ -97,7 +101,6 @@ def channel_quantities(
     from servoelastic.aero.model import aerodynamics
     from servoelastic.aero.ranges import aerodynamics_with_warnings
     from servoelastic.job.pipeline import check_runnable, same_model
-    from servoelastic.model.build import channel_model
     from servoelastic.study.reuse import yaw_mirrors_pitch
 
     check_runnable(vehicle)
@@ -109,8 +112,9 @@ def channel_quantities(
     q_operating = None if requirements is None else requirements.operating_dynamic_pressure
     try:
         modes = reuse.get_modes(vehicle.structure, analysis.bending_modes, analysis.torsion_modes)
+        aero_key = pickle.dumps((aero_input, flight, modes.cg_station))
         aero = reuse.get_aero(
-            pickle.dumps((aero_input, flight, modes.cg_station)),
+            aero_key,
             # the range warnings are the run's notes, not results of a study: dropped
             lambda: aerodynamics_with_warnings(
                 lambda: aerodynamics(aero_input, flight, modes.cg_station)
@@ -119,7 +123,7 @@ def channel_quantities(
         names = channel_names(vehicle, modes)
         mirrored = "yaw" in names and yaw_mirrors_pitch(vehicle, aero)
         models = {
-            name: channel_model(vehicle, modes, aero, name)
+            name: _model(vehicle, modes, aero, aero_key, name, reuse)
             for name in names
             if not (mirrored and name == "yaw")
         }
@@ -137,6 +141,31 @@ def channel_quantities(
         key = model_key(model, grid.tobytes(), q_operating)
         out[name] = reuse.get_quantities(name, key, partial(_quantities, model, grid, q_operating))
     return out
+
+
+def _model(
+    vehicle: Vehicle, modes: ModalResult, aero: AeroResult, aero_key: bytes, name: str,
+    reuse: Reuse,
+) -> ChannelModel:  # fmt: skip
+    """``channel_model(vehicle, modes, aero, name)``, reusing the pitch plane's aerodynamic
+    matrix while the shapes and the aerodynamics are unchanged (a stiffness or a gain
+    sample) and the roll model while its inputs are (:mod:`.reuse`)."""
+    from servoelastic.model.build import channel_model
+    from servoelastic.model.pitch import pitch_aero_matrix
+
+    assert vehicle.flight is not None
+    if name == "roll":
+        key = roll_model_key(vehicle, aero_key, modes)
+        return reuse.memo("roll_model", key, lambda: channel_model(vehicle, modes, aero, name))
+    if name not in ("pitch", "yaw"):
+        return channel_model(vehicle, modes, aero, name)
+    speed = vehicle.flight.speed
+    Q = reuse.memo(
+        "pitch_aero_matrix",
+        pitch_aero_key(aero_key, modes),
+        lambda: pitch_aero_matrix(modes, aero, speed),
+    )
+    return channel_model(vehicle, modes, aero, name, aero_matrix=Q)
 
 
 def _quantities(model: ChannelModel, grid: FloatArray, q_operating: float | None) -> Quantities:

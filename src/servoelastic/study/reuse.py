@@ -57,9 +57,14 @@ class Reuse:
     aero_key: bytes = b""
     aero: Any = None
     channels: dict[str, tuple[bytes, Quantities]] = field(default_factory=dict)
+    #: the last value of each :meth:`memo` name, with its key
+    memos: dict[str, tuple[bytes, Any]] = field(default_factory=dict)
     hits: dict[str, int] = field(
-        default_factory=lambda: {"modes": 0, "scaled_modes": 0, "aero": 0, "channels": 0}
-    )
+        default_factory=lambda: {
+            "modes": 0, "scaled_modes": 0, "aero": 0, "channels": 0,
+            "pitch_aero_matrix": 0, "roll_model": 0,
+        }
+    )  # fmt: skip
 
     def get_modes(
         self, structure: Structure, bending_modes: int, torsion_modes: int
@@ -91,6 +96,16 @@ class Reuse:
         else:
             self.hits["aero"] += 1
         return self.aero
+
+    def memo(self, name: str, key: bytes, compute: Callable[[], Any]) -> Any:
+        """``compute()``, or the last value of ``name`` when its ``key`` was ``key``."""
+        cached = self.memos.get(name)
+        if cached is not None and cached[0] == key:
+            self.hits[name] = self.hits.get(name, 0) + 1
+            return cached[1]
+        value = compute()
+        self.memos[name] = (key, value)
+        return value
 
     def get_quantities(
         self, name: str, key: bytes, compute: Callable[[], Quantities]
@@ -162,6 +177,26 @@ def model_key(model: ChannelModel, *extra: object) -> bytes:
     return pickle.dumps((parts, extra))
 
 
+def pitch_aero_key(aero_key: bytes, modes: ModalResult) -> bytes:
+    """What ``pitch_aero_matrix(modes, aero, flight.speed)`` depends on: the aerodynamics
+    and the flight (``aero_key``, the pickled aerodynamic inputs, flight and CG), the
+    mesh, the CG and the bending shapes (not their frequencies, masses or damping)."""
+    return pickle.dumps((aero_key, modes.nodes, modes.bending_dofs, modes.cg_station))
+
+
+def roll_model_key(vehicle: Vehicle, aero_key: bytes, modes: ModalResult) -> bytes:
+    """What the roll channel's model depends on: the aerodynamics and the flight
+    (``aero_key``; the coupled fin plates are aerodynamic inputs), the roll loop, the mass
+    properties, the mesh and the torsion modes; not the bending modes."""
+    torsion = (
+        modes.mass, modes.cg_station, modes.pitch_inertia, modes.roll_inertia,
+        modes.first_station, modes.last_station, modes.nodes, modes.torsion_frequency,
+        modes.torsion_damping_ratio, modes.torsion_generalized_inertia, modes.torsion_dofs,
+        modes.torsion_midside_dofs,
+    )  # fmt: skip
+    return pickle.dumps((aero_key, vehicle.control.get("roll"), torsion))
+
+
 def channel_names(vehicle: Vehicle, modes: ModalResult) -> tuple[str, ...]:
     """The channels :func:`servoelastic.model.build.channel_models` builds, in its order
     (``tests/unit/test_study_reuse.py`` keeps the two the same)."""
@@ -206,6 +241,8 @@ __all__ = [
     "clear_reuse",
     "model_key",
     "nominal_reuse",
+    "pitch_aero_key",
     "process_reuse",
+    "roll_model_key",
     "yaw_mirrors_pitch",
 ]
