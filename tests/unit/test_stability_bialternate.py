@@ -12,7 +12,13 @@ from servoelastic.aero.model import aerodynamics
 from servoelastic.case.load import load_case
 from servoelastic.model.build import channel_model
 from servoelastic.stability import exact
-from servoelastic.stability.bialternate import candidates, full_pencil, reduced_pencil
+from servoelastic.stability.bialternate import (
+    bialternate_scattered,
+    bialternate_sum,
+    candidates,
+    full_pencil,
+    reduced_pencil,
+)
 from servoelastic.stability.structural import deflate_structural
 from servoelastic.stability.synthetic import vehicle_like_model
 from servoelastic.structure.modes import free_free_modes
@@ -112,3 +118,9 @@ def test_dependent_rows_keep_the_full_pencil() -> None:
     assert np.linalg.matrix_rank(A) == 1
     got, _ = reduced_pencil(A, A)
     assert got.shape == full_pencil(A, A)[0].shape
+
+
+@pytest.mark.parametrize("n", [2, 3, 4, 7, 15])
+def test_the_scattered_bialternate_sum_has_the_same_values(n: int) -> None:
+    A = np.random.default_rng(n).standard_normal((n, n))
+    assert np.array_equal(bialternate_scattered(A), bialternate_sum(A))

@@ -76,40 +76,31 @@ def test_gain_and_stiffness_factor_samples_reuse_both() -> None:
     assert [h["roll_model"] for h in hits] == [0, 1, 1]
 
 
+def _table(key: str, factors) -> str:
+    section, name = key.split(".")
+    values = [float(v) * f for v, f in zip(DOCUMENT[section][name], factors, strict=False)]
+    return f"{key}={values!r}"
+
+
+TAPER = [0.9 + 0.05 * k for k in range(len(NOMINAL))]
+
+
 @pytest.mark.parametrize(
     ("change", "pitch_aero", "roll"),
     [
         # the shapes change (a table not scaled by one factor): pitch's matrix again, roll kept
-        (
-            lambda: [
-                f"structure.bending_stiffness={[v * (0.9 + 0.05 * k) for k, v in enumerate(NOMINAL)]!r}"
-            ],
-            0,
-            1,
-        ),  # noqa: E501
+        ([_table("structure.bending_stiffness", TAPER)], 0, 1),
         # the roll loop: roll again, pitch's matrix kept
-        (lambda: ["control.roll.gain=-0.02"], 1, 0),
+        (["control.roll.gain=-0.02"], 1, 0),
         # the torsion modes: roll again
-        (
-            lambda: [
-                f"structure.torsional_stiffness={[float(v) * 1.2 for v in DOCUMENT['structure']['torsional_stiffness']]!r}"
-            ],
-            1,
-            0,
-        ),  # noqa: E501
+        ([_table("structure.torsional_stiffness", [1.2] * 20)], 1, 0),
         # the CG and the mass properties: both again
-        (
-            lambda: [
-                f"structure.mass_per_length={[float(v) * 1.1 for v in DOCUMENT['structure']['mass_per_length']]!r}"
-            ],
-            0,
-            0,
-        ),  # noqa: E501
+        ([_table("structure.mass_per_length", [1.1] * 20)], 0, 0),
         # the flight (speed): the aerodynamics, both again
-        (lambda: ["flight.speed=1450.0"], 0, 0),
+        (["flight.speed=1450.0"], 0, 0),
     ],
 )
 def test_a_change_of_their_inputs_computes_them_again(change, pitch_aero, roll) -> None:
-    hits = _run([_factor(0.02, 1.0), change()])
+    hits = _run([_factor(0.02, 1.0), change])
     assert hits[1]["pitch_aero_matrix"] == 1 + pitch_aero  # 1: yaw takes pitch's
     assert hits[1]["roll_model"] == roll

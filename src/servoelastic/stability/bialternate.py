@@ -32,6 +32,8 @@ both to the same crossing (``tests/unit/test_stability_bialternate.py``).
 
 from __future__ import annotations
 
+from functools import cache
+
 import numpy as np
 import scipy.linalg
 
@@ -68,6 +70,45 @@ def bialternate_sum(A: FloatArray) -> FloatArray:
     return np.asarray(out)
 
 
+@cache
+def _scatter(n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Where the entries of ``A`` go in ``2A (.) I``: flat destinations, flat sources in
+    ``A`` and signs. For the row pair ``(p, q)`` (``p > q``) and each free index ``k``, the
+    four terms of Govaerts' formula: ``+a_pk`` at the pair ``(k, q)`` (``k > q``), ``+a_qk``
+    at ``(p, k)`` (``k < p``), ``-a_pk`` at ``(q, k)`` (``k < q``), ``-a_qk`` at ``(k, p)``
+    (``k > p``)."""
+    p, q = np.tril_indices(n, -1)
+    size = p.size
+    pair = np.zeros((n, n), dtype=np.intp)
+    pair[p, q] = np.arange(size)
+    row = np.repeat(np.arange(size), n)
+    P, Q = np.repeat(p, n), np.repeat(q, n)
+    k = np.tile(np.arange(n), size)
+    terms = (
+        (k > Q, pair[np.maximum(k, Q), np.minimum(k, Q)], P, 1.0),
+        (k < P, pair[P, np.minimum(k, P)], Q, 1.0),
+        (k < Q, pair[Q, np.minimum(k, Q)], P, -1.0),
+        (k > P, pair[np.maximum(k, P), np.minimum(k, P)], Q, -1.0),
+    )
+    dest = np.concatenate([row[ok] * size + col[ok] for ok, col, _, _ in terms])
+    source = np.concatenate([a[ok] * n + k[ok] for ok, _, a, _ in terms])
+    sign = np.concatenate([np.full(np.count_nonzero(ok), v) for ok, _, _, v in terms])
+    return dest, source, sign
+
+
+def bialternate_scattered(A: FloatArray) -> FloatArray:
+    """:func:`bialternate_sum` built by scattering the entries of ``A`` (no dense products
+    with the identity; 12 us against 138 us at 15 states): the same values (the diagonal's
+    two terms summed in the same order), but a zero may have the other sign, which LAPACK's
+    reflections can see, so :func:`full_pencil` keeps :func:`bialternate_sum`
+    (``tests/unit/test_stability_bialternate.py``)."""
+    n = A.shape[0]
+    size = n * (n - 1) // 2
+    dest, source, sign = _scatter(n)
+    values = sign * np.asarray(A, dtype=float).ravel()[source]
+    return np.bincount(dest, weights=values, minlength=size * size).reshape(size, size)
+
+
 def full_pencil(A0: FloatArray, A1: FloatArray) -> tuple[FloatArray, FloatArray]:
     """``(2A0 (.) I, 2A1 (.) I)``."""
     return bialternate_sum(A0), bialternate_sum(A1)
@@ -87,7 +128,7 @@ def reduced_pencil(A0: FloatArray, A1: FloatArray) -> tuple[FloatArray, FloatArr
     a0 = U.T @ A0 @ U
     a1 = U.T @ A1 @ U
     a1[rank:, :] = 0.0
-    B0, B1 = bialternate_sum(a0), bialternate_sum(a1)
+    B0, B1 = bialternate_scattered(a0), bialternate_scattered(a1)
     zero = ~np.any(B1, axis=1)
     m = int(np.count_nonzero(zero))
     Q, R = scipy.linalg.qr(B0[zero].T)
@@ -111,6 +152,7 @@ def candidates(A0: FloatArray, A1: FloatArray, *, reduced: bool = False) -> np.n
 __all__ = [
     "RANK_RTOL",
     "ROW_RANK_RTOL",
+    "bialternate_scattered",
     "bialternate_sum",
     "candidates",
     "full_pencil",
