@@ -125,3 +125,46 @@ def test_section_checks_name_the_field() -> None:
     assert design_from_section(grid).samples == 6
     with pytest.raises(CaseError, match="one sample per grid point"):
         design_from_section(grid, samples=5)
+
+
+@pytest.mark.parametrize(
+    ("parameter", "public"),
+    [
+        (
+            Parameter("a", "normal", (("mean", 1.0), ("std", 0.05))),
+            lambda u: stats.norm.ppf(u, loc=1.0, scale=0.05),
+        ),
+        (
+            Parameter("a", "normal", (("mean", -3e5), ("std", 2e4))),
+            lambda u: stats.norm.ppf(u, loc=-3e5, scale=2e4),
+        ),
+        (
+            Parameter("a", "lognormal", (("median", 4.0), ("sigma", 0.2))),
+            lambda u: stats.lognorm.ppf(u, s=0.2, scale=4.0),
+        ),
+        (
+            Parameter("a", "uniform", (("low", 0.0), ("high", 0.05))),
+            lambda u: stats.uniform.ppf(u, loc=0.0, scale=0.05),
+        ),
+        (
+            Parameter("a", "uniform", (("low", -2.0), ("high", 3.5))),
+            lambda u: stats.uniform.ppf(u, loc=-2.0, scale=5.5),
+        ),
+    ],
+)
+def test_the_written_out_quantiles_are_scipys_to_the_bit(parameter, public) -> None:
+    u = np.random.default_rng(4).random(20000)
+    u = np.concatenate([u, [1e-300, 1e-12, 0.5, 1.0 - 1e-12]])
+    assert np.array_equal(parameter.quantile(u), public(u))
+    assert all(parameter.quantile(u[k : k + 1])[0] == public(u[k]) for k in range(50))
+
+
+def test_a_degenerate_scale_is_left_to_scipy() -> None:
+    # scipy gives NaN for a zero or negative scale; the written-out form must not differ
+    for parameter in (
+        Parameter("a", "normal", (("mean", 1.0), ("std", 0.0))),
+        Parameter("a", "uniform", (("low", 1.0), ("high", 1.0))),
+        Parameter("a", "lognormal", (("median", 1.0), ("sigma", 0.0))),
+    ):
+        with np.errstate(invalid="ignore"):  # scipy's own inf * 0 at the support's ends
+            assert np.isnan(parameter.quantile(np.array([0.3]))[0])

@@ -47,6 +47,9 @@ class Parameter:
         from scipy import stats
 
         p = dict(self.shape)
+        direct = _direct_quantile(self.distribution, p, np.asarray(u, dtype=float))
+        if direct is not None:
+            return direct
         if self.distribution == "normal":
             return np.asarray(stats.norm.ppf(u, loc=p["mean"], scale=p["std"]), dtype=float)
         if self.distribution == "lognormal":
@@ -62,6 +65,36 @@ class Parameter:
                 stats.truncnorm.ppf(u, a, b, loc=p["mean"], scale=p["std"]), dtype=float
             )
         raise ValueError(f"unknown distribution {self.distribution!r}")
+
+
+def _direct_quantile(distribution: str, p: dict[str, float], u: FloatArray) -> FloatArray | None:
+    """``scipy.stats``' ``ppf`` of a normal, lognormal or uniform distribution written out,
+    for ``u`` in (0, 1) and a positive, finite scale: ``rv_continuous.ppf`` is then
+    ``_ppf(u) * scale + loc``, with ``_ppf`` the standard quantile (``scipy.special.ndtri``,
+    ``exp(sigma ndtri(u))``, ``u``). The same floating-point operations, so the same values
+    to the bit (``tests/unit/test_study_sampling.py``), without ``ppf``'s argument checks
+    (60 us a call, two per sample of a two-key study). None otherwise: ``ppf`` decides."""
+    from scipy.special import ndtri
+
+    if not (u.size and np.all((u > 0.0) & (u < 1.0))):
+        return None
+    if distribution == "normal":
+        loc, scale, shape_ok = p["mean"], p["std"], True
+    elif distribution == "lognormal":
+        loc, scale, shape_ok = 0.0, p["median"], p["sigma"] > 0.0
+    elif distribution == "uniform":
+        loc, scale, shape_ok = p["low"], p["high"] - p["low"], True
+    else:
+        return None
+    if not (shape_ok and np.isfinite(scale) and scale > 0.0 and np.isfinite(loc)):
+        return None
+    if distribution == "normal":
+        standard = ndtri(u)
+    elif distribution == "lognormal":
+        standard = np.exp(p["sigma"] * ndtri(u))
+    else:
+        standard = u
+    return np.asarray(standard * scale + loc, dtype=float)
 
 
 @dataclass(frozen=True)
