@@ -71,3 +71,14 @@ def test_the_grid_and_its_evaluator_are_frequency_responses(pitch) -> None:
     assert np.array_equal(evaluate.c, fresh.c) and evaluate.gain == fresh.gain
     narrow = response_and_evaluator(loop, 1.0, 100.0)[0]
     assert np.array_equal(narrow.omega, frequency_response(loop, 1.0, 100.0).omega)
+
+
+def test_one_frequency_at_is_the_array_call(pitch) -> None:
+    from servoelastic.margins.frequency_response import SchurLoop
+
+    evaluate = SchurLoop.from_loop(open_loop(pitch, 6.0e4))
+    for w in np.geomspace(1e-3, 1e4, 97):
+        assert evaluate.at(1j * w) == complex(evaluate(1j * w))
+    pole = complex(evaluate.T[0, 0])  # exactly an open-loop pole: not finite, either way
+    assert np.isnan(evaluate.at(pole)) == np.isnan(complex(evaluate(pole)))
+    assert not np.isfinite(evaluate.at(pole))

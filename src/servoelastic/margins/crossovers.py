@@ -86,8 +86,11 @@ def phase_crossovers(
     """Every phase crossover (rad/s) bracketed on ``omega``, ascending, with ``L`` there
     (real part negative)."""
 
+    # SchurLoop.at: one frequency without the array handling (another evaluator: its call)
+    at = getattr(evaluate, "at", None) or (lambda s: complex(evaluate(s)))
+
     def sin_phase(w: float) -> float:
-        value = complex(evaluate(1j * w))
+        value = at(1j * w)
         size = abs(value)
         return value.imag / size if size > 0.0 and np.isfinite(size) else np.nan
 
@@ -103,7 +106,7 @@ def phase_crossovers(
         w = brent(sin_phase, omega[i], omega[i + 1])
         if w is None:
             continue
-        value = complex(evaluate(1j * w))
+        value = at(1j * w)
         if value.real < 0.0:
             out.append((w, value))
     return out

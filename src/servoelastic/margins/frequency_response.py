@@ -149,6 +149,14 @@ class SchurLoop:
         T, Z = scipy.linalg.schur(loop.A * (d[None, :] / d[:, None]), output="complex")
         return cls(T=T, b=Z.conj().T @ (loop.B / d), c=(loop.C * d) @ Z, gain=loop.gain)
 
+    def at(self, s: complex) -> complex:
+        """``L(s)`` at one frequency: ``self(s)``'s arithmetic without its array handling
+        (the root finders' calls; equal to the bit, tests/unit/test_margins_smallest.py)."""
+        x = _one_frequency(self.T, self.b, s)
+        if not np.all(np.isfinite(x)):  # on a pole: the array path's inf/nan, unwarned
+            return complex(self(np.array([s]))[0])
+        return complex((-self.gain * (x[None, :] @ self.c))[0])
+
     def __call__(self, s: ComplexArray | complex) -> ComplexArray:
         """``L(s)`` at the complex frequencies ``s`` (rad/s), any shape; ``inf`` or ``nan``
         where ``s`` is exactly an open-loop pole."""
