@@ -101,3 +101,16 @@ def test_a_torsion_change_is_not_bending_only(solved) -> None:
     assert structure.torsional_stiffness is not None
     stiffer = replace(structure, torsional_stiffness=structure.torsional_stiffness * 1.1)
     assert not bending_only_change(structure, stiffer)
+
+
+def test_equal_data_in_other_bytes_is_still_bending_only(solved) -> None:
+    # the pickles' comparison is a shortcut for equal bytes; equal data in other bytes (a
+    # zero of the other sign, an int for a float) is found equal by the field-by-field walk
+    structure, _, _ = solved
+    stations = np.array(structure.station, dtype=float)
+    assert stations[0] == 0.0
+    stations[0] = -0.0
+    signed = replace(structure, station=stations, bending_stiffness=structure.bending_stiffness * 2)
+    assert bending_only_change(structure, signed)
+    assert stiffness_factor(structure, signed) == pytest.approx(2.0)
+    assert bending_only_change(structure, replace(structure))

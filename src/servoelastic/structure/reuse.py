@@ -20,6 +20,7 @@ does not depend on them. What each structure input invalidates:
 
 from __future__ import annotations
 
+import pickle
 from dataclasses import replace
 
 import numpy as np
@@ -40,7 +41,9 @@ def bending_only_change(old: Structure, new: Structure) -> bool:
     blank = np.zeros(0)
     a = replace(old, bending_stiffness=blank, bending_damping_ratio=0.0)
     b = replace(new, bending_stiffness=blank, bending_damping_ratio=0.0)
-    return same_data(a, b)
+    # equal pickles are equal data (50 us against 200 us for the field-by-field walk of a
+    # study's structure); unequal ones may still hold equal data (-0.0 and 0.0): walked
+    return pickle.dumps(a) == pickle.dumps(b) or same_data(a, b)
 
 
 def stiffness_factor(old: Structure, new: Structure) -> float | None:
