@@ -78,3 +78,13 @@ def test_newton_on_eig_lr_is_newton_on_scipy_eig(bending_modes):
         values = np.linalg.eigvals(d.A0 + q0 * d.A1)
         root = complex(values[np.argmin(np.abs(values - 1j * crossing.frequency))])
         assert exact._newton(d.A0, d.A1, q0, root) == _scipy_newton(d.A0, d.A1, q0, root)
+
+
+@pytest.mark.parametrize("shape", [(30, 15), (15, 30), (8, 8), (1, 5), (5, 1)])
+def test_svd_full_equals_scipy_svd_bit_for_bit(shape):
+    from servoelastic.stability.eigen import svd_full
+
+    M = np.random.default_rng(shape[0] * 31 + shape[1]).standard_normal(shape)
+    M[:, 0] = 0.0  # rank deficient, as the deflation's matrices are
+    for got, want in zip(svd_full(M), scipy.linalg.svd(M, full_matrices=True), strict=True):
+        assert np.array_equal(got, want)

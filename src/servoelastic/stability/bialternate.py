@@ -37,6 +37,7 @@ from functools import cache
 import numpy as np
 import scipy.linalg
 
+from servoelastic.stability.eigen import svd_full
 from servoelastic.vehicle import FloatArray
 
 #: Singular values of ``A1`` below this fraction of the largest are rounding (the bundled
@@ -121,7 +122,7 @@ def reduced_pencil(A0: FloatArray, A1: FloatArray) -> tuple[FloatArray, FloatArr
     n = A0.shape[0]
     if n < 3 or not np.any(A1):
         return full_pencil(A0, A1)
-    U, S, _ = scipy.linalg.svd(A1)
+    U, S, _ = svd_full(A1)  # scipy.linalg.svd(A1), to the bit
     rank = int(np.count_nonzero(S > RANK_RTOL * S[0]))
     if n - rank < 2:  # no pair of unreached directions, no zero row
         return full_pencil(A0, A1)

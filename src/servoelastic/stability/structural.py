@@ -23,8 +23,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.linalg
 
+from servoelastic.stability.eigen import svd_full
 from servoelastic.vehicle import FloatArray
 
 #: Singular values below this fraction of the largest mark a common null vector. Structural
@@ -71,7 +71,7 @@ def _null_space(M: FloatArray) -> FloatArray:
     """Orthonormal basis of the right null space of ``M`` at :data:`NULL_RTOL`."""
     if M.size == 0:
         return np.zeros((M.shape[1], 0))
-    _, sigma, vh = scipy.linalg.svd(M, full_matrices=True)
+    _, sigma, vh = svd_full(M)  # scipy.linalg.svd(M, full_matrices=True), to the bit
     top = sigma[0] if sigma.size else 0.0
     if top == 0.0:
         return np.eye(M.shape[1])
