@@ -107,7 +107,8 @@ def bialternate_scattered(A: FloatArray) -> FloatArray:
     size = n * (n - 1) // 2
     dest, source, sign = _scatter(n)
     values = sign * np.asarray(A, dtype=float).ravel()[source]
-    return np.bincount(dest, weights=values, minlength=size * size).reshape(size, size)
+    out = np.bincount(dest, weights=values, minlength=size * size)
+    return np.asarray(out, dtype=float).reshape(size, size)
 
 
 def full_pencil(A0: FloatArray, A1: FloatArray) -> tuple[FloatArray, FloatArray]:
