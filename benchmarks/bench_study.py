@@ -18,7 +18,8 @@ Prints (no assertions, not a test):
   2 worker processes, and their ratio; and the marginal rate (the chunks of ``3N`` samples
   minus those of ``N``: without the pool's start-up and the workers' first chunk).
 
-Run: ``python benchmarks/bench_study.py`` (``--samples 48 --repeats 3`` by default).
+Run: ``python benchmarks/bench_study.py`` (``--samples 48 --repeats 3`` by default);
+``--sample-stages``: the marginal figure and what each stage of those samples costs.
 BLAS is limited to one thread, as in the study's workers.
 """
 
@@ -174,6 +175,72 @@ def marginal(repeats: int, small: int = 20, large: int = 120) -> float:
     return best
 
 
+#: the stages ``--sample-stages`` times: (module, function, label), outermost first
+SAMPLE_STAGES = (
+    ("servoelastic.case.load", "load_case_document", "loading the case with the overrides"),
+    ("servoelastic.study.evaluate", "sample_values", "the sample's values"),
+    ("servoelastic.study.evaluate", "_model", "the channel models (pitch, roll)"),
+    ("servoelastic.study.onsets", "lowest_onsets", "the lowest onsets (pitch)"),
+    ("servoelastic.stability.structural", "deflate_structural", "  structural deflation"),
+    ("servoelastic.stability.bialternate", "candidates", "  flutter candidates (QZ)"),
+    ("servoelastic.stability.bialternate", "reduced_pencil", "    of which the reduction"),
+    ("servoelastic.stability.exact", "_axis_pairs", "  axis pairs and Newton"),
+    ("servoelastic.stability.exact", "divergence_crossings", "  divergence (det pencil)"),
+    ("servoelastic.margins.crossovers", "smallest_gain_margin_db", "the smallest |GM| (pitch)"),
+    ("servoelastic.margins.crossovers", "response_and_evaluator", "  frequency grid and Schur"),
+    ("servoelastic.margins.crossovers", "phase_crossovers", "  phase crossovers (Brent)"),
+)
+
+
+def sample_stages(samples: int = 200) -> None:
+    """CPU per sample of each stage of the marginal study's samples (chunks after the
+    first; each stage's function wrapped by a timer, so a stage includes what it calls)."""
+    import dataclasses
+    import importlib
+    from collections import Counter
+
+    from servoelastic.study.evaluate import evaluate_chunk
+    from servoelastic.study.run import prepare_study
+
+    spent: Counter[str] = Counter()
+
+    def timed(function: Callable[..., Any], label: str) -> Callable[..., Any]:
+        def wrapper(*args: Any, **kwargs: Any) -> Any:
+            start = time.process_time()
+            try:
+                return function(*args, **kwargs)
+            finally:
+                spent[label] += time.process_time() - start
+
+        return wrapper
+
+    originals = []
+    for module_name, name, label in SAMPLE_STAGES:
+        module = importlib.import_module(module_name)
+        originals.append((module, name, getattr(module, name)))
+        setattr(module, name, timed(getattr(module, name), label))
+    try:
+        with tempfile.TemporaryDirectory() as tmp:
+            case = Path(tmp) / "bench.toml"
+            case.write_text(bundled_case_path().read_text() + STUDY)
+            spec = prepare_study(case, [], samples=samples)
+        spec = dataclasses.replace(spec, design=dataclasses.replace(spec.design, samples=samples))
+        evaluate_chunk(spec, 0)  # warm; the stages of the later chunks are counted
+        spent.clear()
+        start = time.process_time()
+        for chunk in range(1, spec.chunks):
+            evaluate_chunk(spec, chunk)
+        total = time.process_time() - start
+    finally:
+        for module, name, original in originals:
+            setattr(module, name, original)
+    counted = samples - spec.chunk_size
+    print(f"stages of a sample ({counted} samples, CPU per sample; a stage includes its callees):")
+    print(f"  {'whole sample':40s} {total / counted * 1e3:6.2f} ms")
+    for _, _, label in SAMPLE_STAGES:
+        print(f"  {label:40s} {spent[label] / counted * 1e3:6.2f} ms")
+
+
 def _pool_start() -> float:
     # what a pool costs before the first sample: spawning and importing the workers
     from servoelastic.study.executors import run_pool
@@ -288,12 +355,20 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--samples", type=int, default=48)
     parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument(
+        "--sample-stages",
+        action="store_true",
+        help="print only the marginal figure and the CPU per sample of each stage of it",
+    )
     args = parser.parse_args()
     # scipy's own OpenBLAS must be loaded before the limit, or it keeps a thread per core
     import scipy.linalg  # noqa: F401
 
     with threadpool_limits(1):
         marginal(args.repeats)
+        if args.sample_stages:
+            sample_stages()
+            return
         stages(401, args.repeats)
         stages(101, args.repeats)
         reuse(args.repeats)
