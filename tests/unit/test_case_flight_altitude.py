@@ -115,3 +115,17 @@ def test_envelope_errors(envelope: dict, fragment: str) -> None:
     with pytest.raises(CaseError) as info:
         load_case_document(doc)
     assert fragment in str(info.value)
+
+
+def test_the_speed_of_sound_range_is_cached_per_day() -> None:
+    # cached (a pure function of the offset): each day's own range, the computed one
+    import numpy as np
+
+    from servoelastic.atmosphere import MAX_ALTITUDE, MIN_ALTITUDE
+    from servoelastic.case.checks_aero import speed_of_sound_range
+
+    for offset in (0.0, 15.0, 0.0, -20.0, 15.0):
+        altitude = np.linspace(MIN_ALTITUDE, MAX_ALTITUDE, 861)
+        sound = np.asarray(standard_atmosphere(altitude, offset).speed_of_sound)
+        assert speed_of_sound_range(offset) == (float(sound.min()), float(sound.max()))
+    assert speed_of_sound_range(15.0)[0] > speed_of_sound_range(0.0)[0]

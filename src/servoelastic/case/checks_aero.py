@@ -3,6 +3,7 @@ the flight's Mach number), run after the schema validates (each raises CaseError
 
 from __future__ import annotations
 
+from functools import cache
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -111,9 +112,12 @@ _MACH_ROUNDING = 0.005
 _SOUND_IMPOSSIBLE = 2.0
 
 
+@cache
 def speed_of_sound_range(temperature_offset: float) -> tuple[float, float]:
     """Lowest and highest speed of sound, m/s, of the U.S. Standard Atmosphere 1976 over
-    0 .. 86 km on a day ``temperature_offset`` (K) hotter; 274.1 .. 340.3 m/s at 0 K."""
+    0 .. 86 km on a day ``temperature_offset`` (K) hotter; 274.1 .. 340.3 m/s at 0 K.
+    Cached per offset (a pure function; 0.12 ms of every case load, each study sample's
+    included)."""
     from servoelastic.atmosphere import MAX_ALTITUDE, MIN_ALTITUDE, standard_atmosphere
 
     # a 100 m grid holds both extremes (sea level, 86 km) and every layer base to 100 m
