@@ -88,3 +88,53 @@ def test_svd_full_equals_scipy_svd_bit_for_bit(shape):
     M[:, 0] = 0.0  # rank deficient, as the deflation's matrices are
     for got, want in zip(svd_full(M), scipy.linalg.svd(M, full_matrices=True), strict=True):
         assert np.array_equal(got, want)
+
+
+def _pencils():
+    rng = np.random.default_rng(21)
+    A, B = rng.standard_normal((2, 12, 12))
+    singular = B.copy()
+    singular[:, :3] = 0.0  # infinite eigenvalues
+    model = vehicle_like_model(4)
+    d = deflate_structural(model.A0, model.A1)
+    sym = A + A.T
+    return [(A, B), (A, singular), (d.A0, -d.A1), (sym, np.eye(12)), (np.zeros((3, 3)), np.eye(3))]
+
+
+@pytest.mark.parametrize("index", range(5))
+def test_pencil_eig_lr_equals_scipy_eig_bit_for_bit(index):
+    from servoelastic.stability.eigen import pencil_eig_lr
+
+    A, B = _pencils()[index]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        values, left, right = scipy.linalg.eig(A, B, left=True, right=True)
+        eigen = pencil_eig_lr(A, B)
+    assert np.array_equal(eigen.values, values, equal_nan=True)
+    for k in range(A.shape[0]):
+        assert eigen.left(k).dtype == left.dtype
+        assert np.array_equal(eigen.left(k), left[:, k], equal_nan=True)
+        assert np.array_equal(eigen.right(k), right[:, k], equal_nan=True)
+
+
+def test_pencil_roots_equal_the_scipy_path():
+    # real_crossings.pencil_roots as it was written on scipy.linalg.eig
+    from servoelastic.stability.real_crossings import DEFECTIVE_RTOL, REAL_RTOL, pencil_roots
+
+    for modes in (2, 4, 6):
+        model = vehicle_like_model(modes)
+        d = deflate_structural(model.A0, model.A1)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            values, left, right = scipy.linalg.eig(d.A0, -d.A1, left=True, right=True)
+        real = np.isfinite(values) & (
+            np.abs(values.imag) <= REAL_RTOL * np.maximum(np.abs(values), 1.0)
+        )
+        w, v = left[:, real], right[:, real]
+        overlap = np.einsum("ik,ik->k", w.conj(), v)
+        forced = np.einsum("ik,ik->k", w.conj(), d.A1 @ v)
+        norms = np.linalg.norm(w, axis=0) * np.linalg.norm(v, axis=0)
+        simple = np.abs(overlap) > DEFECTIVE_RTOL * norms
+        want = np.full(overlap.size, np.nan)
+        want[simple] = (forced[simple] / overlap[simple]).real
+        mu, slope = pencil_roots(d.A0, d.A1)
+        assert mu.size and np.array_equal(mu, values.real[real])
+        assert np.any(simple) and np.array_equal(slope, want, equal_nan=True)

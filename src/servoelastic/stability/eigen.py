@@ -80,6 +80,71 @@ def eig_lr(A: FloatArray, left: bool = True) -> Eigen:
     return Eigen(values=wr + 1j * wi, packed_left=vl, packed_right=vr)
 
 
+_GGEV = lapack.get_lapack_funcs("ggev", (np.zeros((1, 1)),))
+
+
+@dataclass(frozen=True)
+class PencilEigen:
+    """Generalised eigenvalues of a real pencil and LAPACK's packed eigenvectors.
+
+    Attributes
+    ----------
+    values : ndarray of complex, shape (n,)
+        ``alpha / beta`` as ``scipy.linalg.eig(A, B)`` returns them (``inf`` for
+        ``beta = 0``, ``nan`` for ``alpha = beta = 0``).
+    packed_left, packed_right : ndarray, shape (n, n)
+        ``dggev``'s real eigenvectors, not normalised.
+    """
+
+    values: np.ndarray
+    packed_left: FloatArray
+    packed_right: FloatArray
+
+    def left(self, k: int) -> np.ndarray:
+        """Column ``k`` of scipy's ``vl`` (unpacked, then of unit 2-norm, as scipy does)."""
+        return _normalised(_column(self.values, self.packed_left, k))
+
+    def right(self, k: int) -> np.ndarray:
+        """Column ``k`` of scipy's ``vr``."""
+        return _normalised(_column(self.values, self.packed_right, k))
+
+
+def _normalised(column: np.ndarray) -> np.ndarray:
+    import scipy.linalg
+
+    column /= scipy.linalg.norm(column)  # scipy's own in-place division by its BLAS norm
+    return column
+
+
+def pencil_eig_lr(A: FloatArray, B: FloatArray) -> PencilEigen:
+    """``scipy.linalg.eig(A, B, left=True, right=True)`` of a real pencil by the same
+    ``dggev`` call and workspace query, the eigenvectors unpacked and normalised only for
+    the columns asked for (scipy normalises every column in a Python loop: 0.41 ms against
+    0.04 ms for ``dggev`` at 15 states), to the bit (``tests/unit/test_stability_eigen.py``).
+
+    Raises
+    ------
+    ValueError
+        For matrices that are not finite, or when ``dggev`` fails.
+    """
+    a = np.asarray_chkfinite(A, dtype=float)
+    b = np.asarray_chkfinite(B, dtype=float)
+    query = _GGEV(a, b, lwork=-1)
+    lwork = query[-2][0].real.astype(np.int_)
+    alphar, alphai, beta, vl, vr, _, info = _GGEV(a, b, 1, 1, lwork, 0, 0)
+    if info != 0:
+        raise ValueError(f"generalized eig algorithm (ggev) failed (info={info})")
+    alpha = alphar + 1j * alphai
+    # scipy's _make_eigvals: alpha / beta, inf where beta = 0, nan where both are
+    values = np.empty_like(alpha)
+    alpha_zero, beta_zero = alpha == 0, beta == 0
+    values[~beta_zero] = alpha[~beta_zero] / beta[~beta_zero]
+    values[~alpha_zero & beta_zero] = np.inf
+    both = alpha_zero & beta_zero
+    values[both] = np.nan if np.all(alpha.imag == 0) else complex(np.nan, np.nan)
+    return PencilEigen(values=values, packed_left=vl, packed_right=vr)
+
+
 @cache
 def _svd_lwork(m: int, n: int) -> int:
     work, info = _GESDD_LWORK(m, n, compute_uv=1, full_matrices=1)
@@ -127,4 +192,4 @@ def _column(values: np.ndarray, packed: FloatArray, k: int) -> np.ndarray:
     return out
 
 
-__all__ = ["Eigen", "eig_lr", "svd_full"]
+__all__ = ["Eigen", "PencilEigen", "eig_lr", "pencil_eig_lr", "svd_full"]

@@ -17,11 +17,12 @@ at ``qbar = 0``) the direction is not defined to first order and is left to the 
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.linalg
 
+from servoelastic.stability.eigen import pencil_eig_lr
 from servoelastic.vehicle import FloatArray
 
 #: Relative imaginary part below which a generalised eigenvalue counts as real.
@@ -61,11 +62,16 @@ def pencil_roots(A0: FloatArray, A1: FloatArray) -> tuple[np.ndarray, np.ndarray
     if A0.shape[0] == 0:
         return np.zeros(0), np.zeros(0)
     with np.errstate(divide="ignore", invalid="ignore"):
-        values, left, right = scipy.linalg.eig(A0, -A1, left=True, right=True)
+        # scipy.linalg.eig(A0, -A1, left=True, right=True), to the bit, the vectors of the
+        # real eigenvalues only (pencil_eig_lr)
+        eigen = pencil_eig_lr(A0, -A1)
+    values = eigen.values
     finite = np.isfinite(values)
     real = finite & (np.abs(values.imag) <= REAL_RTOL * np.maximum(np.abs(values), 1.0))
     mu = values.real[real]
-    w, v = left[:, real], right[:, real]
+    if not np.any(real):
+        return mu, np.full(0, np.nan)
+    w, v = _columns(eigen.left, real), _columns(eigen.right, real)
     overlap = np.einsum("ik,ik->k", w.conj(), v)
     norms = np.linalg.norm(w, axis=0) * np.linalg.norm(v, axis=0)
     forced = np.einsum("ik,ik->k", w.conj(), A1 @ v)
@@ -73,6 +79,17 @@ def pencil_roots(A0: FloatArray, A1: FloatArray) -> tuple[np.ndarray, np.ndarray
     slope = np.full(mu.size, np.nan)
     slope[simple] = (forced[simple] / overlap[simple]).real
     return mu, slope
+
+
+def _columns(column: Callable[[int], np.ndarray], chosen: np.ndarray) -> np.ndarray:
+    # the chosen columns laid out as scipy's (Fortran-ordered) eigenvector matrix indexed
+    # by the mask gives them: the einsums below then sum in the same order, to the bit
+    n = chosen.size
+    first = column(int(np.flatnonzero(chosen)[0]))
+    full = np.zeros((first.size, n), dtype=first.dtype, order="F")
+    for k in np.flatnonzero(chosen):
+        full[:, k] = column(int(k))
+    return full[:, chosen]
 
 
 def roots_in(
