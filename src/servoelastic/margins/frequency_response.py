@@ -48,6 +48,9 @@ ComplexArray = np.ndarray
 #: ``block * n`` complex numbers)
 _BLOCK = 4096
 
+#: the offsets of a resonance's cluster of frequencies, in half-power widths (computed once)
+_CLUSTER = np.sinh(np.linspace(-5.0, 5.0, 41))
+
 #: up to this many frequencies LAPACK's ``ztrtrs`` is called once per frequency; above it,
 #: the vectorised substitution is faster (``benchmarks/bench_exact.py``)
 _LOOP_MAX = 8
@@ -150,8 +153,7 @@ class SchurLoop:
         return cls(T=T, b=Z.conj().T @ (loop.B / d), c=(loop.C * d) @ Z, gain=loop.gain)
 
     def at(self, s: complex) -> complex:
-        """``L(s)`` at one frequency: ``self(s)``'s arithmetic without its array handling
-        (the root finders' calls; equal to the bit, tests/unit/test_margins_smallest.py)."""
+        """``L(s)`` at one ``s``: ``self(s)``'s arithmetic without its array handling."""
         x = _one_frequency(self.T, self.b, s)
         if not np.all(np.isfinite(x)):  # on a pole: the array path's inf/nan, unwarned
             return complex(self(np.array([s]))[0])
@@ -332,7 +334,7 @@ def response_and_evaluator(
     for p in features:
         if p.imag > 0.0 and omega_min < p.imag < omega_max:
             width = max(abs(p.real), 1e-6 * p.imag)
-            cluster = p.imag + width * np.sinh(np.linspace(-5.0, 5.0, 41))
+            cluster = p.imag + width * _CLUSTER
             clusters.append(cluster[(cluster > omega_min) & (cluster < omega_max)])
     omega = np.unique(np.concatenate(clusters))
     response = evaluate(1j * omega)
