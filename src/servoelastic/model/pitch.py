@@ -31,12 +31,21 @@ if TYPE_CHECKING:
 
 
 def _shapes(modes: ModalResult, stations: FloatArray) -> tuple[FloatArray, FloatArray]:
+    return _shape(modes, stations), _slope(modes, stations)
+
+
+def _shape(modes: ModalResult, stations: FloatArray) -> FloatArray:
     n = modes.n_bending
     if n == 0 or stations.size == 0:
-        return np.zeros((n, stations.size)), np.zeros((n, stations.size))
-    phi = np.asarray(modes.bending_shape(stations), dtype=float).reshape(n, stations.size)
-    slope = np.asarray(modes.bending_slope(stations), dtype=float).reshape(n, stations.size)
-    return phi, slope
+        return np.zeros((n, stations.size))
+    return np.asarray(modes.bending_shape(stations), dtype=float).reshape(n, stations.size)
+
+
+def _slope(modes: ModalResult, stations: FloatArray) -> FloatArray:
+    n = modes.n_bending
+    if n == 0 or stations.size == 0:
+        return np.zeros((n, stations.size))
+    return np.asarray(modes.bending_slope(stations), dtype=float).reshape(n, stations.size)
 
 
 def pitch_aero_matrix(modes: ModalResult, aero: AeroResult | None, speed: float) -> FloatArray:
@@ -124,7 +133,7 @@ def pitch_airframe(
     control = np.zeros(nx)
     if aero is not None:
         for c in aero.control_inputs(control_channel):
-            phi_c, _ = _shapes(modes, np.array([c.station]))
+            phi_c = _shape(modes, np.array([c.station]))
             control[0] += -c.effectiveness / (m * u)
             control[1] += (modes.cg_station - c.station) * c.effectiveness / inertia
             control[izd] += -phi_c[:, 0] * c.effectiveness / M
@@ -137,14 +146,14 @@ def pitch_airframe(
         if thrust.gimbals:
             static_control = np.zeros(nx)
             for g in thrust.gimbals:  # a lateral force T delta in the lift sense, like a fin
-                phi_g, _ = _shapes(modes, np.array([g.station]))
+                phi_g = _shape(modes, np.array([g.station]))
                 static_control[0] += -thrust.thrust / (m * u)
                 static_control[1] += (modes.cg_station - g.station) * thrust.thrust / inertia
                 static_control[izd] += -phi_g[:, 0] * thrust.thrust / M
 
     sensor_row = None
     if sensor_station is not None:
-        _, slope_r = _shapes(modes, np.array([float(sensor_station)]))
+        slope_r = _slope(modes, np.array([float(sensor_station)]))
         sensor_row = np.zeros(nx)
         sensor_row[1] = 1.0
         sensor_row[izd] = slope_r[:, 0]
