@@ -110,10 +110,13 @@ def test_pencil_eig_lr_equals_scipy_eig_bit_for_bit(index):
         values, left, right = scipy.linalg.eig(A, B, left=True, right=True)
         eigen = pencil_eig_lr(A, B)
     assert np.array_equal(eigen.values, values, equal_nan=True)
-    for k in range(A.shape[0]):
-        assert eigen.left(k).dtype == left.dtype
-        assert np.array_equal(eigen.left(k), left[:, k], equal_nan=True)
-        assert np.array_equal(eigen.right(k), right[:, k], equal_nan=True)
+    n = A.shape[0]
+    for chosen in (np.ones(n, bool), np.arange(n) % 3 == 1, np.isfinite(values)):
+        got = eigen.left(chosen)
+        assert got.dtype == left.dtype
+        assert got.flags.f_contiguous == left[:, chosen].flags.f_contiguous
+        assert np.array_equal(got, left[:, chosen], equal_nan=True)
+        assert np.array_equal(eigen.right(chosen), right[:, chosen], equal_nan=True)
 
 
 def test_pencil_roots_equal_the_scipy_path():

@@ -100,20 +100,41 @@ class PencilEigen:
     packed_left: FloatArray
     packed_right: FloatArray
 
-    def left(self, k: int) -> np.ndarray:
-        """Column ``k`` of scipy's ``vl`` (unpacked, then of unit 2-norm, as scipy does)."""
-        return _normalised(_column(self.values, self.packed_left, k))
+    def left(self, chosen: np.ndarray) -> np.ndarray:
+        """``vl[:, chosen]`` of scipy's ``vl`` (``chosen`` a boolean mask): unpacked, the
+        chosen columns of unit 2-norm, laid out as scipy's (Fortran order)."""
+        return _chosen(self.values, self.packed_left, chosen)
 
-    def right(self, k: int) -> np.ndarray:
-        """Column ``k`` of scipy's ``vr``."""
-        return _normalised(_column(self.values, self.packed_right, k))
+    def right(self, chosen: np.ndarray) -> np.ndarray:
+        """``vr[:, chosen]`` of scipy's ``vr``."""
+        return _chosen(self.values, self.packed_right, chosen)
 
 
-def _normalised(column: np.ndarray) -> np.ndarray:
+def _chosen(values: np.ndarray, packed: FloatArray, chosen: np.ndarray) -> np.ndarray:
     import scipy.linalg
 
-    column /= scipy.linalg.norm(column)  # scipy's own in-place division by its BLAS norm
-    return column
+    vectors = _unpacked(values, packed)
+    for k in np.flatnonzero(chosen):
+        # scipy's own in-place division of the column by its BLAS 2-norm
+        vectors[:, k] /= scipy.linalg.norm(vectors[:, k])
+    return vectors[:, chosen]
+
+
+def _unpacked(values: np.ndarray, packed: FloatArray) -> np.ndarray:
+    """scipy's ``_make_complex_eigvecs(values, packed)`` (every column at once): LAPACK's
+    real vectors when every eigenvalue is real, else complex, a pair ``j, j + 1`` being
+    ``packed[:, j] +- 1j packed[:, j + 1]``; the same layout (``np.array`` keeps Fortran)."""
+    imag = values.imag
+    if np.all(imag == 0.0):
+        return np.array(packed)
+    start = (imag > 0.0) | np.append(imag[1:] < 0.0, False)  # scipy's mask
+    if np.any(start[:-1] & start[1:]):  # pragma: no cover - not LAPACK's order
+        raise ValueError("eigenvalues not in conjugate pairs")
+    pairs = np.flatnonzero(start)
+    out = np.array(packed, dtype=complex)
+    out.imag[:, pairs] = packed[:, pairs + 1]
+    out[:, pairs + 1] = np.conj(out[:, pairs])
+    return out
 
 
 def pencil_eig_lr(A: FloatArray, B: FloatArray) -> PencilEigen:

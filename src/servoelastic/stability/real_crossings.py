@@ -17,7 +17,6 @@ at ``qbar = 0``) the direction is not defined to first order and is left to the 
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -71,7 +70,7 @@ def pencil_roots(A0: FloatArray, A1: FloatArray) -> tuple[np.ndarray, np.ndarray
     mu = values.real[real]
     if not np.any(real):
         return mu, np.full(0, np.nan)
-    w, v = _columns(eigen.left, real), _columns(eigen.right, real)
+    w, v = eigen.left(real), eigen.right(real)
     overlap = np.einsum("ik,ik->k", w.conj(), v)
     norms = np.linalg.norm(w, axis=0) * np.linalg.norm(v, axis=0)
     forced = np.einsum("ik,ik->k", w.conj(), A1 @ v)
@@ -79,17 +78,6 @@ def pencil_roots(A0: FloatArray, A1: FloatArray) -> tuple[np.ndarray, np.ndarray
     slope = np.full(mu.size, np.nan)
     slope[simple] = (forced[simple] / overlap[simple]).real
     return mu, slope
-
-
-def _columns(column: Callable[[int], np.ndarray], chosen: np.ndarray) -> np.ndarray:
-    # the chosen columns laid out as scipy's (Fortran-ordered) eigenvector matrix indexed
-    # by the mask gives them: the einsums below then sum in the same order, to the bit
-    n = chosen.size
-    first = column(int(np.flatnonzero(chosen)[0]))
-    full = np.zeros((first.size, n), dtype=first.dtype, order="F")
-    for k in np.flatnonzero(chosen):
-        full[:, k] = column(int(k))
-    return full[:, chosen]
 
 
 def roots_in(
