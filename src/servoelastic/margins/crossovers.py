@@ -19,7 +19,7 @@ from servoelastic.margins.frequency_response import (
     ComplexArray,
     OpenLoop,
     SchurLoop,
-    frequency_response,
+    response_and_evaluator,
 )
 from servoelastic.vehicle import FloatArray
 
@@ -86,8 +86,11 @@ def phase_crossovers(
     """Every phase crossover (rad/s) bracketed on ``omega``, ascending, with ``L`` there
     (real part negative)."""
 
+    # SchurLoop.at: one frequency without the array handling (another evaluator: its call)
+    at = getattr(evaluate, "at", None) or (lambda s: complex(evaluate(s)))
+
     def sin_phase(w: float) -> float:
-        value = complex(evaluate(1j * w))
+        value = at(1j * w)
         size = abs(value)
         return value.imag / size if size > 0.0 and np.isfinite(size) else np.nan
 
@@ -103,7 +106,7 @@ def phase_crossovers(
         w = brent(sin_phase, omega[i], omega[i + 1])
         if w is None:
             continue
-        value = complex(evaluate(1j * w))
+        value = at(1j * w)
         if value.real < 0.0:
             out.append((w, value))
     return out
@@ -125,8 +128,8 @@ def smallest_gain_margin_db(
     :func:`~servoelastic.margins.margins.loop_margins`'s gain margins, without naming them,
     the phase margins or the modes' stabilisation.
     """
-    response = frequency_response(loop, omega_min, omega_max)
-    evaluate = SchurLoop.from_loop(loop)
+    # the grid's Schur form serves the refinement too (SchurLoop.from_loop of the same loop)
+    response, evaluate = response_and_evaluator(loop, omega_min, omega_max)
     crossings = phase_crossovers(evaluate, response.omega, response.response)
     return min((abs(gain_margin_db(value)) for _, value in crossings), default=None)
 

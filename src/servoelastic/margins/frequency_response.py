@@ -48,6 +48,9 @@ ComplexArray = np.ndarray
 #: ``block * n`` complex numbers)
 _BLOCK = 4096
 
+#: the offsets of a resonance's cluster of frequencies, in half-power widths (computed once)
+_CLUSTER = np.sinh(np.linspace(-5.0, 5.0, 41))
+
 #: up to this many frequencies LAPACK's ``ztrtrs`` is called once per frequency; above it,
 #: the vectorised substitution is faster (``benchmarks/bench_exact.py``)
 _LOOP_MAX = 8
@@ -149,6 +152,13 @@ class SchurLoop:
         T, Z = scipy.linalg.schur(loop.A * (d[None, :] / d[:, None]), output="complex")
         return cls(T=T, b=Z.conj().T @ (loop.B / d), c=(loop.C * d) @ Z, gain=loop.gain)
 
+    def at(self, s: complex) -> complex:
+        """``L(s)`` at one ``s``: ``self(s)``'s arithmetic without its array handling."""
+        x = _one_frequency(self.T, self.b, s)
+        if not np.all(np.isfinite(x)):  # on a pole: the array path's inf/nan, unwarned
+            return complex(self(np.array([s]))[0])
+        return complex((-self.gain * (x[None, :] @ self.c))[0])
+
     def __call__(self, s: ComplexArray | complex) -> ComplexArray:
         """``L(s)`` at the complex frequencies ``s`` (rad/s), any shape; ``inf`` or ``nan``
         where ``s`` is exactly an open-loop pole."""
@@ -249,16 +259,19 @@ class FrequencyResponse:
         return phase_deg
 
 
-def pole_frequencies(A: FloatArray) -> FloatArray:
-    """Frequencies (rad/s) a grid must resolve: ``|Im|`` of oscillatory poles, ``|p|`` of real."""
-    poles = np.linalg.eigvals(A)
+def pole_frequencies(A: FloatArray, poles: ComplexArray | None = None) -> FloatArray:
+    """Frequencies (rad/s) a grid must resolve: ``|Im|`` of oscillatory poles, ``|p|`` of real
+    (``poles``: ``A``'s eigenvalues if already computed)."""
+    poles = np.linalg.eigvals(A) if poles is None else poles
     freq = np.where(np.abs(poles.imag) > 1e-9 * np.abs(poles), np.abs(poles.imag), np.abs(poles))
     return np.asarray(freq[freq > 0.0], dtype=float)
 
 
-def default_frequency_range(loop: OpenLoop) -> tuple[float, float]:
+def default_frequency_range(
+    loop: OpenLoop, poles: ComplexArray | None = None
+) -> tuple[float, float]:
     """A range (rad/s) two decades beyond the slowest and fastest pole of the loop."""
-    freq = pole_frequencies(loop.A)
+    freq = pole_frequencies(loop.A, poles)
     if freq.size == 0:
         return 1e-2, 1e2
     return float(max(freq.min(), 1e-6) / 100.0), float(freq.max() * 100.0)
@@ -295,7 +308,19 @@ def frequency_response(
     ValueError
         For an empty, inverted or non-positive range.
     """
-    lo, hi = default_frequency_range(loop)
+    steps = (points_per_decade, max_points, phase_step_deg, magnitude_step_db)
+    return response_and_evaluator(loop, omega_min, omega_max, *steps)[0]
+
+
+def response_and_evaluator(
+    loop: OpenLoop, omega_min: float | None = None, omega_max: float | None = None,
+    points_per_decade: int = 40, max_points: int = 20000, phase_step_deg: float = 5.0,
+    magnitude_step_db: float = 1.0,
+) -> tuple[FrequencyResponse, SchurLoop]:  # fmt: skip
+    """:func:`frequency_response` and the :class:`SchurLoop` it evaluated (no second Schur
+    form for the refinement of the crossings; ``A``'s eigenvalues computed once)."""
+    poles = np.linalg.eigvals(loop.A)
+    lo, hi = default_frequency_range(loop, poles)
     omega_min = lo if omega_min is None else float(omega_min)
     omega_max = hi if omega_max is None else float(omega_max)
     check_frequency_range(omega_min, omega_max)
@@ -304,12 +329,12 @@ def frequency_response(
     grid = np.logspace(
         np.log10(omega_min), np.log10(omega_max), max(int(points_per_decade * decades), 16) + 1
     )
-    features = np.concatenate([np.linalg.eigvals(loop.A), loop_zeros(loop)])
+    features = np.concatenate([poles, loop_zeros(loop)])
     clusters = [grid]
     for p in features:
         if p.imag > 0.0 and omega_min < p.imag < omega_max:
             width = max(abs(p.real), 1e-6 * p.imag)
-            cluster = p.imag + width * np.sinh(np.linspace(-5.0, 5.0, 41))
+            cluster = p.imag + width * _CLUSTER
             clusters.append(cluster[(cluster > omega_min) & (cluster < omega_max)])
     omega = np.unique(np.concatenate(clusters))
     response = evaluate(1j * omega)
@@ -328,7 +353,7 @@ def frequency_response(
         response = np.concatenate([response, evaluate(1j * mid)])
         order = np.argsort(omega)
         omega, response = omega[order], response[order]
-    return FrequencyResponse(omega=omega, response=response)
+    return FrequencyResponse(omega=omega, response=response), evaluate
 
 
 def loop_zeros(loop: OpenLoop) -> np.ndarray:
@@ -367,4 +392,5 @@ __all__ = [
     "loop_zeros",
     "open_loop",
     "pole_frequencies",
+    "response_and_evaluator",
 ]

@@ -31,12 +31,21 @@ if TYPE_CHECKING:
 
 
 def _shapes(modes: ModalResult, stations: FloatArray) -> tuple[FloatArray, FloatArray]:
+    return _shape(modes, stations), _slope(modes, stations)
+
+
+def _shape(modes: ModalResult, stations: FloatArray) -> FloatArray:
     n = modes.n_bending
     if n == 0 or stations.size == 0:
-        return np.zeros((n, stations.size)), np.zeros((n, stations.size))
-    phi = np.asarray(modes.bending_shape(stations), dtype=float).reshape(n, stations.size)
-    slope = np.asarray(modes.bending_slope(stations), dtype=float).reshape(n, stations.size)
-    return phi, slope
+        return np.zeros((n, stations.size))
+    return np.asarray(modes.bending_shape(stations), dtype=float).reshape(n, stations.size)
+
+
+def _slope(modes: ModalResult, stations: FloatArray) -> FloatArray:
+    n = modes.n_bending
+    if n == 0 or stations.size == 0:
+        return np.zeros((n, stations.size))
+    return np.asarray(modes.bending_slope(stations), dtype=float).reshape(n, stations.size)
 
 
 def pitch_aero_matrix(modes: ModalResult, aero: AeroResult | None, speed: float) -> FloatArray:
@@ -72,6 +81,7 @@ def pitch_airframe(
     sensor_station: float | None = None,
     control_channel: str = "pitch",
     thrust: ThrustTerms | None = None,
+    aero_matrix: FloatArray | None = None,
 ) -> Airframe:
     """The open pitch-plane airframe at speed ``speed`` (m/s).
 
@@ -93,6 +103,9 @@ def pitch_airframe(
         generalised stiffness, offset moment, follower force, flight-path term and gimbals,
         all in ``A0``
         (none scales with the dynamic pressure). See docs/thrust.md.
+    aero_matrix : ndarray, optional
+        ``pitch_aero_matrix(modes, aero, speed)`` when already computed (a study reuses it
+        while the shapes, the CG and the aerodynamics are unchanged); computed otherwise.
     """
     if not speed > 0.0:
         raise ValueError(f"speed = {speed!r}: the flight speed must be positive (m/s)")
@@ -111,7 +124,7 @@ def pitch_airframe(
     A0[izd, iz] = -np.diag(w**2)
     A0[izd, izd] = -np.diag(2.0 * mu * w)
 
-    Q = pitch_aero_matrix(modes, aero, u)
+    Q = pitch_aero_matrix(modes, aero, u) if aero_matrix is None else aero_matrix
     A1 = np.zeros((nx, nx))
     A1[0, :] = -Q[0] / (m * u)
     A1[1, :] = -Q[1] / inertia
@@ -120,7 +133,7 @@ def pitch_airframe(
     control = np.zeros(nx)
     if aero is not None:
         for c in aero.control_inputs(control_channel):
-            phi_c, _ = _shapes(modes, np.array([c.station]))
+            phi_c = _shape(modes, np.array([c.station]))
             control[0] += -c.effectiveness / (m * u)
             control[1] += (modes.cg_station - c.station) * c.effectiveness / inertia
             control[izd] += -phi_c[:, 0] * c.effectiveness / M
@@ -133,14 +146,14 @@ def pitch_airframe(
         if thrust.gimbals:
             static_control = np.zeros(nx)
             for g in thrust.gimbals:  # a lateral force T delta in the lift sense, like a fin
-                phi_g, _ = _shapes(modes, np.array([g.station]))
+                phi_g = _shape(modes, np.array([g.station]))
                 static_control[0] += -thrust.thrust / (m * u)
                 static_control[1] += (modes.cg_station - g.station) * thrust.thrust / inertia
                 static_control[izd] += -phi_g[:, 0] * thrust.thrust / M
 
     sensor_row = None
     if sensor_station is not None:
-        _, slope_r = _shapes(modes, np.array([float(sensor_station)]))
+        slope_r = _slope(modes, np.array([float(sensor_station)]))
         sensor_row = np.zeros(nx)
         sensor_row[1] = 1.0
         sensor_row[izd] = slope_r[:, 0]
@@ -196,6 +209,7 @@ def build_pitch_model(
     control_channel: str = "pitch",
     thrust: ThrustTerms | None = None,
     fins: tuple[FlexibleFin, ...] = (),
+    aero_matrix: FloatArray | None = None,
 ) -> ChannelModel:
     """The pitch channel ``A0 + qbar*A1`` (closed loop when ``loop`` is given).
 
@@ -213,6 +227,8 @@ def build_pitch_model(
     fins : tuple of FlexibleFin
         Flexible fin sets (:mod:`servoelastic.model.fin_channels`): their pitch patterns'
         modes join the airframe at ``flight.mach``.
+    aero_matrix : ndarray, optional
+        :func:`pitch_aero_matrix` if already computed (:func:`pitch_airframe`).
 
     Returns
     -------
@@ -227,6 +243,7 @@ def build_pitch_model(
         None if loop is None else loop.sensor_station,
         control_channel=control_channel,
         thrust=thrust,
+        aero_matrix=aero_matrix,
     )
     if fins:
         from servoelastic.model.fin_channels import couple_pitch

@@ -1,0 +1,216 @@
+"""``scipy.linalg.eig(A, left=True, right=True)`` of a small real matrix, without its
+per-call overhead, to the bit.
+
+Newton's method on an axis crossing (:func:`servoelastic.stability.exact._newton`) needs
+the eigenvalues and one left and one right eigenvector of a 10-20 state matrix, five times
+per crossing. ``scipy.linalg.eig`` spends more than half of such a call outside LAPACK
+(validation, the workspace query, and a Python loop that unpacks every complex pair of
+eigenvectors, of which one is used): measured 151 us against 64 us for its ``dgeev`` on
+15 states (one BLAS thread). :func:`eig_lr` calls the same LAPACK routine with the same
+workspace and unpacks only the columns asked for, the way scipy unpacks them, so values
+and vectors are scipy's bit for bit (``tests/unit/test_stability_eigen.py``).
+:func:`svd_full` does the same for the structural deflation's SVDs.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cache
+
+import numpy as np
+from scipy.linalg import lapack
+
+from servoelastic.vehicle import FloatArray
+
+_GEEV, _GEEV_LWORK = lapack.get_lapack_funcs(("geev", "geev_lwork"), (np.zeros((1, 1)),))
+_GESDD, _GESDD_LWORK = lapack.get_lapack_funcs(("gesdd", "gesdd_lwork"), (np.zeros((1, 1)),))
+
+
+@cache
+def _lwork(n: int, left: bool) -> int:
+    # scipy's workspace: the LAPACK query, truncated to an integer (float64)
+    work, info = _GEEV_LWORK(n, compute_vl=int(left), compute_vr=1)
+    if info != 0:  # pragma: no cover - LAPACK refuses only a negative size
+        raise ValueError(f"dgeev workspace query failed (info={info})")
+    return int(work.real)
+
+
+@dataclass(frozen=True)
+class Eigen:
+    """Eigenvalues of a real matrix and LAPACK's packed real eigenvectors.
+
+    Attributes
+    ----------
+    values : ndarray of complex, shape (n,)
+        As ``scipy.linalg.eig`` returns them (1/s for a state matrix).
+    packed_left, packed_right : ndarray, shape (n, n)
+        ``dgeev``'s real eigenvectors (a complex pair as its real and imaginary columns);
+        ``packed_left`` is empty when left vectors were not computed.
+    """
+
+    values: np.ndarray
+    packed_left: FloatArray
+    packed_right: FloatArray
+
+    def left(self, k: int) -> np.ndarray:
+        """Left eigenvector ``k``, equal to column ``k`` of scipy's ``vl``."""
+        return _column(self.values, self.packed_left, k)
+
+    def right(self, k: int) -> np.ndarray:
+        """Right eigenvector ``k``, equal to column ``k`` of scipy's ``vr``."""
+        return _column(self.values, self.packed_right, k)
+
+
+def eig_lr(A: FloatArray, left: bool = True) -> Eigen:
+    """Eigenvalues and eigenvectors of the real square ``A`` by LAPACK ``dgeev``, as
+    ``scipy.linalg.eig(A, left=left, right=True)`` computes them.
+
+    Raises
+    ------
+    ValueError
+        For a matrix that is not finite, or when ``dgeev`` does not converge.
+    """
+    a = np.asarray_chkfinite(A, dtype=float)
+    n = a.shape[0]
+    wr, wi, vl, vr, info = _GEEV(
+        a, lwork=_lwork(n, left), compute_vl=int(left), compute_vr=1, overwrite_a=False
+    )
+    if info != 0:
+        raise ValueError(f"eig algorithm (geev) did not converge (info={info})")
+    return Eigen(values=wr + 1j * wi, packed_left=vl, packed_right=vr)
+
+
+_GGEV = lapack.get_lapack_funcs("ggev", (np.zeros((1, 1)),))
+
+
+@dataclass(frozen=True)
+class PencilEigen:
+    """Generalised eigenvalues of a real pencil and LAPACK's packed eigenvectors.
+
+    Attributes
+    ----------
+    values : ndarray of complex, shape (n,)
+        ``alpha / beta`` as ``scipy.linalg.eig(A, B)`` returns them (``inf`` for
+        ``beta = 0``, ``nan`` for ``alpha = beta = 0``).
+    packed_left, packed_right : ndarray, shape (n, n)
+        ``dggev``'s real eigenvectors, not normalised.
+    """
+
+    values: np.ndarray
+    packed_left: FloatArray
+    packed_right: FloatArray
+
+    def left(self, chosen: np.ndarray) -> np.ndarray:
+        """``vl[:, chosen]`` of scipy's ``vl`` (``chosen`` a boolean mask): unpacked, the
+        chosen columns of unit 2-norm, laid out as scipy's (Fortran order)."""
+        return _chosen(self.values, self.packed_left, chosen)
+
+    def right(self, chosen: np.ndarray) -> np.ndarray:
+        """``vr[:, chosen]`` of scipy's ``vr``."""
+        return _chosen(self.values, self.packed_right, chosen)
+
+
+def _chosen(values: np.ndarray, packed: FloatArray, chosen: np.ndarray) -> np.ndarray:
+    import scipy.linalg
+
+    vectors = _unpacked(values, packed)
+    for k in np.flatnonzero(chosen):
+        # scipy's own in-place division of the column by its BLAS 2-norm
+        vectors[:, k] /= scipy.linalg.norm(vectors[:, k])
+    return vectors[:, chosen]
+
+
+def _unpacked(values: np.ndarray, packed: FloatArray) -> np.ndarray:
+    """scipy's ``_make_complex_eigvecs(values, packed)`` (every column at once): LAPACK's
+    real vectors when every eigenvalue is real, else complex, a pair ``j, j + 1`` being
+    ``packed[:, j] +- 1j packed[:, j + 1]``; the same layout (``np.array`` keeps Fortran)."""
+    imag = values.imag
+    if np.all(imag == 0.0):
+        return np.array(packed)
+    start = (imag > 0.0) | np.append(imag[1:] < 0.0, False)  # scipy's mask
+    if np.any(start[:-1] & start[1:]):  # pragma: no cover - not LAPACK's order
+        raise ValueError("eigenvalues not in conjugate pairs")
+    pairs = np.flatnonzero(start)
+    out = np.array(packed, dtype=complex)
+    out.imag[:, pairs] = packed[:, pairs + 1]
+    out[:, pairs + 1] = np.conj(out[:, pairs])
+    return out
+
+
+def pencil_eig_lr(A: FloatArray, B: FloatArray) -> PencilEigen:
+    """``scipy.linalg.eig(A, B, left=True, right=True)`` of a real pencil by the same
+    ``dggev`` call and workspace query, the eigenvectors unpacked and normalised only for
+    the columns asked for (scipy normalises every column in a Python loop: 0.41 ms against
+    0.04 ms for ``dggev`` at 15 states), to the bit (``tests/unit/test_stability_eigen.py``).
+
+    Raises
+    ------
+    ValueError
+        For matrices that are not finite, or when ``dggev`` fails.
+    """
+    a = np.asarray_chkfinite(A, dtype=float)
+    b = np.asarray_chkfinite(B, dtype=float)
+    query = _GGEV(a, b, lwork=-1)
+    lwork = query[-2][0].real.astype(np.int_)
+    alphar, alphai, beta, vl, vr, _, info = _GGEV(a, b, 1, 1, lwork, 0, 0)
+    if info != 0:
+        raise ValueError(f"generalized eig algorithm (ggev) failed (info={info})")
+    alpha = alphar + 1j * alphai
+    # scipy's _make_eigvals: alpha / beta, inf where beta = 0, nan where both are
+    values = np.empty_like(alpha)
+    alpha_zero, beta_zero = alpha == 0, beta == 0
+    values[~beta_zero] = alpha[~beta_zero] / beta[~beta_zero]
+    values[~alpha_zero & beta_zero] = np.inf
+    both = alpha_zero & beta_zero
+    values[both] = np.nan if np.all(alpha.imag == 0) else complex(np.nan, np.nan)
+    return PencilEigen(values=values, packed_left=vl, packed_right=vr)
+
+
+@cache
+def _svd_lwork(m: int, n: int) -> int:
+    work, info = _GESDD_LWORK(m, n, compute_uv=1, full_matrices=1)
+    if info != 0:  # pragma: no cover - LAPACK refuses only a negative size
+        raise ValueError(f"dgesdd workspace query failed (info={info})")
+    return int(work.real)
+
+
+def svd_full(M: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """``scipy.linalg.svd(M, full_matrices=True)`` of a real nonempty matrix by the same
+    ``dgesdd`` call and workspace, to the bit (30 us less per call; the structural
+    deflation makes four or more per channel).
+
+    Raises
+    ------
+    ValueError
+        For a matrix that is not finite, or when ``dgesdd`` does not converge.
+    """
+    a = np.asarray_chkfinite(M, dtype=float)
+    u, s, vt, info = _GESDD(
+        a, compute_uv=1, lwork=_svd_lwork(*a.shape), full_matrices=1, overwrite_a=False
+    )
+    if info != 0:
+        raise ValueError(f"SVD did not converge (dgesdd info={info})")
+    return u, s, vt
+
+
+def _column(values: np.ndarray, packed: FloatArray, k: int) -> np.ndarray:
+    """Column ``k`` of scipy's ``_make_complex_eigvecs(values, packed)``: real when every
+    eigenvalue is real (scipy then returns LAPACK's real vectors), else complex, a pair
+    ``j, j + 1`` (``Im values[j] > 0``) being ``packed[:, j] +- 1j packed[:, j + 1]``."""
+    imag = values.imag
+    if np.all(imag == 0.0):
+        return np.array(packed[:, k])
+    n = values.size
+    pair_start = (imag > 0.0) | np.append(imag[1:] < 0.0, False)  # scipy's mask
+    if np.any(pair_start[:-1] & pair_start[1:]):  # pragma: no cover - not LAPACK's order
+        raise ValueError("eigenvalues not in conjugate pairs")
+    out = np.array(packed[:, k], dtype=complex)
+    if pair_start[k] and k + 1 < n:
+        out.imag = packed[:, k + 1]
+    elif k > 0 and pair_start[k - 1]:
+        out.real = packed[:, k - 1]
+        out.imag = -packed[:, k]
+    return out
+
+
+__all__ = ["Eigen", "PencilEigen", "eig_lr", "pencil_eig_lr", "svd_full"]
