@@ -12,8 +12,9 @@ Prints (no assertions, not a test), for the bundled example (or ``--example boos
   its first render in this process (``cold``: what ``servoelastic run`` pays; the first
   figure also the font cache and the plot modules' imports), then, best of ``--repeats``,
   building the figure (``build``: the plot function), drawing it (``draw``: the save less
-  the PNG encoding) and encoding the PNG (``png``: the drawn canvas encoded once more with
-  the options ``render`` uses), the PNG's size and its lines, collections and texts;
+  the PNG encoding) and encoding the PNG (``png``: the drawn canvas encoded once more as
+  ``render`` encodes it: ``plot.png.encode_png``, or Pillow on older trees), the PNG's size
+  and its lines, collections and texts;
 - the full garbage collections during the cold pass and their CPU time (with the objects
   alive before it frozen, as ``render_all`` does, on trees that do);
 - the sums, and all the figures once more through :func:`plot.render.render` (build and
@@ -136,6 +137,11 @@ def main() -> None:
     png_options = {"format": "png", **getattr(render_module, "PNG_OPTIONS", {})}
     from matplotlib.backends.backend_agg import FigureCanvasAgg
 
+    try:  # the figures' own PNG encoder, where the tree has it
+        from servoelastic.plot.png import encode_png as encoder
+    except ImportError:
+        encoder = None
+
     def save(figure: object, path: Path) -> None:
         saver = getattr(render_module, "save", None)
         if saver is None:  # before the PNG options: savefig at the default compression
@@ -205,7 +211,10 @@ def main() -> None:
                     save(figure, path)  # one draw, then the PNG
                     t2 = time.process_time()
                 # the PNG alone: the drawn canvas encoded again, as render() encodes it
-                image.imsave(io.BytesIO(), figure.canvas.buffer_rgba(), **png_options)
+                if encoder is None:  # before plot.png: Pillow through matplotlib
+                    image.imsave(io.BytesIO(), figure.canvas.buffer_rgba(), **png_options)
+                else:
+                    encoder(figure.canvas.buffer_rgba(), render_module.DPI)
                 t3 = time.process_time()
                 encode = t3 - t2
                 best = [min(best[0], t1 - t0), min(best[1], t2 - t1 - encode), min(best[2], encode)]

@@ -33,9 +33,11 @@ if TYPE_CHECKING:
 #: 100 dpi (text layout, not rasterising, is most of it: ``benchmarks/bench_figures.py``).
 DPI = 120
 
-#: PNG encoding options: zlib level 1 instead of Pillow's 6 (matplotlib copies the dict):
-#: the encoding of a run's figures takes about a quarter less CPU for files about 9 %
-#: larger (``benchmarks/bench_figures.py``).
+#: PNG encoding options of ``savefig`` (matplotlib copies the dict), for callers that save
+#: a figure through matplotlib; :func:`save` encodes the pixels itself
+#: (:func:`servoelastic.plot.png.encode_png`: unfiltered rows, zlib level 2), which takes
+#: about a third of Pillow's time at zlib level 1 here, for the same pixels
+#: (``benchmarks/bench_figures.py``).
 PNG_OPTIONS: Mapping[str, Any] = MappingProxyType({"pil_kwargs": {"compress_level": 1}})
 
 #: rcParams for the figures :func:`render` draws. ``axes.titley`` fixed at 1 (matplotlib's
@@ -95,13 +97,22 @@ def render(job: FigureJob, directory: str | Path) -> str:
 
 
 def save(figure: Figure, path: str | Path) -> None:
-    """Write ``figure`` as a PNG at :data:`DPI` with :data:`PNG_OPTIONS`, on an Agg canvas
-    attached directly (no pyplot, no backend switch inside ``savefig``)."""
+    """Write ``figure`` as a PNG at :data:`DPI`: drawn on an Agg canvas attached directly
+    (no pyplot, no backend switch), its pixels encoded by
+    :func:`servoelastic.plot.png.encode_png` (the same pixels as ``savefig``, with its
+    ``Software`` text and resolution)."""
+    from matplotlib import __version__
     from matplotlib.backends.backend_agg import FigureCanvasAgg
 
-    if not isinstance(figure.canvas, FigureCanvasAgg):
-        FigureCanvasAgg(figure)
-    figure.savefig(path, dpi=DPI, **PNG_OPTIONS)
+    from servoelastic.plot.png import encode_png
+
+    canvas = figure.canvas
+    if not isinstance(canvas, FigureCanvasAgg):
+        canvas = FigureCanvasAgg(figure)
+    figure.set_dpi(DPI)
+    canvas.draw()
+    software = f"Matplotlib version{__version__}, https://matplotlib.org/"
+    Path(path).write_bytes(encode_png(canvas.buffer_rgba(), DPI, software))
 
 
 def usable_cpus() -> int:
