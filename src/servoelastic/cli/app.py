@@ -30,43 +30,53 @@ def _root(
     """Aeroservoelastic stability of slender flight vehicles."""
 
 
-def _register() -> None:
-    # Each subcommand module defines ``command``; importing them here (not at package
-    # import) keeps ``import servoelastic`` free of CLI and plotting imports. Once only:
-    # each call would add every command again (and each invocation would then search a
-    # longer command table; the tests call it once per module).
-    if app.registered_commands:
-        return
-    from servoelastic.cli import (
-        aero,
-        atmosphere,
-        fins,
-        import_ork,
-        loads,
-        margins,
-        model,
-        modes,
-        response,
-        run,
-        stability,
-        study,
-    )
+#: The subcommands in the order ``--help`` lists them, each with its module in
+#: ``servoelastic.cli`` (which defines ``command``; its docstring is the command's help).
+COMMANDS: dict[str, str] = {
+    "run": "run",
+    "modes": "modes",
+    "aero": "aero",
+    "model": "model",
+    "margins": "margins",
+    "stability": "stability",
+    "atmosphere": "atmosphere",
+    "import-ork": "import_ork",
+    "study": "study",
+    "fins": "fins",
+    "loads": "loads",
+    "response": "response",
+}
 
-    app.command("run", help=run.__doc__)(run.command)
-    app.command("modes", help=modes.__doc__)(modes.command)
-    app.command("aero", help=aero.__doc__)(aero.command)
-    app.command("model", help=model.__doc__)(model.command)
-    app.command("margins", help=margins.__doc__)(margins.command)
-    app.command("stability", help=stability.__doc__)(stability.command)
-    app.command("atmosphere", help=atmosphere.__doc__)(atmosphere.command)
-    app.command("import-ork", help=import_ork.__doc__)(import_ork.command)
-    app.command("study", help=study.__doc__)(study.command)
-    app.command("fins", help=fins.__doc__)(fins.command)
-    app.command("loads", help=loads.__doc__)(loads.command)
-    app.command("response", help=response.__doc__)(response.command)
+
+def _register(only: str | None = None) -> None:
+    """Add the subcommands to :data:`app`: all of them, or with ``only`` (a name in
+    :data:`COMMANDS`) that one alone, so a run imports no other command's module.
+
+    Each subcommand module is imported here (not at package import), which keeps ``import
+    servoelastic`` free of CLI and plotting imports. A command is added once only: each
+    call would add it again (and each invocation would then search a longer command
+    table; the tests call this once per module). A later call adds the missing ones, in
+    the order of :data:`COMMANDS`.
+    """
+    import importlib
+
+    names = [only] if only in COMMANDS else list(COMMANDS)
+    present = {info.name for info in app.registered_commands}
+    for name in names:
+        if name not in present:
+            module = importlib.import_module(f"servoelastic.cli.{COMMANDS[name]}")
+            app.command(name, help=module.__doc__)(module.command)
+    order = list(COMMANDS)
+    app.registered_commands.sort(key=lambda info: order.index(str(info.name)))
 
 
 def run_app() -> None:
-    """Register the subcommands and run the command table (no signal handling)."""
-    _register()
+    """Register the subcommands and run the command table (no signal handling): only the
+    one named on the command line, when it names one (``servoelastic run ...``: the other
+    commands' modules are not imported); every one otherwise (``--help``, ``--version``,
+    no or an unknown command)."""
+    import sys
+
+    first = sys.argv[1] if len(sys.argv) > 1 else None
+    _register(first)
     app()
