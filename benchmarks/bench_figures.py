@@ -18,7 +18,10 @@ Prints (no assertions, not a test), for the bundled example (or ``--example boos
 - the full garbage collections during the cold pass and their CPU time (with the objects
   alive before it frozen, as ``render_all`` does, on trees that do);
 - the sums, and all the figures once more through :func:`plot.render.render` (build and
-  save in one call, as a run does).
+  save in one call, as a run does);
+- where the drawing goes: one more warm pass with matplotlib's text drawing and measuring,
+  tick update, creation and drawing, legend drawing and its ``loc="best"`` search timed
+  (:data:`PARTS`; the shares overlap).
 
 Old trees (before ``plot.render.save``) are measured too: ``savefig`` at the default PNG
 compression, so the script can compare a ``git archive`` of an earlier commit.
@@ -32,6 +35,7 @@ Run: ``python benchmarks/bench_figures.py [--repeats N] [--example boost]``.
 from __future__ import annotations
 
 import argparse
+import functools
 import gc
 import importlib
 import io
@@ -40,7 +44,9 @@ import subprocess
 import sys
 import tempfile
 import time
+from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
 RUN_SNIPPET = """
 import runpy, sys, time
@@ -238,6 +244,62 @@ def main() -> None:
                 render(job, tmp)
             best_total = min(best_total, time.process_time() - start)
         print(f"\nall {len(jobs)} figures through plot.render.render: {best_total:.3f} s CPU")
+        parts(jobs, tmp, render)
+
+
+#: matplotlib functions whose CPU :func:`parts` reports (module, class, method, what).
+PARTS = (
+    ("matplotlib.backends.backend_agg", "RendererAgg", "draw_text", "Agg text drawing"),
+    ("matplotlib.axis", "Axis", "_update_ticks", "tick update (locate, format, create)"),
+    ("matplotlib.axis", "Axis", "_get_tick", "tick creation"),
+    ("matplotlib.axis", "Tick", "draw", "tick drawing"),
+    ("matplotlib.legend", "Legend", "draw", "legend drawing"),
+    ("matplotlib.legend", "Legend", "_find_best_position", "legend loc='best' search"),
+    (
+        "matplotlib.backends.backend_agg",
+        "RendererAgg",
+        "get_text_width_height_descent",
+        "Agg text measuring",
+    ),
+)
+
+
+def parts(jobs: list[Any], directory: str, render: Callable[..., str]) -> None:
+    """One more warm pass of every figure with :data:`PARTS` wrapped by CPU timers: the
+    share of each (they overlap: a tick's drawing includes its label's text)."""
+    spent: dict[str, float] = {}
+    originals = []
+
+    def timed(what: str, function: Callable[..., Any]) -> Callable[..., Any]:
+        @functools.wraps(function)  # keeps matplotlib's markers (e.g. rasterization)
+        def wrapper(*args: Any, **kwargs: Any) -> Any:
+            start = time.process_time()
+            try:
+                return function(*args, **kwargs)
+            finally:
+                spent[what] = spent.get(what, 0.0) + time.process_time() - start
+
+        return wrapper
+
+    for module, owner, name, what in PARTS:
+        cls = getattr(importlib.import_module(module), owner)
+        if hasattr(cls, name):
+            originals.append((cls, name, cls.__dict__.get(name)))
+            setattr(cls, name, timed(what, getattr(cls, name)))
+    try:
+        start = time.process_time()
+        for job in jobs:
+            render(job, directory)
+        total = time.process_time() - start
+    finally:
+        for cls, name, original in originals:
+            if original is None:
+                delattr(cls, name)
+            else:
+                setattr(cls, name, original)
+    print(f"\nwhere the drawing goes (one more warm pass, {total:.3f} s CPU; shares overlap):")
+    for what, cpu in sorted(spent.items(), key=lambda item: -item[1]):
+        print(f"  {what:40s} {cpu:7.3f} s {cpu / total:6.1%}")
 
 
 if __name__ == "__main__":
