@@ -5,7 +5,6 @@ markers as lines, and :func:`plot.render.render` writing a complete PNG."""
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 import pytest
@@ -85,6 +84,7 @@ def test_render_writes_a_png_of_the_figure(tmp_path: Path) -> None:
 def test_envelope_markers_carry_every_crossing() -> None:
     """Each crossing is one marker point, by kind and onset, at its Mach and dynamic
     pressure (kPa) and altitude (km); one below sea level sits at 0 km as a down-triangle."""
+    from typing import Any
 
     from servoelastic.flight.envelope import Envelope, EnvelopeMach, MatchedCrossing, MatchedPoint
     from servoelastic.plot.envelope import envelope_figure
@@ -132,9 +132,9 @@ def test_render_all_unfreezes_the_garbage_collector(tmp_path: Path) -> None:
     seen: list[int] = []
     real = render_module.render
 
-    def spy(job: FigureJob, directory: str | Path, *shared: Any) -> str:
+    def spy(job: FigureJob, directory: str | Path) -> str:
         seen.append(gc.get_freeze_count())
-        return real(job, directory, *shared)
+        return real(job, directory)
 
     with pytest.MonkeyPatch.context() as patch:
         patch.setattr(render_module, "render", spy)

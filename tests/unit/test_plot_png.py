@@ -58,29 +58,3 @@ def test_a_figure_is_written_with_the_pixels_savefig_writes(tmp_path: Path) -> N
 def test_not_rgba_is_refused() -> None:
     with pytest.raises(ValueError, match="RGBA"):
         encode_png(np.zeros((4, 4, 3), dtype=np.uint8), 120)
-
-
-def _figure(value: float, transparent: bool = False) -> Figure:
-    figure = Figure(figsize=(2.0, 1.5))
-    if transparent:
-        figure.patch.set_alpha(0.0)
-    axes = figure.add_subplot()
-    axes.plot([0.0, 1.0], [0.0, value], label=f"line to {value}")
-    axes.legend()
-    axes.set_ylabel("damping ratio")
-    return figure
-
-
-def test_a_shared_renderer_draws_the_pixels_of_a_fresh_one(tmp_path: Path) -> None:
-    """Figures of one size drawn on one cleared renderer (as render_all does) are the
-    pictures each draws alone, also where the figure leaves pixels transparent (what the
-    earlier figure drew there must not show through)."""
-    renderers: dict[object, object] = {}
-    first, second = _figure(1.0), _figure(-2.0, transparent=True)
-    save(first, tmp_path / "first.png", renderers)
-    save(second, tmp_path / "second.png", renderers)
-    assert second.canvas.renderer is first.canvas.renderer  # type: ignore[attr-defined]
-    save(_figure(-2.0, transparent=True), tmp_path / "alone.png")
-    with Image.open(tmp_path / "second.png") as shared, Image.open(tmp_path / "alone.png") as alone:
-        np.testing.assert_array_equal(np.asarray(shared), np.asarray(alone))
-        assert np.asarray(alone)[..., 3].min() == 0  # the transparency is tested

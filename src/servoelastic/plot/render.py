@@ -85,29 +85,22 @@ class FigureJob:
     kwargs: Mapping[str, Any] = field(default_factory=dict)
 
 
-def render(job: FigureJob, directory: str | Path, renderers: dict[Any, Any] | None = None) -> str:
-    """Build ``job``'s figure, save it as ``directory / job.file`` and return the file name
-    (``renderers``: as :func:`save`)."""
+def render(job: FigureJob, directory: str | Path) -> str:
+    """Build ``job``'s figure, save it as ``directory / job.file`` and return the file name."""
     from matplotlib import rc_context
 
     module, name = job.builder.split(":")
     with rc_context(dict(RC_PARAMS)):  # type: ignore[arg-type]  # keys: rcParams names
         figure = getattr(importlib.import_module(module), name)(*job.args, **dict(job.kwargs))
-        save(figure, Path(directory) / job.file, renderers)
+        save(figure, Path(directory) / job.file)
     return job.file
 
 
-def save(figure: Figure, path: str | Path, renderers: dict[Any, Any] | None = None) -> None:
+def save(figure: Figure, path: str | Path) -> None:
     """Write ``figure`` as a PNG at :data:`DPI`: drawn on an Agg canvas attached directly
     (no pyplot, no backend switch), its pixels encoded by
     :func:`servoelastic.plot.png.encode_png` (the same pixels as ``savefig``, with its
-    ``Software`` text and resolution).
-
-    ``renderers``, when given, holds the Agg renderers of earlier figures by pixel size and
-    dpi: a figure of a size drawn before is drawn on that renderer (the canvas clears it
-    first), so matplotlib's text measurements (cached per renderer) are reused; the same
-    pixels.
-    """
+    ``Software`` text and resolution)."""
     from matplotlib import __version__
     from matplotlib.backends.backend_agg import FigureCanvasAgg
 
@@ -117,13 +110,7 @@ def save(figure: Figure, path: str | Path, renderers: dict[Any, Any] | None = No
     if not isinstance(canvas, FigureCanvasAgg):
         canvas = FigureCanvasAgg(figure)
     figure.set_dpi(DPI)
-    if renderers is not None:
-        key = (*canvas.get_width_height(physical=True), figure.dpi)
-        if key in renderers:  # FigureCanvasAgg.draw clears it before drawing
-            canvas.renderer, canvas._lastKey = renderers[key], key
     canvas.draw()
-    if renderers is not None:
-        renderers[(*canvas.get_width_height(physical=True), figure.dpi)] = canvas.renderer
     software = f"Matplotlib version{__version__}, https://matplotlib.org/"
     Path(path).write_bytes(encode_png(canvas.buffer_rgba(), DPI, software))
 
@@ -243,9 +230,8 @@ def _render_here(jobs: Sequence[FigureJob], directory: str | Path) -> list[str]:
     import gc
 
     gc.freeze()
-    renderers: dict[Any, Any] = {}  # by size: see save
     try:
-        return [render(job, directory, renderers) for job in jobs]
+        return [render(job, directory) for job in jobs]
     finally:
         gc.unfreeze()
 
