@@ -14,7 +14,7 @@ with ``PYTHONPATH`` set to the tree's ``src``:
 Make the parent's tree with ``git archive COMMIT src | tar -x -C DIR``.
 
 Run: ``python benchmarks/bench_pair.py figures SRC_A SRC_B [--pairs N]`` or
-``python benchmarks/bench_pair.py run SRC_A SRC_B [--pairs N] [-- --no-plots]``.
+``python benchmarks/bench_pair.py run SRC_A SRC_B [--pairs N] [--run-args="--no-plots"]``.
 """
 
 from __future__ import annotations
@@ -73,13 +73,14 @@ def main() -> None:
     parser.add_argument("a", help="tree A's src directory (the parent)")
     parser.add_argument("b", help="tree B's src directory (the change)")
     parser.add_argument("--pairs", type=int, default=6)
-    parser.add_argument("extra", nargs="*", help="after --: arguments of run")
+    parser.add_argument("--run-args", default="", help='arguments of run, e.g. "--no-plots"')
     args = parser.parse_args()
     samples: dict[str, list[float]] = {args.a: [], args.b: []}
     loads = []
+    extra = args.run_args.split()
     for i in range(args.pairs):
         for src in (args.a, args.b) if i % 2 == 0 else (args.b, args.a):
-            cpu = figures_cpu(src) if args.what == "figures" else run_cpu(src, args.extra)
+            cpu = figures_cpu(src) if args.what == "figures" else run_cpu(src, extra)
             samples[src].append(cpu)
             loads.append(os.getloadavg()[0])
     print(f"{args.what}, {args.pairs} pairs, load average {min(loads):.1f}-{max(loads):.1f}")

@@ -4,7 +4,7 @@ Pillow (through matplotlib's ``savefig``) chooses a PNG filter per row by trying
 and that search, not the deflate, is most of its encoding time; a figure is mostly flat
 colour, which deflate compresses well unfiltered. The pixels are written as they are
 (8-bit RGBA, lossless), so the picture is the one ``savefig`` writes; the file is a few per
-cent larger (``benchmarks/bench_figures.py`` prints both; docs/performance.md).
+cent larger (``benchmarks/bench_figures.py`` prints the sizes; docs/performance.md).
 
 PNG structure: W3C, *Portable Network Graphics (PNG) Specification (Third Edition)*: the
 signature, ``IHDR``, ``pHYs`` (pixels per metre), ``tEXt`` ``Software``, ``IDAT`` (zlib
