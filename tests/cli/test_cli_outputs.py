@@ -3,8 +3,9 @@ a problem, every file written atomically with normal permissions, a lock per tar
 
 Tests run as root, whom permission bits do not stop, so a read-only folder is simulated by
 making the creation of files in it fail with EACCES/EROFS (the probe and the writers use
-:func:`tempfile.mkstemp`); a full disk by making ``savefig`` raise ENOSPC. The other cases
-(a path under a regular file, a dangling symbolic link, a name too long) are real.
+:func:`tempfile.mkstemp`); a full disk by making ``savefig`` and ``Path.write_bytes`` (the
+run's figures) raise ENOSPC. The other cases (a path under a regular file, a dangling
+symbolic link, a name too long) are real.
 """
 
 from __future__ import annotations
@@ -145,10 +146,13 @@ def test_full_disk_leaves_nothing_and_keeps_previous_results(
     out.mkdir()
     (out / "results.json").write_text('{"previous": true}')
 
-    def full(self: Figure, *args: object, **kwargs: object) -> None:
+    def full(self: object, *args: object, **kwargs: object) -> None:
         raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
 
+    # the run's figures are written by plot.render.save (Path.write_bytes of the encoded
+    # PNG), other commands' plots by savefig: the disk is full for both
     monkeypatch.setattr(Figure, "savefig", full)
+    monkeypatch.setattr(Path, "write_bytes", full)
     monkeypatch.setattr("servoelastic.plot.render.WORKERS", 1)  # the fault is in this process
     result = invoke("run", "--quiet", "--out", str(out))
     one_error_line(result, "--out", str(out), "No space left on device")
