@@ -12,12 +12,16 @@ Prints (no assertions, not a test), for the bundled example (or ``--example boos
   its first render in this process (``cold``: what ``servoelastic run`` pays; the first
   figure also the font cache and the plot modules' imports), then, best of ``--repeats``,
   building the figure (``build``: the plot function), drawing it (``draw``: the save less
-  the PNG encoding) and encoding the PNG (``png``: the drawn canvas encoded once more with
-  the options ``render`` uses), the PNG's size and its lines, collections and texts;
+  the PNG encoding) and encoding the PNG (``png``: the drawn canvas encoded once more as
+  ``render`` encodes it: ``plot.png.encode_png``, or Pillow on older trees), the PNG's size
+  and its lines, collections and texts;
 - the full garbage collections during the cold pass and their CPU time (with the objects
   alive before it frozen, as ``render_all`` does, on trees that do);
 - the sums, and all the figures once more through :func:`plot.render.render` (build and
-  save in one call, as a run does).
+  save in one call, as a run does);
+- where the drawing goes: one more warm pass with matplotlib's text drawing and measuring,
+  tick update, creation and drawing, legend drawing and its ``loc="best"`` search timed
+  (:data:`PARTS`; the shares overlap).
 
 Old trees (before ``plot.render.save``) are measured too: ``savefig`` at the default PNG
 compression, so the script can compare a ``git archive`` of an earlier commit.
@@ -31,6 +35,7 @@ Run: ``python benchmarks/bench_figures.py [--repeats N] [--example boost]``.
 from __future__ import annotations
 
 import argparse
+import functools
 import gc
 import importlib
 import io
@@ -39,7 +44,9 @@ import subprocess
 import sys
 import tempfile
 import time
+from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
 RUN_SNIPPET = """
 import runpy, sys, time
@@ -136,6 +143,11 @@ def main() -> None:
     png_options = {"format": "png", **getattr(render_module, "PNG_OPTIONS", {})}
     from matplotlib.backends.backend_agg import FigureCanvasAgg
 
+    try:  # the figures' own PNG encoder, where the tree has it
+        from servoelastic.plot.png import encode_png as encoder
+    except ImportError:
+        encoder = None
+
     def save(figure: object, path: Path) -> None:
         saver = getattr(render_module, "save", None)
         if saver is None:  # before the PNG options: savefig at the default compression
@@ -205,7 +217,10 @@ def main() -> None:
                     save(figure, path)  # one draw, then the PNG
                     t2 = time.process_time()
                 # the PNG alone: the drawn canvas encoded again, as render() encodes it
-                image.imsave(io.BytesIO(), figure.canvas.buffer_rgba(), **png_options)
+                if encoder is None:  # before plot.png: Pillow through matplotlib
+                    image.imsave(io.BytesIO(), figure.canvas.buffer_rgba(), **png_options)
+                else:
+                    encoder(figure.canvas.buffer_rgba(), render_module.DPI)
                 t3 = time.process_time()
                 encode = t3 - t2
                 best = [min(best[0], t1 - t0), min(best[1], t2 - t1 - encode), min(best[2], encode)]
@@ -229,6 +244,62 @@ def main() -> None:
                 render(job, tmp)
             best_total = min(best_total, time.process_time() - start)
         print(f"\nall {len(jobs)} figures through plot.render.render: {best_total:.3f} s CPU")
+        parts(jobs, tmp, render)
+
+
+#: matplotlib functions whose CPU :func:`parts` reports (module, class, method, what).
+PARTS = (
+    ("matplotlib.backends.backend_agg", "RendererAgg", "draw_text", "Agg text drawing"),
+    ("matplotlib.axis", "Axis", "_update_ticks", "tick update (locate, format, create)"),
+    ("matplotlib.axis", "Axis", "_get_tick", "tick creation"),
+    ("matplotlib.axis", "Tick", "draw", "tick drawing"),
+    ("matplotlib.legend", "Legend", "draw", "legend drawing"),
+    ("matplotlib.legend", "Legend", "_find_best_position", "legend loc='best' search"),
+    (
+        "matplotlib.backends.backend_agg",
+        "RendererAgg",
+        "get_text_width_height_descent",
+        "Agg text measuring",
+    ),
+)
+
+
+def parts(jobs: list[Any], directory: str, render: Callable[..., str]) -> None:
+    """One more warm pass of every figure with :data:`PARTS` wrapped by CPU timers: the
+    share of each (they overlap: a tick's drawing includes its label's text)."""
+    spent: dict[str, float] = {}
+    originals = []
+
+    def timed(what: str, function: Callable[..., Any]) -> Callable[..., Any]:
+        @functools.wraps(function)  # keeps matplotlib's markers (e.g. rasterization)
+        def wrapper(*args: Any, **kwargs: Any) -> Any:
+            start = time.process_time()
+            try:
+                return function(*args, **kwargs)
+            finally:
+                spent[what] = spent.get(what, 0.0) + time.process_time() - start
+
+        return wrapper
+
+    for module, owner, name, what in PARTS:
+        cls = getattr(importlib.import_module(module), owner)
+        if hasattr(cls, name):
+            originals.append((cls, name, cls.__dict__.get(name)))
+            setattr(cls, name, timed(what, getattr(cls, name)))
+    try:
+        start = time.process_time()
+        for job in jobs:
+            render(job, directory)
+        total = time.process_time() - start
+    finally:
+        for cls, name, original in originals:
+            if original is None:
+                delattr(cls, name)
+            else:
+                setattr(cls, name, original)
+    print(f"\nwhere the drawing goes (one more warm pass, {total:.3f} s CPU; shares overlap):")
+    for what, cpu in sorted(spent.items(), key=lambda item: -item[1]):
+        print(f"  {what:40s} {cpu:7.3f} s {cpu / total:6.1%}")
 
 
 if __name__ == "__main__":
