@@ -108,11 +108,13 @@ def channel_model(
     aero_matrix: FloatArray | None = None,
 ) -> ChannelModel:
     """One channel's model (:func:`_channel_model`); an indefinite coupled mass matrix is
-    refused in one line that gives the plates' rigid inertia to add to the tables."""
+    refused in one line that gives the plates' rigid inertia to add to the tables.
+    ``aero_matrix``: for pitch and yaw, ``pitch_aero_matrix(modes, aero,
+    vehicle.flight.speed)`` if already computed."""
     from servoelastic.model.fin_coupling import IndefiniteFinMass
 
     try:
-        return _channel_model(vehicle, modes, aero, channel)
+        return _channel_model(vehicle, modes, aero, channel, aero_matrix)
     except IndefiniteFinMass as error:
         from servoelastic.model.fin_mass import missing_plates
 
@@ -121,7 +123,11 @@ def channel_model(
 
 
 def _channel_model(
-    vehicle: Vehicle, modes: ModalResult, aero: AeroResult | None, channel: str
+    vehicle: Vehicle,
+    modes: ModalResult,
+    aero: AeroResult | None,
+    channel: str,
+    aero_matrix: FloatArray | None = None,
 ) -> ChannelModel:
     """One channel's model (``"pitch"``, ``"yaw"``, ``"roll"`` or ``"pitch_yaw"``, whose
     model carries the break of the ``analysis.gain_sweep`` loop, else of the pitch loop,
