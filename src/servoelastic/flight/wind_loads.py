@@ -289,6 +289,7 @@ def _with_gusts(
 ) -> WindLoads:
     """``wind`` with the case's gusts applied on top at its largest ``|q alpha_w|``."""
     from servoelastic.analysis.response import analyse_response
+    from servoelastic.response.events import input_at, input_windows
 
     assert vehicle.response is not None
     k = wind.max_q_alpha_index
@@ -306,6 +307,13 @@ def _with_gusts(
     response = analyse_response(point, dynamic_pressure=qbar)
     env = response.moment_envelope
     gust = gust_on_top(wind, env.maximum, env.minimum, qbar, float(wind.speed[k]))
+    # each station's peak named by the gust in progress then (the verdict's reason)
+    when = np.where(
+        np.abs(gust.maximum) >= np.abs(gust.minimum), env.time_of_maximum, env.time_of_minimum
+    )
+    events = response.events
+    windows = input_windows(events.gusts, (), events.speed, response.body_length)
+    gust = replace(gust, event_of_peak=tuple(input_at(windows, float(t)) for t in when))
     notes = [f"gust on top at t = {gust.time:g} s: {w}" for w in response.warnings]
     if wind.rigid:
         notes.append(

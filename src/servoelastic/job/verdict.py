@@ -25,7 +25,10 @@ A channel passes when
   bending_capacity``, every station's margin of safety ``C / (FS |M|peak) - 1`` is not
   negative, and in ``[response.turbulence]`` the rate of exceeding its
   ``bending_moment_level`` is at most ``[requirements] turbulence_exceedance_rate`` when one
-  is given (:mod:`servoelastic.job.verdict_loads`).
+  is given (:mod:`servoelastic.job.verdict_loads`); with ``[response.wind]`` the same
+  margin at every station for the q-alpha loads' peak along the trajectory and, with its
+  ``gust = true``, the wind-plus-gust peak at max ``q alpha``
+  (:mod:`servoelastic.job.verdict_wind`).
 
 The restrained elastic divergence (elastic modes alone at fixed incidence, see
 ``docs/theory.md``, "the two divergences") is reported as a ratio too but not judged: the
@@ -178,8 +181,9 @@ class Verdict:
         Each flexible fin set (:mod:`servoelastic.job.verdict_fins`): one that fails fails
         the vehicle; one not analysed (Mach below 1.2) is not judged, with a note.
     loads : LoadsVerdict or None
-        The response's loads against the capacity (:mod:`servoelastic.job.verdict_loads`);
-        ``None`` without requirements or without a response.
+        The response's and the wind's loads against the capacity
+        (:mod:`servoelastic.job.verdict_loads`); ``None`` without requirements or without a
+        response or wind loads.
     """
 
     passed: bool | None
@@ -221,7 +225,7 @@ def verdict(result: RunResult) -> Verdict:
     if requirements is None:
         passed = None
     else:
-        loads = loads_verdict(result.response, result.turbulence, requirements)
+        loads = loads_verdict(result.response, result.turbulence, requirements, result.wind)
         passed = (
             all(item.passed for item in channels)
             and not any(item.passed is False for item in fins)

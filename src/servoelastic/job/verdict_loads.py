@@ -11,7 +11,9 @@ allowable moment ``C_j`` (``[structure] bending_capacity``)::
 A station where the moment is zero (the free ends) has no margin. Without a capacity the
 loads are not judged (a note says so). In turbulence, the expected rate of exceeding
 ``[response.turbulence] bending_moment_level`` (Rice's formula) is judged only against a
-given ``[requirements] turbulence_exceedance_rate`` (1/s); none is invented.
+given ``[requirements] turbulence_exceedance_rate`` (1/s); none is invented. The wind
+(q-alpha) loads along the trajectory, ``[response.wind]``, are judged by the same rule
+(:mod:`servoelastic.job.verdict_stations`, :mod:`servoelastic.job.verdict_wind`).
 
 Public API: ``event_at(analysis, time) -> str``, ``loads_verdict(...) -> LoadsVerdict``.
 """
@@ -23,11 +25,20 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from servoelastic.response.static import bending_margins
+from servoelastic.job.verdict_stations import (
+    judge_stations,
+    least_margin,
+    stations_dict,
+)
+from servoelastic.job.verdict_stations import (
+    moment_text as _moment,
+)
+from servoelastic.job.verdict_wind import WindVerdict, wind_verdict
 from servoelastic.vehicle import FloatArray, Requirements
 
 if TYPE_CHECKING:
     from servoelastic.analysis.response import ResponseAnalysis, TurbulenceAnalysis
+    from servoelastic.response.wind import WindLoads
 
 #: The note when the case has responses but no ``[structure] bending_capacity``.
 NO_CAPACITY = "no capacity given: loads not judged ([structure] bending_capacity)"
@@ -96,6 +107,9 @@ class LoadsVerdict:
     margin_of_safety : ndarray or None
         ``C / (FS |M|) - 1``; ``inf`` where the moment is zero.
     turbulence : TurbulenceVerdict or None
+    wind : WindVerdict or None
+        The wind (q-alpha) loads along the trajectory judged the same way
+        (:mod:`servoelastic.job.verdict_wind`); ``None`` without ``[response.wind]``.
     reasons : tuple of str
         One line each, why the loads fail (empty when they pass or are not judged).
     notes : tuple of str
@@ -111,49 +125,29 @@ class LoadsVerdict:
     capacity: FloatArray | None = None
     margin_of_safety: FloatArray | None = None
     turbulence: TurbulenceVerdict | None = None
+    wind: WindVerdict | None = None
     reasons: tuple[str, ...] = ()
     notes: tuple[str, ...] = ()
 
     def minimum(self) -> int | None:
         """Index of the station with the least finite margin (``None``: none)."""
-        if self.margin_of_safety is None or not np.any(np.isfinite(self.margin_of_safety)):
-            return None
-        finite = np.where(np.isfinite(self.margin_of_safety), self.margin_of_safety, np.inf)
-        return int(np.argmin(finite))
+        return least_margin(self.margin_of_safety)
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready ``results.json["verdict"]["loads"]`` (m, s, N m; ``inf`` as null)."""
-
-        def listed(values: FloatArray | None) -> list[float | None] | None:
-            if values is None:
-                return None
-            return [float(v) if np.isfinite(v) else None for v in values]
-
-        j = self.minimum()
-        worst = None
-        if j is not None:
-            assert self.margin_of_safety is not None and self.stations is not None
-            assert self.time_of_peak is not None and self.peak_moment is not None
-            assert self.capacity is not None
-            worst = {
-                "value": float(self.margin_of_safety[j]),
-                "station": float(self.stations[j]),
-                "time": float(self.time_of_peak[j]),
-                "event": self.event_of_peak[j],
-                "peak_bending_moment": float(self.peak_moment[j]),
-                "bending_capacity": float(self.capacity[j]),
-            }
         return {
             "pass": self.passed,
             "factor_of_safety": self.factor_of_safety,
-            "stations": listed(self.stations),
-            "peak_bending_moment": listed(self.peak_moment),
-            "time_of_peak": listed(self.time_of_peak),
-            "event_of_peak": list(self.event_of_peak),
-            "bending_capacity": listed(self.capacity),
-            "margin_of_safety": listed(self.margin_of_safety),
-            "minimum_margin_of_safety": worst,
+            **stations_dict(
+                self.stations,
+                self.peak_moment,
+                self.time_of_peak,
+                self.event_of_peak,
+                self.capacity,
+                self.margin_of_safety,
+            ),
             "turbulence": None if self.turbulence is None else self.turbulence.to_dict(),
+            "wind": None if self.wind is None else self.wind.to_dict(),
             "reasons": list(self.reasons),
             "notes": list(self.notes),
         }
@@ -166,29 +160,22 @@ def event_at(analysis: ResponseAnalysis, time: float) -> str:
     (docs/loads.md): when an earlier input has not ended yet its name is added,
     ``"gust 2 (with gust 1)"``. Before every start: ``"none"``.
     """
-    from servoelastic.response.events import input_windows
+    from servoelastic.response.events import input_at, input_windows
 
     events = analysis.events
     windows = input_windows(events.gusts, events.commands, events.speed, analysis.body_length)
-    started = [(start, k, label) for k, (label, start, _) in enumerate(windows) if start <= time]
-    if not started:
-        return "none"
-    _, last, label = max(started)
-    others = [w[0] for k, w in enumerate(windows) if k != last and w[1] <= time <= w[2]]
-    return label if not others else f"{label} (with {', '.join(others)})"
-
-
-def _moment(value: float) -> str:
-    return f"{value / 1e3:.3g} kN m" if abs(value) >= 1e3 else f"{value:.3g} N m"
+    return input_at(windows, time)
 
 
 def loads_verdict(
     analysis: ResponseAnalysis | None,
     turbulence: TurbulenceAnalysis | None,
     requirements: Requirements,
+    wind: WindLoads | None = None,
 ) -> LoadsVerdict | None:
-    """Judge the response's loads (``None`` without a response or turbulence)."""
-    if analysis is None and turbulence is None:
+    """Judge the response's loads and the wind's (``None`` without a response, turbulence
+    or wind loads)."""
+    if analysis is None and turbulence is None and wind is None:
         return None
     factor = requirements.load_factor_of_safety
     reasons: list[str] = []
@@ -201,12 +188,8 @@ def loads_verdict(
         peak = env.magnitude
         when = np.where(upper, env.time_of_maximum, env.time_of_minimum)
         stations = analysis.events.response.stations
-        fields.update(
-            stations=stations,
-            peak_moment=peak,
-            time_of_peak=when,
-            event_of_peak=tuple(event_at(analysis, float(t)) for t in when),
-        )
+        named = tuple(event_at(analysis, float(t)) for t in when)
+        fields.update(stations=stations, peak_moment=peak, time_of_peak=when, event_of_peak=named)
         capacity = analysis.bending_capacity
         if analysis.channel == "roll":
             notes.append(NO_ROLL_LOADS)
@@ -214,33 +197,31 @@ def loads_verdict(
             notes.append(NO_CAPACITY)
         else:
             judged = True
-            # the static loads' rule: a moment below 1e-9 of the peak is a rounded zero
-            _, margin = bending_margins(factor * peak, capacity)
+            where = [f" (t = {t:.3g} s)" for t in when]
+            margin, reason = judge_stations(peak, capacity, factor, stations, where)
             fields.update(capacity=capacity, margin_of_safety=margin)
-            failing = np.flatnonzero(margin < 0.0)
-            if failing.size:
-                j = int(failing[np.argmin(margin[failing])])
-                more = ""
-                if failing.size > 1:
-                    more = (
-                        f"; {failing.size} stations fail, {stations[failing[0]]:.3g} m to "
-                        f"{stations[failing[-1]]:.3g} m"
-                    )
-                reasons.append(
-                    f"{fields['event_of_peak'][j]} bending moment {_moment(peak[j])} at "
-                    f"{stations[j]:.3g} m (t = {when[j]:.3g} s) x {factor:.3g} exceeds the "
-                    f"capacity {_moment(capacity[j])} (margin of safety {margin[j]:.2f}{more})"
-                )
+            j = least_margin(margin)
+            if reason is not None and j is not None:  # a failing margin is finite
+                reasons.append(f"{named[j]} {reason}")
     gusts = None
     if turbulence is not None:
         gusts = _turbulence(turbulence, requirements, reasons, notes)
         judged = judged or gusts is not None
+    reasons = [f"response: {r}" for r in reasons]
+    along = None
+    if wind is not None:
+        along = wind_verdict(wind, factor)
+        if along.passed is None:
+            notes.append(NO_CAPACITY)
+        judged = judged or along.passed is not None
+        reasons += along.reasons
     return LoadsVerdict(
         passed=(not reasons) if judged else None,
         factor_of_safety=factor,
         turbulence=gusts,
-        reasons=tuple(f"response: {r}" for r in reasons),
-        notes=tuple(notes),
+        wind=along,
+        reasons=tuple(reasons),
+        notes=tuple(dict.fromkeys(notes)),
         **fields,
     )
 
@@ -283,6 +264,7 @@ __all__ = [
     "NO_ROLL_LOADS",
     "LoadsVerdict",
     "TurbulenceVerdict",
+    "WindVerdict",
     "event_at",
     "loads_verdict",
 ]

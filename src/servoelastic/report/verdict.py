@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
 from typing import Any
 
@@ -154,8 +155,9 @@ def verdict_line(results: Mapping[str, Any]) -> str:
 
 
 def loads_verdict_blocks(loads: Mapping[str, Any] | None) -> list[Block]:
-    """One paragraph on the response's loads: the least margin of safety with the factor
-    of safety and its result, or why they are not judged (empty without a response)."""
+    """One paragraph on the response's and the wind's loads: the least margin of safety with
+    the factor of safety and its result, or why they are not judged (empty without a
+    response or wind loads)."""
     if not loads:
         return []
     text = []
@@ -169,6 +171,7 @@ def loads_verdict_blocks(loads: Mapping[str, Any] | None) -> list[Block]:
             f"({num(loads['factor_of_safety'])} x {num(worst['peak_bending_moment'])} N m) "
             f"- 1, negative fails: {result}."
         )
+    text += _wind_verdict_text(loads.get("wind"), loads["factor_of_safety"])
     turbulence = loads["turbulence"]
     if turbulence is not None:
         most = turbulence["maximum_exceedance_rate"]
@@ -180,6 +183,36 @@ def loads_verdict_blocks(loads: Mapping[str, Any] | None) -> list[Block]:
         )
     text += [f"Loads: {note}." for note in loads["notes"]]
     return [Paragraph(" ".join(text))] if text else []
+
+
+def _wind_verdict_text(wind: Mapping[str, Any] | None, factor: float) -> list[str]:
+    """The wind's least margin along the trajectory and, with gusts on top, at max q alpha
+    (nothing without a wind or a capacity: the notes say so)."""
+    if not wind or wind["minimum_margin_of_safety"] is None:
+        return []
+    result = {True: "pass", False: "FAIL", None: "not judged"}
+    worst = wind["minimum_margin_of_safety"]
+    j = wind["stations"].index(worst["station"])
+    q_alpha = wind["q_alpha_of_peak"][j] * 180.0 / math.pi / 1e3
+    text = [
+        f"Wind: the least margin of safety along the trajectory is {num(worst['value'], 3)} "
+        f"at {num(worst['station'])} m (t = {num(worst['time'])} s, Mach "
+        f"{num(wind['mach_of_peak'][j], 3)}, q alpha {num(q_alpha, 3)} kPa deg): capacity "
+        f"{num(worst['bending_capacity'])} N m / ({num(factor)} x "
+        f"{num(worst['peak_bending_moment'])} N m) - 1, negative fails: "
+        f"{result[wind['pass']]}."
+    ]
+    gust = wind["gust"]
+    if gust is not None and gust["minimum_margin_of_safety"] is not None:
+        least = gust["minimum_margin_of_safety"]
+        text.append(
+            f"{least['event'].capitalize()} at max q alpha (t = {num(least['time'])} s): "
+            f"the least margin of safety is {num(least['value'], 3)} at "
+            f"{num(least['station'])} m: capacity {num(least['bending_capacity'])} N m / "
+            f"({num(factor)} x {num(least['peak_bending_moment'])} N m) - 1: "
+            f"{result[gust['pass']]}."
+        )
+    return text
 
 
 def fin_verdict_blocks(fins: list[Mapping[str, Any]]) -> list[Block]:

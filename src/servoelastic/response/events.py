@@ -152,6 +152,18 @@ def input_windows(
     return windows
 
 
+def input_at(windows: Sequence[tuple[str, float, float]], time: float) -> str:
+    """The input a peak at ``time`` (s) belongs to, from :func:`input_windows`: the latest to
+    start at or before it, with any earlier one not ended yet added (``"gust 2 (with gust
+    1)"``); ``"none"`` before every start."""
+    started = [(start, k, label) for k, (label, start, _) in enumerate(windows) if start <= time]
+    if not started:
+        return "none"
+    _, last, label = max(started)
+    others = [w[0] for k, w in enumerate(windows) if k != last and w[1] <= time <= w[2]]
+    return label if not others else f"{label} (with {', '.join(others)})"
+
+
 def automatic_duration(
     channel: ChannelModel,
     dynamic_pressure: float,
@@ -284,6 +296,7 @@ __all__ = [
     "automatic_time_step",
     "event_response",
     "fastest_frequency",
+    "input_at",
     "input_windows",
     "last_input_time",
 ]

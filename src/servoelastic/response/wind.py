@@ -149,6 +149,9 @@ class WindGust:
         ``max(|maximum|, |minimum|)``, N m.
     margin_of_safety, bending_utilisation : ndarray or None
         Against the allowable moment.
+    event_of_peak : tuple of str
+        Per station the gust in progress at the gust response's time of ``peak``
+        (``"gust 1"``, :func:`~servoelastic.response.events.input_at`); empty when not named.
     """
 
     time: float
@@ -159,6 +162,7 @@ class WindGust:
     peak: FloatArray
     margin_of_safety: FloatArray | None
     bending_utilisation: FloatArray | None
+    event_of_peak: tuple[str, ...] = ()
 
 
 @dataclass(frozen=True)
