@@ -17,9 +17,9 @@ import pytest
 from servoelastic.case.load import bundled_case_path, load_case
 from servoelastic.flight.wind_loads import analyse_wind
 from servoelastic.job.verdict_loads import NO_CAPACITY, loads_verdict
+from servoelastic.report.response_json import full_document
 from servoelastic.report.results import results_schema
 from servoelastic.report.verdict import loads_verdict_blocks
-from servoelastic.report.response_json import full_document
 
 BOOST = bundled_case_path("boost.toml")
 
