@@ -169,3 +169,19 @@ def test_the_verdict_entry_satisfies_the_schema_and_the_schema_checks_it(case):
         jsonschema.validate(bad, schema)
     with pytest.raises(jsonschema.ValidationError, match="wind"):
         jsonschema.validate({k: v for k, v in judged.items() if k != "wind"}, schema)
+
+
+def test_the_report_gives_the_responses_and_the_winds_results_apart(case):
+    # a passing time response beside a failing wind: each sentence its own result
+    requirements, wind = case
+    _, peak, _ = _peaks(wind)
+    judged = _judge(requirements, wind, 1.4 * peak * 0.9 + 1.0).to_dict()
+    assert judged["pass"] is False
+    judged["minimum_margin_of_safety"] = {
+        "value": 16.1, "station": 2.7, "time": 0.24, "event": "gust 1",
+        "peak_bending_moment": 41.9, "bending_capacity": 1000.0,
+    }  # fmt: skip
+    text = loads_verdict_blocks(judged)[0].text
+    assert "over the gusts and commands is 16.1 at 2.7 m" in text
+    assert "- 1, negative fails: pass. Wind: the least margin" in text
+    assert text.count("negative fails: FAIL.") == 1

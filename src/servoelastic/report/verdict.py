@@ -162,8 +162,8 @@ def loads_verdict_blocks(loads: Mapping[str, Any] | None) -> list[Block]:
         return []
     text = []
     worst = loads["minimum_margin_of_safety"]
-    if worst is not None:
-        result = {True: "pass", False: "FAIL", None: "not judged"}[loads["pass"]]
+    if worst is not None:  # judged: the response's own result (the wind's is its own)
+        result = "pass" if worst["value"] >= 0.0 else "FAIL"
         text.append(
             f"Loads: the least margin of safety over the gusts and commands is "
             f"{num(worst['value'], 3)} at {num(worst['station'])} m ({worst['event']}, t = "
