@@ -5,9 +5,10 @@ recomputed here from ``results.json["response"]["wind"]``, the last line and the
 the station, the time, the Mach number and ``q alpha``; a capacity just above passes (exit
 0); without a capacity the report says the loads are not judged.
 
-The loop margins' requirements are relaxed below what the boost achieves (2.45 dB, 23.3 deg
-at 60 kPa; 1.08 dB, 7.6 deg at 80 kPa with these settings) so that the loads alone decide
-the exit status."""
+The loop margins' requirements are relaxed below what the boost's pitch loop achieves with
+these settings (2.47 dB and 23.7 deg at 60 kPa, 1.12 dB and 7.9 deg at 80 kPa, from
+``results.json``'s clearance rows; the boost's own requirements fail) so that the loads
+alone decide the exit status."""
 
 from __future__ import annotations
 
