@@ -32,11 +32,11 @@ from typing import TYPE_CHECKING
 import numpy as np
 from threadpoolctl import threadpool_limits
 
+from servoelastic.flight.envelope_sweeps import SpeedSweeps
 from servoelastic.flight.matched import (
     MAX_ITERATIONS,
     QBAR_RTOL,
     MatchedCrossing,
-    fixed_speed_crossings,
     matched_point,
 )
 from servoelastic.vehicle import FloatArray
@@ -71,20 +71,27 @@ def matched_crossings(
     temperature_offset : float
         K, the day of the atmosphere.
     """
+    sweeps = SpeedSweeps(build, grid)
     exact = exact_seeds(first, grid)
-    seeds = fixed_speed_crossings(first, grid) if exact is None else exact
+    seeds = sweeps.crossings(first, grid.size) if exact is None else exact
     swept: tuple[Instability, ...] | None = None if exact is not None else seeds
-    found = []
-    for seed in seeds:
-        crossing = _fixed_point(build, seed, mach, grid, temperature_offset)
+    # each fixed point's local start, then its sweeps, the longest first: a shorter sweep
+    # at a speed already swept is read off the longer one (the same numbers)
+    starts = [local_start(sweeps.model, seed, mach, grid, temperature_offset)[0] for seed in seeds]
+    found: list[MatchedCrossing | None] = [None] * len(seeds)
+    for i in sorted(range(len(seeds)), key=lambda i: -_stop(grid, seeds[i])):
+        found[i] = _fixed_point(sweeps, seeds[i], starts[i], mach, temperature_offset)
+    out = []
+    for seed, crossing in zip(seeds, found, strict=True):
+        assert crossing is not None
         if not crossing.branch:
             # no sweep matched it (the fixed point left the range at once): the name a
             # sweep at the first speed gives it, as when the seeds were that sweep's
-            swept = fixed_speed_crossings(first, grid) if swept is None else swept
+            swept = sweeps.crossings(first, grid.size) if swept is None else swept
             named = _nearest(swept, seed)
             crossing = replace(crossing, branch="" if named is None else named.branch)
-        found.append(crossing)
-    return tuple(sorted(found, key=lambda c: (c.dynamic_pressure, c.branch)))
+        out.append(crossing)
+    return tuple(sorted(out, key=lambda c: (c.dynamic_pressure, c.branch)))
 
 
 def exact_seeds(model: ChannelModel, grid: FloatArray) -> tuple[Instability, ...] | None:
@@ -115,26 +122,27 @@ def exact_seeds(model: ChannelModel, grid: FloatArray) -> tuple[Instability, ...
 
 
 def _fixed_point(
-    build: Callable[[float], ChannelModel],
+    sweeps: SpeedSweeps,
     seed: Instability,
+    start: float,
     mach: float,
-    grid: FloatArray,
     temperature_offset: float,
 ) -> MatchedCrossing:
     # Solve q = q_c(u(q)), q_c(u) the fixed-speed crossing at speed u, u(q) the matched
     # speed: plain fixed-point steps, then secant steps on g(q) = q_c(u(q)) - q once two
     # are known (the plain iteration is linear and slow where q_c depends strongly on u).
+    # ``start``: the local start's trial near the fixed point (its local analyses are not
+    # counted), so that the first sweep usually converges.
+    grid = sweeps.grid
     scale_floor = float(grid[-1]) * 1e-12
-    # a start near the fixed point (its local analyses are not counted): the first sweep
-    # usually converges
-    trial, _ = local_start(build, seed, mach, grid, temperature_offset)
+    trial = start
     crossing, point = seed, matched_point(mach, trial, temperature_offset)
     history: list[tuple[float, float]] = []
     iterations, converged = 0, False
     while iterations < MAX_ITERATIONS:
         iterations += 1
         point = matched_point(mach, trial, temperature_offset)
-        match = _crossing_at_speed(build(point.speed), grid, crossing)
+        match = _crossing_at_speed(sweeps, sweeps.model(point.speed), crossing)
         if match is None:
             break  # the crossing left the range at the matched speed: keep the last one
         crossing = match
@@ -157,15 +165,20 @@ def _fixed_point(
     )
 
 
-def _crossing_at_speed(
-    model: ChannelModel, grid: FloatArray, previous: Instability
-) -> Instability | None:
+def _stop(grid: FloatArray, previous: Instability) -> int:
     # the sweep up to just past the crossing: the same start (and so the same branch
     # labels) at a fraction of the cost of the whole range
-    stop = max(int(np.searchsorted(grid, previous.dynamic_pressure * 1.5)) + 2, 3)
-    match = _nearest(fixed_speed_crossings(model, grid[:stop]), previous)
+    return max(int(np.searchsorted(grid, previous.dynamic_pressure * 1.5)) + 2, 3)
+
+
+def _crossing_at_speed(
+    sweeps: SpeedSweeps, model: ChannelModel, previous: Instability
+) -> Instability | None:
+    grid = sweeps.grid
+    stop = _stop(grid, previous)
+    match = _nearest(sweeps.crossings(model, min(stop, grid.size)), previous)
     if match is None and stop < grid.size:
-        match = _nearest(fixed_speed_crossings(model, grid), previous)
+        match = _nearest(sweeps.crossings(model, grid.size), previous)
     return match
 
 
