@@ -32,7 +32,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from threadpoolctl import threadpool_limits
 
-from servoelastic.flight.envelope_sweeps import SpeedSweeps
+from servoelastic.flight.envelope_sweeps import SpeedSweeps, nearest, nearest_at_speed, short_stop
 from servoelastic.flight.matched import (
     MAX_ITERATIONS,
     QBAR_RTOL,
@@ -79,7 +79,7 @@ def matched_crossings(
     # at a speed already swept is read off the longer one (the same numbers)
     starts = [local_start(sweeps.model, seed, mach, grid, temperature_offset)[0] for seed in seeds]
     found: list[MatchedCrossing | None] = [None] * len(seeds)
-    for i in sorted(range(len(seeds)), key=lambda i: -_stop(grid, seeds[i])):
+    for i in sorted(range(len(seeds)), key=lambda i: -_first_stop(grid, seeds[i], starts[i])):
         found[i] = _fixed_point(sweeps, seeds[i], starts[i], mach, temperature_offset)
     out = []
     for seed, crossing in zip(seeds, found, strict=True):
@@ -88,7 +88,7 @@ def matched_crossings(
             # no sweep matched it (the fixed point left the range at once): the name a
             # sweep at the first speed gives it, as when the seeds were that sweep's
             swept = sweeps.crossings(first, grid.size) if swept is None else swept
-            named = _nearest(swept, seed)
+            named = nearest(swept, seed)
             crossing = replace(crossing, branch="" if named is None else named.branch)
         out.append(crossing)
     return tuple(sorted(out, key=lambda c: (c.dynamic_pressure, c.branch)))
@@ -142,7 +142,7 @@ def _fixed_point(
     while iterations < MAX_ITERATIONS:
         iterations += 1
         point = matched_point(mach, trial, temperature_offset)
-        match = _crossing_at_speed(sweeps, sweeps.model(point.speed), crossing)
+        match = _crossing_at_speed(sweeps, sweeps.model(point.speed), crossing, trial)
         if match is None:
             break  # the crossing left the range at the matched speed: keep the last one
         crossing = match
@@ -171,25 +171,20 @@ def _stop(grid: FloatArray, previous: Instability) -> int:
     return max(int(np.searchsorted(grid, previous.dynamic_pressure * 1.5)) + 2, 3)
 
 
+def _first_stop(grid: FloatArray, seed: Instability, start: float) -> int:
+    # the points of a fixed point's first sweep (seed: previous, start: expected)
+    return min(_stop(grid, seed), short_stop(grid, seed.dynamic_pressure, start))
+
+
 def _crossing_at_speed(
-    sweeps: SpeedSweeps, model: ChannelModel, previous: Instability
+    sweeps: SpeedSweeps, model: ChannelModel, previous: Instability, expected: float
 ) -> Instability | None:
     grid = sweeps.grid
     stop = _stop(grid, previous)
-    match = _nearest(sweeps.crossings(model, min(stop, grid.size)), previous)
+    match = nearest_at_speed(sweeps, model, stop, previous, expected)
     if match is None and stop < grid.size:
-        match = _nearest(sweeps.crossings(model, grid.size), previous)
+        match = nearest(sweeps.crossings(model, grid.size), previous)
     return match
-
-
-def _nearest(candidates: tuple[Instability, ...], previous: Instability) -> Instability | None:
-    same = [c for c in candidates if c.kind == previous.kind and c.onset == previous.onset]
-    labelled = [c for c in same if c.branch == previous.branch] or same
-    return min(
-        labelled,
-        key=lambda c: abs(c.dynamic_pressure - previous.dynamic_pressure),
-        default=None,
-    )
 
 
 def _secant(history: list[tuple[float, float]], trial: float, grid: FloatArray) -> float:

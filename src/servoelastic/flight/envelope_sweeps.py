@@ -106,22 +106,120 @@ class SpeedSweeps:
             self._models[speed] = self._build(speed)
         return self._models[speed]
 
-    def crossings(self, model: ChannelModel, stop: int) -> tuple[Instability, ...]:
-        """The crossings of ``model`` (at its speed) over the first ``stop`` grid points."""
-        from servoelastic.stability.crossings import find_instabilities
+    def covers(self, model: ChannelModel, stop: int) -> bool:
+        """A sweep of ``model`` over at least ``stop`` points is kept (so a sweep of the
+        first ``stop`` points costs no eigenproblem, unless its flags differ)."""
+        kept = self._sweeps.get(model.speed)
+        return kept is not None and kept[1].dynamic_pressure.size >= stop and _same(kept[0], model)
+
+    def sweep(self, model: ChannelModel, stop: int) -> RootSweep:
+        """:func:`~servoelastic.stability.sweep.sweep_roots` of ``model`` (at its speed)
+        over the first ``stop`` grid points."""
         from servoelastic.stability.sweep import sweep_roots
 
-        kept = self._sweeps.get(model.speed)
-        if kept is not None and kept[1].dynamic_pressure.size >= stop and _same(kept[0], model):
-            prefix = prefix_sweep(kept[1], stop)
+        if self.covers(model, stop):
+            prefix = prefix_sweep(self._sweeps[model.speed][1], stop)
             if prefix is not None:
                 self.reused += 1
-                return find_instabilities(model, prefix)
+                return prefix
+        kept = self._sweeps.get(model.speed)
         sweep = sweep_roots(model, self.grid[:stop])
         self.solved += 1
         if kept is None or kept[1].dynamic_pressure.size < stop:
-            self._sweeps[model.speed] = (model, sweep)
-        return find_instabilities(model, sweep)
+            self._sweeps[model.speed] = (model, sweep)  # the longest kept
+        return sweep
+
+    def crossings(self, model: ChannelModel, stop: int) -> tuple[Instability, ...]:
+        """The crossings of ``model`` (at its speed) over the first ``stop`` grid points."""
+        from servoelastic.stability.crossings import find_instabilities
+
+        return find_instabilities(model, self.sweep(model, stop))
+
+
+def nearest(candidates: tuple[Instability, ...], previous: Instability) -> Instability | None:
+    """The crossing of ``candidates`` that continues ``previous``: of its kind and direction,
+    of its branch if any is, nearest its dynamic pressure (Pa); ``None`` if none is of its
+    kind and direction."""
+    same = [c for c in candidates if c.kind == previous.kind and c.onset == previous.onset]
+    labelled = [c for c in same if c.branch == previous.branch] or same
+    return min(
+        labelled,
+        key=lambda c: abs(c.dynamic_pressure - previous.dynamic_pressure),
+        default=None,
+    )
+
+
+#: A short sweep reaches this many times the distance from the previous crossing to the
+#: expected one past the previous crossing (and at least past the expected one), plus
+#: :data:`SHORT_MARGIN` grid points.
+SHORT_REACH = 1.25
+SHORT_MARGIN = 3
+
+
+def short_stop(grid: FloatArray, previous: float, expected: float) -> int:
+    """Points of the short sweep (:func:`nearest_at_speed`) from ``previous`` to
+    ``expected`` (Pa)."""
+    reach = max(previous + SHORT_REACH * abs(expected - previous), expected)
+    return int(np.searchsorted(grid, reach)) + SHORT_MARGIN
+
+
+def nearest_at_speed(
+    sweeps: SpeedSweeps,
+    model: ChannelModel,
+    stop: int,
+    previous: Instability,
+    expected: float,
+) -> Instability | None:
+    """``nearest(sweeps.crossings(model, stop), previous)``, from a shorter sweep where that
+    cannot differ.
+
+    Unless the range is already swept at this speed, the sweep first stops a few points
+    past ``expected`` (Pa, where the crossing should be: :func:`short_stop`). Its crossings
+    are the longer sweep's with brackets inside it (the tracked roots of a prefix are the
+    prefix of the roots, :func:`prefix_sweep`); its answer is the longer one's when
+    (:func:`_settled`) no crossing beyond it can be nearer ``previous`` or be of
+    ``previous``'s branch where the answer is not, and its branch names and structural
+    flags are the longer sweep's. Otherwise the range ``stop`` is swept as before.
+    """
+    grid = sweeps.grid
+    stop = min(stop, grid.size)
+    if not sweeps.covers(model, stop):
+        short = max(short_stop(grid, previous.dynamic_pressure, expected), 3)
+        if short < stop:
+            from servoelastic.stability.crossings import find_instabilities
+
+            sweep = sweeps.sweep(model, short)
+            match = nearest(find_instabilities(model, sweep), previous)
+            if match is not None and _settled(model, sweep, previous, match):
+                return match
+    return nearest(sweeps.crossings(model, stop), previous)
+
+
+def _settled(
+    model: ChannelModel, sweep: RootSweep, previous: Instability, match: Instability
+) -> bool:
+    """A longer sweep from the same start gives ``match`` too. A crossing it adds has its
+    bracket's end past this sweep; with every moving branch off the neutral band at this
+    sweep's last point, its bracket starts there or later, so it lies at or above the
+    last point: farther from ``previous`` than ``match`` if ``match`` is nearer than that
+    point. The structural flags are only the deflated zeros (the backstop flags none), so
+    the longer sweep's are the same, and so are the branch names; then the longer sweep
+    prefers ``previous``'s branch only where this one does (``match`` is of it, or no
+    branch of the sweep has its name)."""
+    from servoelastic.stability.structural import deflate_structural
+    from servoelastic.stability.sweep import mode_name
+
+    q = sweep.dynamic_pressure
+    q0 = previous.dynamic_pressure
+    if not abs(match.dynamic_pressure - q0) < float(q[-1]) - q0:
+        return False
+    if np.count_nonzero(sweep.structural) != deflate_structural(model.A0, model.A1).n_structural:
+        return False
+    moving = ~sweep.structural
+    if not np.all(np.abs(sweep.roots[-1, moving].real) > sweep.zero_tolerance[-1]):
+        return False
+    names = {mode_name(label) for label in sweep.branch_labels}
+    return match.branch == previous.branch or previous.branch not in names
 
 
 def _same(a: ChannelModel, b: ChannelModel) -> bool:
@@ -137,4 +235,12 @@ def _same(a: ChannelModel, b: ChannelModel) -> bool:
     )
 
 
-__all__ = ["SpeedSweeps", "prefix_sweep"]
+__all__ = [
+    "SHORT_MARGIN",
+    "SHORT_REACH",
+    "SpeedSweeps",
+    "nearest",
+    "nearest_at_speed",
+    "prefix_sweep",
+    "short_stop",
+]
