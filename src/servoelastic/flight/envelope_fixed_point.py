@@ -21,6 +21,12 @@ pencils (:func:`exact_seeds`) up to
 :data:`~servoelastic.stability.exact.EXACT_MAX_STATES` deflated states: the crossings a
 sweep reports, without the sweep. They are unnamed; the fixed point's sweep names each,
 and a seed no sweep matched takes the name the first speed's sweep gives it.
+
+The sweeps of one channel at one Mach are shared by speed and cut short where that cannot
+change an answer (:mod:`servoelastic.flight.envelope_sweeps`): the fixed points run
+longest sweep first, so that crossings at one speed (the isothermal layer, below sea
+level) read their sweeps off one, and each sweep first stops a few points past the
+expected crossing.
 """
 
 from __future__ import annotations
