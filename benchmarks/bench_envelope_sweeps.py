@@ -14,9 +14,12 @@ computed once, outside, as ``run`` does; BLAS on one thread), in one process, al
 
 with the sweeps solved (and their grid points) and read off, the short sweeps that
 settled and were refused, and whether the two envelopes are equal (``to_list()``, every
-value exactly). ``--repeats N`` alternations (default 2), best of each; ``--cases``.
+value exactly). ``--repeats N`` alternations (default 2), best of each; ``--cases``;
+``--set K=V`` (repeatable) overrides ``plain`` and ``spin`` (``--cases spin --set
+flight.roll_rate=5``: the roll rate 5 rad/s).
 
-Run: ``python benchmarks/bench_envelope_sweeps.py [--cases plain spin fin] [--repeats N]``.
+Run: ``python benchmarks/bench_envelope_sweeps.py [--cases plain spin fin] [--repeats N]
+[--set K=V ...]``.
 """
 
 from __future__ import annotations
@@ -34,14 +37,15 @@ from threadpoolctl import threadpool_limits
 import servoelastic.flight.envelope_sweeps as sweeps_module
 
 
-def vehicle_of(case: str) -> Any:
-    """The case's vehicle: ``plain``, ``spin`` or ``fin``."""
+def vehicle_of(case: str, sets: list[str]) -> Any:
+    """The case's vehicle: ``plain``, ``spin`` or ``fin`` (``sets``: overrides of the
+    first two)."""
     from servoelastic.case.load import load_case
 
     if case == "plain":
-        return load_case(None)
+        return load_case(None, sets)
     if case == "spin":
-        return load_case(None, ["flight.roll_rate=20"])
+        return load_case(None, ["flight.roll_rate=20", *sets])
     from bench_fins import bench_vehicle
 
     return bench_vehicle(coupled_modes=None)
@@ -92,6 +96,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--cases", nargs="+", default=["plain", "spin", "fin"])
     parser.add_argument("--repeats", type=int, default=2)
+    parser.add_argument("--set", dest="sets", action="append", default=[], help="K=V")
     args = parser.parse_args()
 
     from servoelastic.flight.envelope import envelope_analysis
@@ -100,7 +105,7 @@ def main() -> None:
 
     print(f"load average {os.getloadavg()[0]:.2f} {os.getloadavg()[1]:.2f}")
     for case in args.cases:
-        vehicle = vehicle_of(case)
+        vehicle = vehicle_of(case, args.sets)
         analysis = vehicle.analysis
         with threadpool_limits(1):
             modes = free_free_modes(
