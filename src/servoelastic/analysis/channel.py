@@ -20,7 +20,9 @@ from servoelastic.vehicle import FloatArray, Vehicle
 
 if TYPE_CHECKING:
     from servoelastic.aero.result import AeroResult
+    from servoelastic.margins.nominal_naming import NominalRoots
     from servoelastic.margins.study import MarginStudy
+    from servoelastic.stability.sweep import RootSweep
     from servoelastic.structure.modes import ModalResult
 
 #: Dynamic pressures at which the margin study evaluates each loop (a subset of the sweep
@@ -76,7 +78,9 @@ def run_channel(
     counts = mode_counts(vehicle, channel)
     keep_roots = vehicle.analysis.save_roots == "all"
     report = None if progress is None else _channel_progress(progress, channel)
+    naming_grid = thinned_grid(grid, NAMING_POINTS)
     with stage("sweep"):
+        nominal, sweep = _nominal_sweep(model, grid, naming_grid)
         stability = analyse_channel(
             model,
             grid,
@@ -85,6 +89,7 @@ def run_channel(
             mode_counts=counts,
             keep_roots=keep_roots,
             progress=report,
+            sweep=sweep,
         )
         check_finite("sweep", f"a {channel} root of the sweep", stability.sweep.roots)
     margins = None
@@ -97,7 +102,8 @@ def run_channel(
                 model,
                 margin_dynamic_pressures(grid),
                 vehicle.requirements,
-                naming_grid=thinned_grid(grid, NAMING_POINTS),
+                naming_grid=naming_grid,
+                nominal=nominal,
             )
         if progress is not None:
             progress(task, 1, 1)
@@ -112,6 +118,27 @@ def run_channel(
         margins=margins,
         loop_margins=loop_margins,
     )
+
+
+def _nominal_sweep(
+    model: ChannelModel, grid: FloatArray, naming_grid: FloatArray
+) -> tuple[NominalRoots | None, RootSweep | None]:
+    """The nominal eigenpairs the margin study names its rows with, and the channel's sweep
+    from them, when the sweep grid is the naming grid (one solve of the grid for both:
+    :meth:`~servoelastic.margins.nominal_naming.NominalRoots.sweep` is ``sweep_roots`` to
+    the bit); ``(None, None)`` otherwise (no loop, or a grid thinned for the naming)."""
+    from threadpoolctl import threadpool_limits
+
+    from servoelastic.margins.nominal_naming import NominalRoots
+
+    q = np.asarray(grid, dtype=float)
+    if model.loop is None or not np.array_equal(naming_grid, q) or q.size < 2:
+        return None, None
+    if not np.all(np.isfinite(q)) or np.any(np.diff(q) <= 0.0):
+        return None, None  # sweep_roots says what is wrong with the grid
+    with threadpool_limits(1):  # as sweep_roots and margin_study solve them
+        nominal = NominalRoots.on_grid(model, q)
+        return nominal, nominal.sweep()
 
 
 def _each_loop_margins(

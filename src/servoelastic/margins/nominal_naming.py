@@ -85,6 +85,46 @@ class NominalRoots:
             order = np.concatenate(pieces)
         return cls(model, q, deflation, values, vectors, order)
 
+    def holds(self, model: ChannelModel, grid: FloatArray) -> bool:
+        """Whether these are the eigenpairs ``on_grid(model, grid)`` solves: the same model
+        object (its names and labels too, not only its matrices) and the same grid."""
+        q = np.unique(np.asarray(grid, dtype=float))
+        return model is self.model and np.array_equal(q, self.grid)
+
+    def sweep(self) -> RootSweep:
+        """``sweep_roots(self.model, self.grid)``, from the eigenpairs solved here: the same
+        eigenproblems, tracked in the same blocks, so the same numbers and names
+        (``tests/unit/test_margins_nominal_sweep.py``). A run whose sweep grid is its naming
+        grid solves its channel once for both
+        (:func:`servoelastic.analysis.channel.run_channel`)."""
+        m = self.deflation.A0.shape[0]
+        if m == 0 or self.grid.size < 2:
+            return sweep_roots(self.model, self.grid)
+        moving = np.take_along_axis(self.values, self.order, -1)
+        first = self.vectors[0][:, self.order[0]]
+        roots, structural, tol = with_structural(moving, self.deflation.n_structural)
+        labels = _labels(self.deflation, self.grid, roots, first, structural, self.model)
+        return self._sweep(self.grid, roots, labels, structural, tol)
+
+    def _sweep(
+        self,
+        path: FloatArray,
+        roots: np.ndarray,
+        labels: tuple[str, ...],
+        structural: np.ndarray,
+        tol: np.ndarray,
+    ) -> RootSweep:
+        loop = self.model.loop
+        return RootSweep(
+            channel=self.model.channel,
+            gain=None if loop is None else float(loop.gain),
+            dynamic_pressure=path,
+            roots=roots,
+            branch_labels=labels,
+            structural=structural,
+            zero_tolerance=tol,
+        )
+
     def sweep_to(self, path: FloatArray) -> RootSweep:
         """``sweep_roots(self.model, path)`` for a naming path: grid points then one more.
 
@@ -113,16 +153,7 @@ class NominalRoots:
         first = self.vectors[0][:, self.order[0]]
         roots, structural, tol = with_structural(moving, self.deflation.n_structural)
         labels = _labels(self.deflation, path, roots, first, structural, self.model)
-        loop = self.model.loop
-        return RootSweep(
-            channel=self.model.channel,
-            gain=None if loop is None else float(loop.gain),
-            dynamic_pressure=path,
-            roots=roots,
-            branch_labels=labels,
-            structural=structural,
-            zero_tolerance=tol,
-        )
+        return self._sweep(path, roots, labels, structural, tol)
 
 
 def _eig(deflation: Deflation, q: FloatArray) -> tuple[np.ndarray, np.ndarray]:

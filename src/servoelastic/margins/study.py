@@ -213,6 +213,7 @@ def margin_study(
     omega_min: float | None = None,
     omega_max: float | None = None,
     naming_grid: FloatArray | None = None,
+    nominal: NominalRoots | None = None,
 ) -> MarginStudy:
     """Margins of ``model``'s loop at each of ``dynamic_pressures`` (Pa).
 
@@ -229,6 +230,11 @@ def margin_study(
     naming_grid : ndarray, optional
         The eigenvalue sweep's grid (Pa), so that the margin rows carry the sweep's branch
         names (see :func:`analyse_loop`).
+    nominal : NominalRoots, optional
+        ``model``'s eigenpairs on ``naming_grid`` already solved
+        (``NominalRoots.on_grid(model, naming_grid)``, e.g. by the run, whose sweep they
+        also give): used instead of solving them again when they are of this model on
+        this grid.
 
     Returns
     -------
@@ -240,7 +246,10 @@ def margin_study(
     # one BLAS thread: many small dense problems, cores shared with other sweeps
     with threadpool_limits(1):
         # the phase rows' nominal sweeps share the grid's eigenproblems: solved once
-        nominal = None if naming_grid is None else NominalRoots.on_grid(model, naming_grid)
+        if naming_grid is None:
+            nominal = None
+        elif nominal is None or not nominal.holds(model, naming_grid):
+            nominal = NominalRoots.on_grid(model, naming_grid)
         analyses = tuple(
             analyse_loop(model, q, omega_min, omega_max, naming_grid, nominal) for q in qbars
         )

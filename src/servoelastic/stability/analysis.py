@@ -88,6 +88,7 @@ def analyse_channel(
     mode_counts: Sequence[int] = (),
     keep_roots: bool = False,
     progress: ProgressCallback | None = None,
+    sweep: RootSweep | None = None,
 ) -> ChannelStability:
     """Sweep, find every crossing, restrained divergence, optional gain study and convergence.
 
@@ -105,9 +106,13 @@ def analyse_channel(
         Keep the gain study's root cube.
     progress : callable(done, total), optional
         Progress over the gain study and the convergence study together.
+    sweep : RootSweep, optional
+        ``sweep_roots(model, dynamic_pressure)`` already made (the run's, from the
+        eigenpairs its margin study names its rows with); swept here when not given.
     """
     q = np.asarray(dynamic_pressure, dtype=float)
-    sweep = sweep_roots(model, q)
+    if sweep is None:
+        sweep = sweep_roots(model, q)
     instabilities = find_instabilities(model, sweep)
     n_gains = 0 if gains is None else len(gains)
     counts = tuple(mode_counts) if build_for_modes is not None else ()
