@@ -127,16 +127,15 @@ def _nominal_sweep(
     from them, when the sweep grid is the naming grid (one solve of the grid for both:
     :meth:`~servoelastic.margins.nominal_naming.NominalRoots.sweep` is ``sweep_roots`` to
     the bit); ``(None, None)`` otherwise (no loop, or a grid thinned for the naming)."""
-    from threadpoolctl import threadpool_limits
-
     from servoelastic.margins.nominal_naming import NominalRoots
+    from servoelastic.stability import blas
 
     q = np.asarray(grid, dtype=float)
     if model.loop is None or not np.array_equal(naming_grid, q) or q.size < 2:
         return None, None
     if not np.all(np.isfinite(q)) or np.any(np.diff(q) <= 0.0):
         return None, None  # sweep_roots says what is wrong with the grid
-    with threadpool_limits(1):  # as sweep_roots and margin_study solve them
+    with blas.one_thread():  # as sweep_roots and margin_study solve them
         nominal = NominalRoots.on_grid(model, q)
         return nominal, nominal.sweep()
 

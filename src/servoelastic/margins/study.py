@@ -14,7 +14,6 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
-from threadpoolctl import threadpool_limits
 
 from servoelastic.margins.clearance import ClearanceRow, clear_condition, stability_row
 from servoelastic.margins.crossing_roots import name_crossings
@@ -22,6 +21,7 @@ from servoelastic.margins.frequency_response import open_loop
 from servoelastic.margins.margins import LoopMargins, loop_margins
 from servoelastic.margins.nyquist import NyquistResult, nyquist
 from servoelastic.model.channel import ChannelModel
+from servoelastic.stability import blas
 from servoelastic.vehicle import FloatArray, Requirements
 
 if TYPE_CHECKING:
@@ -244,7 +244,7 @@ def margin_study(
 
     qbars = np.atleast_1d(np.asarray(dynamic_pressures, dtype=float))
     # one BLAS thread: many small dense problems, cores shared with other sweeps
-    with threadpool_limits(1):
+    with blas.one_thread():
         # the phase rows' nominal sweeps share the grid's eigenproblems: solved once
         if naming_grid is None:
             nominal = None

@@ -32,9 +32,9 @@ from typing import Literal
 import numpy as np
 from numpy.typing import NDArray
 from scipy.optimize import brentq, linear_sum_assignment
-from threadpoolctl import threadpool_limits
 
 from servoelastic.model.channel import ChannelModel
+from servoelastic.stability import blas
 from servoelastic.stability.real_crossings import pencil_roots, roots_in
 from servoelastic.stability.sign_changes import SignChange, sign_changes
 from servoelastic.stability.structural import Deflation, deflate_structural, zero_tolerance
@@ -326,7 +326,7 @@ def find_instabilities(model: ChannelModel, sweep: RootSweep) -> tuple[Instabili
     tuple of Instability
         Sorted by dynamic pressure (Pa), then branch.
     """
-    with threadpool_limits(1):
+    with blas.one_thread():
         deflation = deflate_structural(model.A0, model.A1)
         found = [
             f

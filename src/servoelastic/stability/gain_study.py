@@ -7,9 +7,9 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
-from threadpoolctl import threadpool_limits
 
 from servoelastic.model.channel import ChannelModel
+from servoelastic.stability import blas
 from servoelastic.stability.crossings import Crossing, resolved_crossings
 from servoelastic.stability.exact import EXACT_MAX_STATES, lowest_onsets
 from servoelastic.stability.structural import Deflation, deflate_structural
@@ -133,7 +133,7 @@ def gain_study(
     points: list[GainPoint] = []
     cube: list[NDArray[np.complex128]] = []
     names: list[tuple[str, ...]] = []
-    with threadpool_limits(1):
+    with blas.one_thread():
         start = 0
         while start < values.size:
             if not keep_roots:
@@ -280,7 +280,7 @@ def swept_onsets(deflation: Deflation, q: FloatArray) -> tuple[Crossing | None, 
     """The lowest flutter onset and lowest divergence onset of a deflated pencil on the
     grid ``q`` (Pa) by the gain study's sweep path: eigenvalues only (no eigenvectors),
     tracked by distance and prediction in blocks of bounded bytes, onsets refined."""
-    with threadpool_limits(1):
+    with blas.one_thread():
         moving = _tracked_block([deflation], q)[0]
         roots, structural, tol = with_structural(moving, deflation.n_structural)
         return _lowest_onsets(deflation, q, roots, tol, structural)

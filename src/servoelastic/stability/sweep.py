@@ -8,9 +8,9 @@ import numpy as np
 import scipy.linalg
 from numpy.typing import NDArray
 from scipy.optimize import linear_sum_assignment
-from threadpoolctl import threadpool_limits
 
 from servoelastic.model.channel import ChannelModel
+from servoelastic.stability import blas
 from servoelastic.stability.names import CONJ_SUFFIX, mode_name
 from servoelastic.stability.structural import Deflation, deflate_structural, zero_tolerance
 from servoelastic.stability.tracking import track_in_blocks
@@ -136,7 +136,7 @@ def sweep_roots(model: ChannelModel, dynamic_pressure: FloatArray) -> RootSweep:
     participation factors at the first grid point.
     """
     q = _grid(dynamic_pressure)
-    with threadpool_limits(1):
+    with blas.one_thread():
         deflation = deflate_structural(model.A0, model.A1)
         roots, first_vectors = tracked_roots(deflation, q, with_vectors=True)
     full, structural, tol = with_structural(roots, deflation.n_structural)
