@@ -15,7 +15,13 @@ Prints (no assertions, not a test), for ``stability.synthetic.vehicle_like_model
   against the substitution vectorised over the block), per block, at 2 and 30 modes: the
   crossover that sets ``frequency_response._LOOP_MAX``.
 
-Run: ``python benchmarks/bench_exact.py [--modes 2 4 6 ...] [--repeats N]``.
+With ``--reduced``, also (up to 40 states) the gain study's two paths on each pencil: the
+exact lowest onsets from the reduced bialternate pencil
+(:func:`servoelastic.stability.exact.lowest_onsets` with ``reduced=True``) against the sweep
+path that replaces them above ``EXACT_MAX_STATES`` (``gain_study.swept_onsets``: eigenvalues,
+tracking, refinement), their ratio, and how far apart their onsets are.
+
+Run: ``python benchmarks/bench_exact.py [--modes 2 4 6 ...] [--repeats N] [--reduced]``.
 """
 
 from __future__ import annotations
@@ -62,9 +68,15 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--modes", type=int, nargs="+", default=[2, 4, 6, 8, 10, 15, 20, 30])
     parser.add_argument("--repeats", type=int, default=2)
+    parser.add_argument(
+        "--reduced",
+        action="store_true",
+        help="also the exact onsets from the reduced pencil against the gain study's sweep",
+    )
     args = parser.parse_args()
     q = np.linspace(0.0, Q_MAX, POINTS)
     rows = []
+    reduced_rows: list[tuple[int, int, float, float, float, bool]] = []
     print(
         f"{'modes':>5} {'states':>6} {'sweep ms':>9} {'exact ms':>9} {'ratio':>6}"
         f" {'L(jw) us':>9} {'solve us':>9} {'ratio':>6}"
@@ -79,6 +91,8 @@ def main() -> None:
             t_exact = np.nan
             if m <= EXACT_MAX_STATES + 6:
                 t_exact = cpu(lambda d=d: exact_crossings(d, 0.0, Q_MAX), args.repeats)
+            if args.reduced and m <= REDUCED_MAX_STATES:
+                reduced_rows.append(reduced_against_swept(k, d, q, args.repeats))
             rng = np.random.default_rng(k)
             A = d.A0 + 1e5 * d.A1
             b, c = rng.standard_normal(m), rng.standard_normal(m)
@@ -108,7 +122,56 @@ def main() -> None:
         f"exact at most 0.5 x sweep up to {max(cheaper) if cheaper else 0} states"
         f" (EXACT_MAX_STATES = {EXACT_MAX_STATES})"
     )
+    if reduced_rows:
+        print_reduced(reduced_rows)
     kernel_paths(args.repeats)
+
+
+#: Largest state count of the ``--reduced`` table.
+REDUCED_MAX_STATES = 40
+
+
+def reduced_against_swept(
+    k: int, d: object, q: np.ndarray, repeats: int
+) -> tuple[int, int, float, float, float, bool]:
+    """The gain study's two paths on one pencil: the exact lowest onsets from the reduced
+    bialternate pencil and the sweep path it would replace above ``EXACT_MAX_STATES``
+    (``gain_study.swept_onsets``: eigenvalues, tracking, refinement), CPU s each, the
+    largest relative difference of their onsets and whether both find the same ones."""
+    from servoelastic.stability.exact import lowest_onsets
+    from servoelastic.stability.gain_study import swept_onsets
+
+    t_reduced = cpu(lambda: lowest_onsets(d, 0.0, Q_MAX, reduced=True), repeats)  # type: ignore[arg-type]
+    t_swept = cpu(lambda: swept_onsets(d, q), repeats)  # type: ignore[arg-type]
+    exact = lowest_onsets(d, 0.0, Q_MAX, reduced=True)  # type: ignore[arg-type]
+    swept = swept_onsets(d, q)  # type: ignore[arg-type]
+    same, worst = True, 0.0
+    for e, s in zip(exact, swept, strict=True):
+        if (e is None) != (s is None):
+            same = False
+        elif e is not None and s is not None:
+            worst = max(
+                worst,
+                abs(e.dynamic_pressure - s.dynamic_pressure) / max(abs(s.dynamic_pressure), 1.0),
+            )
+    m = int(d.A0.shape[0])  # type: ignore[attr-defined]
+    return k, m, t_reduced, t_swept, worst, same
+
+
+def print_reduced(rows: list[tuple[int, int, float, float, float, bool]]) -> None:
+    print(
+        f"gain-study paths, {POINTS}-point grid: exact lowest onsets from the reduced pencil"
+        " against the sweep path (swept_onsets)"
+    )
+    print(
+        f"{'modes':>5} {'states':>6} {'reduced ms':>10} {'swept ms':>9} {'ratio':>6}"
+        f" {'max rel diff':>12} same"
+    )
+    for k, m, t_r, t_s, worst, same in rows:
+        print(
+            f"{k:>5} {m:>6} {t_r * 1e3:>10.1f} {t_s * 1e3:>9.1f} {t_r / t_s:>6.2f}"
+            f" {worst:>12.1e} {same}"
+        )
 
 
 def kernel_paths(repeats: int) -> None:

@@ -13,7 +13,9 @@ libraries loaded when it is made).
 
 from __future__ import annotations
 
+from contextlib import AbstractContextManager
 from functools import cache
+from typing import Any, cast
 
 import numpy as np
 import scipy.linalg  # noqa: F401  (loads scipy's own OpenBLAS before the controller is made)
@@ -28,7 +30,7 @@ def _controller() -> ThreadpoolController:
     return ThreadpoolController()
 
 
-def one_thread() -> object:
+def one_thread() -> AbstractContextManager[Any]:
     """A context manager: every BLAS and OpenMP pool at one thread inside, the previous
     counts restored on exit (as ``threadpool_limits(1)``)."""
-    return _controller().limit(limits=1)
+    return cast(AbstractContextManager[Any], _controller().limit(limits=1))
