@@ -5,9 +5,10 @@ Prints (no assertions, not a test) the CPU time (ms) of entering and leaving
 shared library) and of :func:`servoelastic.stability.blas.one_thread` (one controller, made
 once), in a process that has run the bundled example once (its libraries loaded, as in a
 run), and how often a run of the bundled example (``--set K=V`` overrides, e.g.
-``flight.roll_rate=20``) enters :func:`one_thread`.
+``flight.roll_rate=20``; ``--fin-plate``: with ``bench_fins.py``'s coupled 8-mode fin plate)
+enters :func:`one_thread`.
 
-Run: ``python benchmarks/bench_blas_limit.py [--set K=V ...]``.
+Run: ``python benchmarks/bench_blas_limit.py [--set K=V ...] [--fin-plate]``.
 """
 
 from __future__ import annotations
@@ -33,13 +34,19 @@ def per_call_ms(make) -> float:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--set", dest="sets", action="append", default=[])
+    parser.add_argument("--fin-plate", action="store_true", help="bench_fins.py's coupled plate")
     args = parser.parse_args()
 
     from servoelastic.case.load import load_case
     from servoelastic.job.pipeline import run_pipeline
     from servoelastic.stability import blas
 
-    vehicle = load_case(None, args.sets)
+    if args.fin_plate:
+        from bench_fins import bench_vehicle
+
+        vehicle = bench_vehicle()
+    else:
+        vehicle = load_case(None, args.sets)
     run_pipeline(vehicle)
     calls = 0
     original = blas.one_thread
