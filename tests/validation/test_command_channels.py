@@ -100,6 +100,20 @@ def test_a_roll_step_settles_at_the_closed_loop_dc_gain():
     held = damping * p_end / (vehicle.flight.speed * effectiveness)
     assert abs(held) > 1e-5  # rad
     assert r.deflection[-1] == pytest.approx(held, rel=1e-8)
+    # settled, every state derivative vanishes: x' = A x + B_e e = 0 (A x alone is -B_e e,
+    # not small); the aileron rate with it
+    scale = np.abs(sys.A @ r.states[-1]).max()
+    assert scale > 1e-4  # |B_e e|: gain 0.005 x amplitude 0.1 through the actuator
+    assert np.abs(r.state_derivatives[-1]).max() < 1e-6 * scale
+    assert abs(r.deflection_rate[-1]) < 1e-6 * abs(held) * np.abs(roots).max()
+    # the JSON keeps every k-th sample, k = ceil((T - 1) / 400), of the inputs too
+    import math
+
+    doc = response_document(analysis)
+    k = math.ceil((r.time.size - 1) / 400)
+    assert k > 1 and doc["inputs"]["stored_every"] == k
+    np.testing.assert_array_equal(doc["time"], r.time[::k])
+    np.testing.assert_array_equal(doc["inputs"]["reference"], analysis.events.reference[::k])
 
 
 def test_mixed_planes_and_missing_loops_are_refused():

@@ -143,3 +143,42 @@ def test_a_coupled_plate_below_mach_1_2_warns_that_it_joins_by_inertia_only() ->
     assert "flight.mach = 0.5 < 1.2" in message and "inertia and structure only" in message
     assert caught(4.7, 1400.0, True) == []
     assert caught(0.5, 170.0, False) == []
+
+
+def test_a_tapered_plate_s_mass_and_roll_inertia_are_the_span_integrals() -> None:
+    """A plate tapering linearly from 8 mm at the root to 2 mm at the tip on the example's
+    tail: ``m = N rho int_0^b c(y) h(y) dy`` and ``I_roll = N rho int_0^b c(y) h(y) (r + y)^2
+    dy`` with ``c`` and ``h`` linear in ``y``, integrated exactly as polynomials
+    (numpy.polynomial, another route than the code's planform Gauss rule; 1e-12)."""
+    from numpy.polynomial import Polynomial as P
+
+    plate = FinPlate.isotropic(0.008, 18.6e9, 0.12, 1850.0, tip_thickness=0.002, modes=8)
+    vehicle = with_plate(load_case(None), plate)
+    assert vehicle.aerodynamics is not None
+    fs = vehicle.aerodynamics.fin_sets[0]
+    c_r, c_t, b, r, rho = 0.42, 0.19, 0.36, 0.075, 1850.0
+    y = P([0.0, 1.0])
+    chord = c_r + (c_t - c_r) * y / b
+    h = 0.008 + (0.002 - 0.008) * y / b
+    mass = 4 * rho * (chord * h).integ()(b)
+    roll = 4 * rho * (chord * h * (r + y) ** 2).integ()(b)
+    own = plate_inertia(fs, r)
+    assert own.mass == pytest.approx(mass, rel=1e-12)
+    assert own.roll_inertia == pytest.approx(roll, rel=1e-12)
+    # the taper matters: a uniform 5 mm plate (the mean thickness) is lighter outboard
+    assert abs(roll - 4 * rho * 0.005 * (chord * (r + y) ** 2).integ()(b)) > 1e-3 * roll
+
+
+def test_tables_roll_inertia_counts_a_lump_at_either_end_of_the_chord() -> None:
+    """A lump exactly at the root leading edge and one exactly at the trailing edge are
+    both "between" them (the docstring's closed interval); one just outside is not."""
+    structure = replace(
+        load_case(None).structure,
+        roll_inertia_per_length=None,
+        point_masses=(
+            PointMass(station=4.95, mass=1.0, roll_inertia=0.5),
+            PointMass(station=5.37, mass=1.0, roll_inertia=0.25),
+            PointMass(station=5.38, mass=1.0, roll_inertia=8.0),
+        ),
+    )
+    assert tables_roll_inertia(structure, 4.95, 5.37) == pytest.approx(0.75, rel=1e-15)
