@@ -114,6 +114,10 @@ def test_a_roll_step_settles_at_the_closed_loop_dc_gain():
     assert k > 1 and doc["inputs"]["stored_every"] == k
     np.testing.assert_array_equal(doc["time"], r.time[::k])
     np.testing.assert_array_equal(doc["inputs"]["reference"], analysis.events.reference[::k])
+    np.testing.assert_array_equal(doc["inputs"]["gust_velocity"], np.zeros(r.time[::k].size))
+    np.testing.assert_array_equal(doc["outputs"]["p"], r.states[::k, 0])
+    np.testing.assert_array_equal(doc["outputs"]["deflection"], r.deflection[::k])
+    assert np.shape(doc["loads"]["bending_moment"]) == (r.time[::k].size, r.stations.size)
 
 
 def test_mixed_planes_and_missing_loops_are_refused():
