@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+import scipy.linalg
 from scipy.optimize import linear_sum_assignment
 
 from servoelastic.aero.model import aerodynamics
@@ -124,3 +125,32 @@ def test_dependent_rows_keep_the_full_pencil() -> None:
 def test_the_scattered_bialternate_sum_has_the_same_values(n: int) -> None:
     A = np.random.default_rng(n).standard_normal((n, n))
     assert np.array_equal(bialternate_scattered(A), bialternate_sum(A))
+
+
+@pytest.mark.parametrize("rank", [1, 2, 3, 4, 5])
+def test_a_rank_deficient_aerodynamic_matrix_loses_a_row_per_unreached_pair(rank: int) -> None:
+    """``A1`` of rank ``r`` on 6 states leaves ``n - r`` directions unreached and their
+    ``(n - r)(n - r - 1)/2`` pairs go (none for ``n - r = 1``: the full pencil, to the bit);
+    every finite eigenvalue ``mu`` of the reduced pencil is a ``qbar`` at which two roots of
+    ``A0 + mu A1`` sum to zero, checked on those roots directly (numpy.linalg.eigvals, not
+    the bialternate product; 1e-7 of the roots' scale: the conditioning of a random
+    pencil's eigenvalues)."""
+    n = 6
+    rng = np.random.default_rng(rank)
+    A0 = rng.standard_normal((n, n))
+    A1 = rng.standard_normal((n, rank)) @ rng.standard_normal((rank, n))
+    B0, B1 = reduced_pencil(A0, A1)
+    gone = (n - rank) * (n - rank - 1) // 2
+    size = n * (n - 1) // 2
+    assert B0.shape == B1.shape == (size - gone, size - gone)
+    if gone == 0:
+        for got, want in zip((B0, B1), full_pencil(A0, A1), strict=True):
+            assert np.array_equal(got, want)
+    mu = scipy.linalg.eigvals(B0, -B1)
+    finite = mu[np.isfinite(mu) & (np.abs(mu) < 1e6)]
+    full = candidates(A0, A1)
+    assert finite.size == np.count_nonzero(np.isfinite(full) & (np.abs(full) < 1e6)) > 0
+    for value in finite:
+        roots = np.linalg.eigvals(A0 + value * A1)
+        sums = np.abs(roots[:, None] + roots[None, :])[np.triu_indices(n, 1)]
+        assert sums.min() < 1e-7 * max(1.0, np.abs(roots).max()), value

@@ -104,3 +104,17 @@ def test_a_change_of_their_inputs_computes_them_again(change, pitch_aero, roll) 
     hits = _run([_factor(0.02, 1.0), change])
     assert hits[1]["pitch_aero_matrix"] == 1 + pitch_aero  # 1: yaw takes pitch's
     assert hits[1]["roll_model"] == roll
+
+
+def test_a_roll_inertia_change_without_torsion_modes_builds_roll_again() -> None:
+    """With no torsion modes the roll model's only structural input is the total roll
+    inertia (the rigid ``p`` equation): a sample that scales the roll-inertia table must not
+    reuse the previous roll model (``_models`` checks each against one built afresh)."""
+    rigid = ["analysis.torsion_modes=0"]
+    hits = _run(
+        [
+            [*rigid, *_factor(0.02, 1.0)],
+            [*rigid, _table("structure.roll_inertia_per_length", [1.1] * 20)],
+        ]
+    )
+    assert hits[1]["roll_model"] == 0

@@ -192,3 +192,63 @@ def test_a_built_yaw_equal_to_pitch_reuses_pitch(monkeypatch) -> None:
     got = channel_quantities(vehicle)
     assert got["yaw"] == got["pitch"]
     assert "yaw" not in computed and "pitch" in computed
+
+
+def test_a_change_each_stage_reads_is_computed_again() -> None:
+    """One sample after another, each changing one more input a reuse key must hold (the
+    Mach number and the CG for the aerodynamics, the grid and the operating dynamic pressure for the
+    quantities, the torsion mode count for the modes): every one gets the quantities a
+    fresh ``Reuse`` computes (1e-9, as above)."""
+    document = read_toml(bundled_case_path())
+    masses = [
+        float(v) * (1.0 + 0.02 * k) for k, v in enumerate(document["structure"]["mass_per_length"])
+    ]
+    changes = [[]]
+    for change in (
+        "flight.mach=4.5",  # the aerodynamics only (A1; the CG and the shapes unchanged)
+        f"structure.mass_per_length={masses!r}",  # the CG moves
+        "requirements.operating_dynamic_pressure=3.0e4",
+        "analysis.dynamic_pressure.stop=3.5e5",  # the grid (below the pitch divergence)
+        "analysis.torsion_modes=1",
+    ):
+        changes.append([*changes[-1], change])  # each on top of the ones before
+    shared = nominal_reuse(load_case(None, FAST))
+    before = None
+    for sets in changes:
+        vehicle = load_case_document(document, "example", [*FAST, *sets])
+        got = channel_quantities(vehicle, shared)
+        _close(got, channel_quantities(vehicle, Reuse()))
+        assert got != before, sets  # each change changes some quantity
+        before = got
+
+
+def test_a_new_study_replaces_the_worker_s_reuse() -> None:
+    from servoelastic.study import reuse as reuse_module
+
+    reuse_module.clear_reuse()
+    first = reuse_module.process_reuse(b"study 1", lambda: None)
+    assert reuse_module.process_reuse(b"study 1", lambda: None) is first
+    second = reuse_module.process_reuse(b"study 2", lambda: None)
+    assert second is not first and list(reuse_module._stores()) == [b"study 2"]
+    reuse_module.clear_reuse()
+
+
+def test_the_model_key_holds_the_matrices_the_loop_gain_and_the_extras() -> None:
+    """``model_key``'s contract: a change of ``A1`` alone, of the loop's gain alone (its
+    matrices kept) or of an extra (the grid, the operating dynamic pressure) is another key."""
+    from servoelastic.aero.model import aerodynamics
+    from servoelastic.structure.modes import free_free_modes
+    from servoelastic.study.reuse import model_key
+
+    vehicle = load_case(None, FAST)
+    modes = free_free_modes(vehicle.structure, 2, vehicle.analysis.torsion_modes)
+    aero = aerodynamics(vehicle.aerodynamics, vehicle.flight, modes.cg_station)
+    model = channel_models(vehicle, modes, aero)["pitch"]
+    assert model.loop is not None
+    key = model_key(model, b"grid", 6.0e4)
+    assert model_key(model, b"grid", 6.0e4) == key
+    assert model_key(replace(model, A1=2.0 * model.A1), b"grid", 6.0e4) != key
+    other_gain = replace(model, loop=replace(model.loop, gain=model.loop.gain * 1.5))
+    assert model_key(other_gain, b"grid", 6.0e4) != key
+    assert model_key(model, b"grid", 3.0e4) != key
+    assert model_key(model, b"other grid", 6.0e4) != key

@@ -110,7 +110,9 @@ def test_a_failing_gust_on_top_fails_the_wind_verdict_and_is_named():
     assert judged.gust.passed is False and judged.passed is False
     assert judged.gust.event_of_peak == ("wind + gusts", "wind + gusts")
     assert judged.reasons[0].startswith("wind + gusts at max q alpha (t = 1 s): bending moment 70")
-    named = wind_verdict(_wind(np.array([60.0, 10.0]), np.array([70.0, 1.0]), ("gust 2", "none")), 1)
+    named = wind_verdict(
+        _wind(np.array([60.0, 10.0]), np.array([70.0, 1.0]), ("gust 2", "none")), 1
+    )
     assert named.gust is not None and named.gust.event_of_peak == ("wind + gust 2", "wind + gusts")
 
 

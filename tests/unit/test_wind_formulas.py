@@ -86,7 +86,16 @@ def _three_times(capacity=None):
     ]
     t = np.array([0.0, 1.0, 2.0])
     return wind_loads(
-        t, t, t, t, np.array([2000.0, 3000.0, 1000.0]), t, t, loads, capacity, 0  # type: ignore[arg-type]
+        t,
+        t,
+        t,
+        t,
+        np.array([2000.0, 3000.0, 1000.0]),
+        t,
+        t,
+        loads,
+        capacity,
+        0,  # type: ignore[arg-type]
     )
 
 
