@@ -154,3 +154,13 @@ def test_a_rank_deficient_aerodynamic_matrix_loses_a_row_per_unreached_pair(rank
         roots = np.linalg.eigvals(A0 + value * A1)
         sums = np.abs(roots[:, None] + roots[None, :])[np.triu_indices(n, 1)]
         assert sums.min() < 1e-7 * max(1.0, np.abs(roots).max()), value
+
+
+def test_no_aerodynamics_keeps_the_full_pencil() -> None:
+    # A1 = 0: every row of B1 is zero; the pencil is B0 alone at every qbar (no finite
+    # candidate), and the full pencil is kept rather than reduced to nothing
+    A0 = np.random.default_rng(7).standard_normal((5, 5))
+    got = reduced_pencil(A0, np.zeros((5, 5)))
+    for g, w in zip(got, full_pencil(A0, np.zeros((5, 5))), strict=True):
+        assert np.array_equal(g, w)
+    assert not np.any(np.isfinite(candidates(A0, np.zeros((5, 5)), reduced=True)))

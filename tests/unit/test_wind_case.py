@@ -103,6 +103,12 @@ def test_a_csv_profile_is_read_relative_to_the_case_with_units(tmp_path):
     wind = load_case(case).response.wind  # type: ignore[union-attr]
     assert wind is not None and "wind.csv" in wind.source
     np.testing.assert_allclose(wind.altitude, [0.0, 12500.0])
+    # the limits themselves are allowed: -1 km and 100 km, +-300 m/s
+    case = write_case(tmp_path, "altitude (m),speed (m/s)\n-1000,-300\n100000,300\n")
+    edge = load_case(case).response.wind  # type: ignore[union-attr]
+    assert edge is not None
+    np.testing.assert_array_equal(edge.altitude, [-1000.0, 100000.0])
+    np.testing.assert_array_equal(edge.speed, [-300.0, 300.0])
     np.testing.assert_allclose(wind.speed, [10 * 1852 / 3600, 80 * 1852 / 3600], rtol=1e-15)
 
 
@@ -115,6 +121,20 @@ def test_a_csv_profile_is_read_relative_to_the_case_with_units(tmp_path):
         ("altitude (mi),speed\n0,1\n", "row 1, column 'altitude (mi)': unit 'mi' not understood"),
         ("height,gust\n0,1\n", "no speed column"),
         ("altitude,speed\n0,1\n100,500\n", "row 3: wind speed 500.0 m/s is beyond +-300 m/s"),
+        ("altitude,speed\n0,1\n100,-301\n", "row 3: wind speed -301.0 m/s is beyond +-300 m/s"),
+        (
+            "altitude,speed\n0,1\n100000.5,2\n",
+            "row 3: altitude 100000.5 m is outside -1000 .. 100000 m",
+        ),
+        (
+            "altitude,speed\n-1000.5,1\n0,2\n",
+            "row 2: altitude -1000.5 m is outside -1000 .. 100000 m",
+        ),
+        ("altitude,speed\n0,1\n100\n", "row 3, column 'speed': '' is not a finite number"),
+        (
+            "altitude,speed\n0,1\n100,2\n50,3\n",
+            "row 4: altitude 50.0 m is not greater than the row",
+        ),
     ],
 )
 def test_bad_csv_profiles_are_one_line_naming_file_row_and_column(tmp_path, csv_text, expected):
