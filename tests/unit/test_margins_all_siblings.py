@@ -51,6 +51,9 @@ def test_only_numbered_siblings_take_the_definition() -> None:
     numbered = ("bending-1", "bending-1 (conj)", "bending-1 #2", "bending-1 #2 (conj)")
     assert crossing_roots._all_siblings(numbered)
     assert not crossing_roots._path_named(labels, "bending-1 forward")
+    assert not crossing_roots._path_named(labels, "bending-1 backward")  # either sense
+    assert crossing_roots._sense_named("bending-2 backward")
+    assert not crossing_roots._sense_named("precession")
     assert crossing_roots._path_named(labels, "nutation")
 
 
