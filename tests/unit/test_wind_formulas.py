@@ -18,6 +18,7 @@ Sources of the expected values, all by hand in the tests:
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 from types import SimpleNamespace
 
 import numpy as np
@@ -125,3 +126,26 @@ def test_the_gust_adds_to_the_wind_moment_at_the_largest_negative_q_alpha():
     np.testing.assert_array_equal(gust.minimum, [-50.0, -4.0])
     np.testing.assert_array_equal(gust.peak, [50.0, 4.0])
     np.testing.assert_allclose(gust.margin_of_safety, [100.0 / 50.0 - 1.0, 10.0 / 4.0 - 1.0])
+
+
+def test_the_wind_document_names_the_max_q_alpha_point_the_peak_and_the_least_margin():
+    from servoelastic.report.wind_json import wind_document
+
+    # margins 45/30 - 1 = 0.5 at 1 m, 3/4 - 1 = -0.25 at 2 m (the least, its peak at t = 0)
+    wind = _three_times(capacity=np.array([45.0, 3.0]))
+    wind = replace(
+        wind,
+        gust=gust_on_top(wind, np.array([5.0, 1.0]), np.array([-20.0, -6.0]), 3000.0, 1.0),
+    )
+    doc = wind_document(wind)
+    assert doc["max_q_alpha"] == pytest.approx(
+        {"value": -60.0, "time": 1.0, "angle_of_attack": -0.02, "dynamic_pressure": 3000.0}
+    )
+    assert doc["peak_bending_moment"] == {"value": -30.0, "station": 1.0, "time": 1.0}
+    assert doc["minimum_margin_of_safety"] == pytest.approx(
+        {"value": -0.25, "station": 2.0, "time": 0.0}
+    )
+    # the gust: peaks 50 and 4 against 45 and 3: margins -0.1 and -0.25, the least at 2 m
+    assert doc["gust"]["minimum_margin_of_safety"] == pytest.approx(
+        {"value": 3.0 / 4.0 - 1.0, "station": 2.0}
+    )
