@@ -203,3 +203,21 @@ def test_a_balancing_scale_that_underflows_leaves_the_loop_unbalanced():
     np.testing.assert_array_equal(fr._balancing(loop), np.ones(2))
     s = 1j * np.array([0.1, 1.0, 10.0])
     np.testing.assert_allclose(SchurLoop.from_loop(loop)(s), -1e-300 / (s - 1.0), rtol=1e-12)
+
+
+def test_schur_loop_at_one_frequency_is_the_resolvent_and_a_pole_is_unwarned_nan() -> None:
+    """``L(s) = -gain c (sI - T)^-1 b`` on a hand-made 2-state triangular ``T`` against
+    ``numpy.linalg.solve`` (1e-14); at the open-loop pole ``s = -2`` exactly, the array
+    path's non-finite value without a RuntimeWarning (warnings are errors here)."""
+    import warnings
+
+    T = np.array([[-1.0, 0.5], [0.0, -2.0]], dtype=complex)
+    b, c = np.array([1.0, 1.0], dtype=complex), np.array([1.0, 2.0], dtype=complex)
+    loop = SchurLoop(T=T, b=b, c=c, gain=0.5)
+    s = 0.3 + 1.0j
+    by_hand = -0.5 * (c @ np.linalg.solve(s * np.eye(2) - T, b))
+    assert loop.at(s) == pytest.approx(by_hand, rel=1e-14)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        value = loop.at(-2.0 + 0.0j)
+    assert not np.isfinite(value)

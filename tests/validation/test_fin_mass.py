@@ -142,6 +142,8 @@ def test_a_coupled_plate_below_mach_1_2_warns_that_it_joins_by_inertia_only() ->
     assert message.startswith("aerodynamics.fin_set[0].plate.coupled = true (the default): ")
     assert "flight.mach = 0.5 < 1.2" in message and "inertia and structure only" in message
     assert caught(4.7, 1400.0, True) == []
+    assert caught(1.2, 360.0, True) == []  # the supersonic range starts at 1.2 itself
+    assert len(caught(1.19, 357.0, True)) == 1
     assert caught(0.5, 170.0, False) == []
 
 
@@ -182,3 +184,17 @@ def test_tables_roll_inertia_counts_a_lump_at_either_end_of_the_chord() -> None:
         ),
     )
     assert tables_roll_inertia(structure, 4.95, 5.37) == pytest.approx(0.75, rel=1e-15)
+
+
+def test_the_coupled_fin_aerodynamics_start_at_mach_1_2_inclusive() -> None:
+    """The coupled channels' fin pressure factors (piston theory's, ``pressure_factors``) at
+    Mach 1.2 itself and above, none just below it (docs/fins.md: supersonic from 1.2, the
+    panels' own bound ``M >= 1.2``; the transonic band 0.8 < M < 1.2 has no linear theory)."""
+    from servoelastic.fins.aero import SUPERSONIC_MIN_MACH, pressure_factors
+    from servoelastic.model.fin_channels import _factors
+
+    assert SUPERSONIC_MIN_MACH == 1.2
+    assert _factors(1.2) == pressure_factors(1.2) != (0.0, 0.0)
+    assert _factors(2.5) == pressure_factors(2.5)
+    assert _factors(1.19) == (0.0, 0.0)
+    assert _factors(0.5) == (0.0, 0.0)
