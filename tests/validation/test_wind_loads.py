@@ -105,6 +105,7 @@ def loads_command(wind: WindLoads, k: int, rigid: bool, deflection: float = 0.0)
 
 def test_alpha_w_is_atan_of_the_wind_over_the_speed(rigid_constant):
     w = rigid_constant
+    assert w.rigid and w.bending_modes == 0  # rigid: no modes in the static deformation
     assert w.time.size == len(BOOST_SPEED)
     np.testing.assert_allclose(w.wind_speed, 20.0, rtol=0, atol=1e-12)
     expected = np.arctan(20.0 / np.array(BOOST_SPEED, dtype=float))
@@ -130,6 +131,10 @@ def test_flexible_loads_at_max_q_alpha_are_servoelastic_loads_there():
     doc = loads_command(w, k, rigid=False)
     scale = np.abs(doc["bending_moment"]).max()
     np.testing.assert_allclose(w.bending_moment[k], doc["bending_moment"], atol=1e-10 * scale)
+    # ``servoelastic loads`` puts the restrained divergence far above the trajectory's
+    # dynamic pressures: no point is warned unstable
+    assert doc["restrained_divergence_dynamic_pressure"] > 10 * w.dynamic_pressure.max()
+    assert not any("divergence" in m for m in w.warnings), w.warnings
 
 
 def test_the_peak_of_a_linear_case_is_at_the_largest_q_alpha():
@@ -157,6 +162,14 @@ def test_a_linear_wind_profile_is_interpolated_exactly():
     w = wind_of(BOOST, [profile, "response.wind.rigid=true", "response.stations=9"])
     np.testing.assert_allclose(w.wind_speed, 5.0 + 0.002 * w.altitude, rtol=1e-12)
     assert not any("leaves the wind profile" in m for m in w.warnings)
+
+
+def test_the_case_s_own_stations_are_the_loads_stations():
+    stations = [0.5, 1.0, 2.5, 4.0]
+    profile = "response.wind={altitude=[0.0, 40000.0], speed=[20.0, 20.0], rigid=true}"
+    w = wind_of(BOOST, [profile, f"response.stations={stations!r}"])
+    np.testing.assert_array_equal(w.stations, stations)
+    assert w.bending_moment.shape == (w.time.size, 4)
 
 
 def test_outside_the_profile_the_end_speed_is_held_with_a_warning():
