@@ -72,6 +72,9 @@ def test_a_roll_step_settles_at_the_closed_loop_dc_gain():
     assert NO_ROLL_LOADS in analysis.warnings
     r = analysis.events.response
     assert analysis.channel == "roll" and r.state_names[0] == "p"
+    # the roll loop carries the analysis's torsion modes (model/roll.py: p, gamma_i, gamma_dot_i)
+    twist = [n for n in r.state_names if n.startswith("gamma_")]
+    assert len(twist) == 2 * vehicle.analysis.torsion_modes > 0
     assert not np.any(r.bending_moment) and not np.any(r.shear_force)
     qbar = analysis.events.dynamic_pressure
     channel = pitch_setup(vehicle, "roll").channel
@@ -118,6 +121,22 @@ def test_a_roll_step_settles_at_the_closed_loop_dc_gain():
     np.testing.assert_array_equal(doc["outputs"]["p"], r.states[::k, 0])
     np.testing.assert_array_equal(doc["outputs"]["deflection"], r.deflection[::k])
     assert np.shape(doc["loads"]["bending_moment"]) == (r.time[::k].size, r.stations.size)
+
+
+def test_a_roll_response_is_not_set_against_the_bending_capacity():
+    # a rotation about the axis does not bend the body: even with a capacity there is no
+    # margin (a zero moment's would be infinite), and the verdict notes why
+    from servoelastic.job import verdict_loads
+
+    capacity = "structure.bending_capacity=[100, 200, 300, 400, 500, 500, 400, 300, 100]"
+    roll = "response.command=[{channel='roll', amplitude=0.1, start=0.05}]"
+    vehicle = load_case(overrides=[capacity, roll, *SHORT])
+    assert vehicle.bending_capacity is not None
+    analysis = analyse_response(vehicle)
+    assert analysis.bending_capacity is None and analysis.margin_of_safety is None
+    judged = verdict_loads.loads_verdict(analysis, None, vehicle.requirements)
+    assert judged is not None and judged.passed is None
+    assert verdict_loads.NO_ROLL_LOADS in judged.notes
 
 
 def test_mixed_planes_and_missing_loops_are_refused():
