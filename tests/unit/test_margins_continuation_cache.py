@@ -99,3 +99,21 @@ def test_a_refined_path_reuses_its_points() -> None:
         continuation.tracked_roots(loop, cr._phase_factors(90.0 * finer)),
     )
     np.testing.assert_array_equal(solved.u, finer)
+
+
+def test_a_step_is_unclear_when_it_nears_either_neighbour() -> None:
+    """By hand, with ``CLEAR_RATIO = 1/4``: branch 0 steps 0 -> 0.1 while the other root
+    goes 10 -> 0.3, so the new neighbour is 0.3 from the old root ("ahead") and the old one
+    9.9 from the new root ("behind"). A step of 0.1 is not below 0.3/4 = 0.075: unclear;
+    a step of 0.07 is clear; the nearer of the two decides, not the farther."""
+    from servoelastic.margins.continuation import CLEAR_RATIO, unclear_steps
+
+    assert CLEAR_RATIO == 0.25
+    unclear = np.array([[0.0, 10.0], [0.1, 0.3]], dtype=complex)
+    assert unclear_steps(unclear, 0).tolist() == [0]  # 0.1 >= 0.25 * min(0.3, 9.9)
+    clear = np.array([[0.0, 10.0], [0.07, 0.3]], dtype=complex)
+    assert unclear_steps(clear, 0).tolist() == []  # 0.07 < 0.075 (from the old root)
+    # behind decides: the old neighbour 0.23 from the new root (0.3 from the old one), the
+    # new neighbour far away
+    behind = np.array([[0.0, 0.3], [0.07, 20.0]], dtype=complex)
+    assert unclear_steps(behind, 0).tolist() == [0]  # 0.07 >= 0.25 * min(20, 0.23)
