@@ -72,6 +72,9 @@ def test_a_roll_step_settles_at_the_closed_loop_dc_gain():
     assert NO_ROLL_LOADS in analysis.warnings
     r = analysis.events.response
     assert analysis.channel == "roll" and r.state_names[0] == "p"
+    # the roll loop carries the analysis's torsion modes (model/roll.py: p, gamma_i, gamma_dot_i)
+    twist = [n for n in r.state_names if n.startswith("gamma_")]
+    assert len(twist) == 2 * vehicle.analysis.torsion_modes > 0
     assert not np.any(r.bending_moment) and not np.any(r.shear_force)
     qbar = analysis.events.dynamic_pressure
     channel = pitch_setup(vehicle, "roll").channel
@@ -100,6 +103,40 @@ def test_a_roll_step_settles_at_the_closed_loop_dc_gain():
     held = damping * p_end / (vehicle.flight.speed * effectiveness)
     assert abs(held) > 1e-5  # rad
     assert r.deflection[-1] == pytest.approx(held, rel=1e-8)
+    # settled, every state derivative vanishes: x' = A x + B_e e = 0 (A x alone is -B_e e,
+    # not small); the aileron rate with it
+    scale = np.abs(sys.A @ r.states[-1]).max()
+    assert scale > 1e-4  # |B_e e|: gain 0.005 x amplitude 0.1 through the actuator
+    assert np.abs(r.state_derivatives[-1]).max() < 1e-6 * scale
+    assert abs(r.deflection_rate[-1]) < 1e-6 * abs(held) * np.abs(roots).max()
+    # the JSON keeps every k-th sample, k = ceil((T - 1) / 400), of the inputs too
+    import math
+
+    doc = response_document(analysis)
+    k = math.ceil((r.time.size - 1) / 400)
+    assert k > 1 and doc["inputs"]["stored_every"] == k
+    np.testing.assert_array_equal(doc["time"], r.time[::k])
+    np.testing.assert_array_equal(doc["inputs"]["reference"], analysis.events.reference[::k])
+    np.testing.assert_array_equal(doc["inputs"]["gust_velocity"], np.zeros(r.time[::k].size))
+    np.testing.assert_array_equal(doc["outputs"]["p"], r.states[::k, 0])
+    np.testing.assert_array_equal(doc["outputs"]["deflection"], r.deflection[::k])
+    assert np.shape(doc["loads"]["bending_moment"]) == (r.time[::k].size, r.stations.size)
+
+
+def test_a_roll_response_is_not_set_against_the_bending_capacity():
+    # a rotation about the axis does not bend the body: even with a capacity there is no
+    # margin (a zero moment's would be infinite), and the verdict notes why
+    from servoelastic.job import verdict_loads
+
+    capacity = "structure.bending_capacity=[100, 200, 300, 400, 500, 500, 400, 300, 100]"
+    roll = "response.command=[{channel='roll', amplitude=0.1, start=0.05}]"
+    vehicle = load_case(overrides=[capacity, roll, *SHORT])
+    assert vehicle.bending_capacity is not None
+    analysis = analyse_response(vehicle)
+    assert analysis.bending_capacity is None and analysis.margin_of_safety is None
+    judged = verdict_loads.loads_verdict(analysis, None, vehicle.requirements)
+    assert judged is not None and judged.passed is None
+    assert verdict_loads.NO_ROLL_LOADS in judged.notes
 
 
 def test_mixed_planes_and_missing_loops_are_refused():
