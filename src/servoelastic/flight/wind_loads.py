@@ -199,13 +199,7 @@ def _loads_along(
     solved: dict[float, ModalResult] = {}  # by propellant fraction (the modes' only input)
     cuts = None
     for k, i in enumerate(kept):
-        point = vehicle_at(
-            vehicle,
-            history.mach[i],
-            history.speed[i],
-            history.propellant_fraction[i],
-            None if history.thrust is None else float(history.thrust[i]),
-        )
+        point = _vehicle_at_point(vehicle, history, i)
         fraction = float(history.propellant_fraction[i])
         if fraction not in solved:  # the coast's points share the burnt-out modes
             with stage("modes"):
@@ -231,6 +225,17 @@ def _loads_along(
         loads.append(result)
     assert cuts is not None  # a trajectory has a point in flight (case/trajectory.py)
     return loads, cuts
+
+
+def _vehicle_at_point(vehicle: Vehicle, history: FlightHistory, i: int) -> Vehicle:
+    # the vehicle as it flies at the trajectory's point i (its Mach, speed, burn, thrust)
+    return vehicle_at(
+        vehicle,
+        history.mach[i],
+        history.speed[i],
+        history.propellant_fraction[i],
+        None if history.thrust is None else float(history.thrust[i]),
+    )
 
 
 def _path_angles(history: FlightHistory, index: NDArray[np.intp], warned: list[str]) -> FloatArray:
@@ -294,13 +299,7 @@ def _with_gusts(
     assert vehicle.response is not None
     k = wind.max_q_alpha_index
     i = kept[k]
-    point = vehicle_at(
-        vehicle,
-        history.mach[i],
-        history.speed[i],
-        history.propellant_fraction[i],
-        None if history.thrust is None else float(history.thrust[i]),
-    )
+    point = _vehicle_at_point(vehicle, history, i)
     only_gusts = replace(vehicle.response, commands=(), turbulence=None, wind=None)
     point = replace(point, response=replace(only_gusts, stations=wind.stations))
     qbar = float(wind.dynamic_pressure[k])

@@ -109,8 +109,7 @@ def channel_model(
 ) -> ChannelModel:
     """One channel's model (:func:`_channel_model`); an indefinite coupled mass matrix is
     refused in one line that gives the plates' rigid inertia to add to the tables.
-    ``aero_matrix``: for pitch and yaw, ``pitch_aero_matrix(modes, aero,
-    vehicle.flight.speed)`` if already computed."""
+    ``aero_matrix`` as for :func:`_channel_model`."""
     from servoelastic.model.fin_coupling import IndefiniteFinMass
 
     try:
