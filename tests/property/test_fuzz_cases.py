@@ -17,6 +17,7 @@ every time; ``max_examples`` keeps the test within about a minute on two cores.
 
 from __future__ import annotations
 
+import copy
 import json
 import math
 import re
@@ -131,7 +132,9 @@ def mutants(draw: st.DrawFn) -> tuple[dict[str, Any], list[str]]:
             loop = case.get(path[0], {})
             loop = loop.get(path[1]) if isinstance(loop, dict) else None
             if isinstance(loop, dict):  # an earlier mutation may have removed the loop
-                loop[path[2]] = value
+                # a copy: the strategy's values are shared by every example (the 50
+                # compensators are one dict), and a later edit must not change them
+                loop[path[2]] = copy.deepcopy(value)
                 done.append(f"{'.'.join(path)} = {value!r:.60}")
             continue
         paths = leaves(case)
