@@ -41,7 +41,7 @@ BENCHMARKS = (
     ["bench_envelope.py"],
     ["bench_trajectory.py", "--points", "100"],
     ["bench_wind.py", "--points", "200"],
-    ["bench_study.py", "--repeats", "1", "--samples", "16"],
+    ["bench_study.py", "--repeats", "3", "--samples", "16"],
     ["bench_memory.py"],
     ["bench_fins.py", "--modes", "8", "--repeats", "1"],
 )
