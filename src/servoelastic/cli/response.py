@@ -7,7 +7,6 @@ Without CASE the bundled example is used."""
 
 from __future__ import annotations
 
-import math
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -28,6 +27,7 @@ from servoelastic.cli.common import (
     print_warnings,
     user_errors,
 )
+from servoelastic.report.response_content import PEAK_ROWS  # the report's rows, also shown here
 
 if TYPE_CHECKING:
     from servoelastic.analysis.response import ResponseAnalysis, TurbulenceAnalysis
@@ -179,26 +179,6 @@ def _figures(
 
 def _peak_text(p: dict[str, Any], scale: float = 1.0) -> str:
     return f"{scale * p['value']:.5g}"
-
-
-#: Rows of the human peaks table: key, label, unit, scale.
-PEAK_ROWS = (
-    ("bending_moment", "bending moment", "N m", 1.0),
-    ("shear_force", "shear force", "N", 1.0),
-    ("alpha", "angle of attack", "deg", 180.0 / math.pi),
-    ("q", "pitch rate (rigid)", "deg/s", 180.0 / math.pi),
-    ("beta", "sideslip", "deg", 180.0 / math.pi),
-    ("r", "yaw rate (rigid)", "deg/s", 180.0 / math.pi),
-    ("p", "roll rate (rigid)", "deg/s", 180.0 / math.pi),
-    ("sensed_rate", "gyro output", "deg/s", 180.0 / math.pi),
-    ("deflection", "actuator deflection", "deg", 180.0 / math.pi),
-    ("deflection_rate", "actuator rate", "deg/s", 180.0 / math.pi),
-    ("normal_acceleration", "normal acceleration (CG)", "m/s^2", 1.0),
-    ("pitch_acceleration", "pitch acceleration", "rad/s^2", 1.0),
-    ("lateral_acceleration", "lateral acceleration (CG)", "m/s^2", 1.0),
-    ("yaw_acceleration", "yaw acceleration", "rad/s^2", 1.0),
-    ("roll_acceleration", "roll acceleration", "rad/s^2", 1.0),
-)
 
 
 def print_response(name: str, doc: dict[str, Any]) -> None:
