@@ -20,32 +20,17 @@ import argparse
 import os
 import time
 import warnings
-from dataclasses import replace
 
-import numpy as np
 from threadpoolctl import threadpool_limits
 
 from bench_result import emit
+from bench_trajectory import resampled  # the same resampled boost trajectory
 from servoelastic.case.load import bundled_case_path, load_case
 from servoelastic.flight.history import flight_history, vehicle_at
 from servoelastic.flight.wind_loads import analyse_wind
-from servoelastic.vehicle import Trajectory, Vehicle
+from servoelastic.vehicle import Vehicle
 
 WIND = "response.wind={altitude=[0.0, 10000.0, 20000.0, 30000.0], speed=[5.0, 40.0, 60.0, 20.0]}"
-
-
-def resampled(vehicle: Vehicle, points: int) -> Vehicle:
-    """The boost trajectory at ``points`` evenly spaced times."""
-    traj = vehicle.trajectory
-    assert traj is not None and traj.speed is not None
-    t = np.linspace(traj.time[0], traj.time[-1], points)
-    new = Trajectory(
-        time=t,
-        altitude=np.interp(t, traj.time, traj.altitude),
-        speed=np.interp(t, traj.time, traj.speed),
-        burn_time=traj.burn_time,
-    )
-    return replace(vehicle, trajectory=new)
 
 
 def reference(vehicle: Vehicle, rigid: bool, trim: bool) -> float:
