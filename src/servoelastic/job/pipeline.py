@@ -194,6 +194,10 @@ def run_pipeline(vehicle: Vehicle, progress: Progress | None = None) -> RunResul
     wind = run_wind(vehicle)
     if wind is not None:
         notes.extend(f"wind loads: {w}" for w in wind.warnings)
+    from servoelastic.job.fin_range import coupled_fin_range_warnings
+
+    fin_range = coupled_fin_range_warnings(vehicle, envelope, trajectory)
+    notes.extend(fin_range)
     return RunResult(
         vehicle=vehicle,
         modes=modes,
@@ -202,7 +206,7 @@ def run_pipeline(vehicle: Vehicle, progress: Progress | None = None) -> RunResul
         channels=MappingProxyType(channels),  # read-only: the result is frozen data
         gain_study_channel=study_channel,
         notes=tuple(notes),
-        warnings=aero_warnings + (() if spin is None else spin.warnings()),
+        warnings=aero_warnings + (() if spin is None else spin.warnings()) + fin_range,
         envelope=envelope,
         trajectory=trajectory,
         spin=spin,
