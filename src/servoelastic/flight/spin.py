@@ -22,55 +22,19 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from servoelastic.flight.spin_whirl import (
+    WHIRL_SEARCH_FACTOR,
+    WHIRL_SEARCH_POINTS,
+    WhirlOnset,
+    forward_whirl_root,
+    whirl_onset,
+)
 from servoelastic.model.channel import ChannelModel
 from servoelastic.structure.modes import ModalResult
 from servoelastic.vehicle import FloatArray, Vehicle
 
 #: Relative band around ``|p| = w_a`` in which roll resonance is flagged (0.2: 0.8..1.2).
 RESONANCE_BAND = 0.2
-
-#: The whirl search covers spin rates up to this multiple of the mode's frequency.
-WHIRL_SEARCH_FACTOR = 4.0
-
-#: Grid points of the whirl search before the onset is refined by bisection.
-WHIRL_SEARCH_POINTS = 161
-
-
-@dataclass(frozen=True)
-class WhirlOnset:
-    """The spin rate at which one bending mode's forward whirl loses stability.
-
-    Attributes
-    ----------
-    mode : str
-        ``"bending-1"``, ...
-    frequency : float
-        The mode's free-free frequency, rad/s.
-    dynamic_pressure : float
-        Pa, at which the search ran.
-    roll_rate : float or None
-        rad/s (the case's sense); ``None`` when stable up to ``searched_to``.
-    searched_to : float
-        rad/s, the end of the search.
-    """
-
-    mode: str
-    frequency: float
-    dynamic_pressure: float
-    roll_rate: float | None
-    searched_to: float
-
-    def to_dict(self) -> dict[str, object]:
-        return {
-            "branch": f"{self.mode} forward",
-            "mode_frequency_hz": self.frequency / (2.0 * math.pi),
-            "dynamic_pressure": self.dynamic_pressure,
-            "roll_rate": self.roll_rate,
-            "ratio_to_mode_frequency": None
-            if self.roll_rate is None
-            else abs(self.roll_rate) / self.frequency,
-            "searched_to": self.searched_to,
-        }
 
 
 @dataclass(frozen=True)
@@ -205,82 +169,6 @@ def whirl_sense(vector: np.ndarray, pitch_index: int, yaw_index: int, roll_rate:
     return "forward" if negative == (roll_rate >= 0.0) else "backward"
 
 
-def forward_whirl_root(
-    A: FloatArray, pitch_index: int, yaw_index: int, roll_rate: float
-) -> complex | None:
-    """The root of ``A`` (Im > 0) most concentrated in the forward whirl of one coordinate.
-
-    ``pitch_index``/``yaw_index`` are the coordinate's states in the two planes (for a
-    bending mode ``zeta_i`` and ``eta_i``).
-    """
-    values, vectors = np.linalg.eig(A)
-    best, score = None, -1.0
-    for k in np.flatnonzero(values.imag > 0.0):
-        v = vectors[:, k] / np.linalg.norm(vectors[:, k])
-        sign = -1j if roll_rate >= 0.0 else 1j
-        forward = abs(v[pitch_index] + sign * v[yaw_index])  # |a - i b| for p > 0
-        weight = forward * abs(values[k])  # displacement part scaled like the rate part
-        if weight > score:
-            best, score = complex(values[k]), float(weight)
-    return best
-
-
-def whirl_onset(
-    model: ChannelModel,
-    spin_part: FloatArray,
-    roll_rate: float,
-    mode: int,
-    frequency: float,
-    dynamic_pressure: float,
-) -> WhirlOnset:
-    """The smallest spin rate (sense of ``roll_rate``) destabilising a mode's forward whirl.
-
-    Parameters
-    ----------
-    model : ChannelModel
-        The ``pitch_yaw`` channel built at ``roll_rate``.
-    spin_part : ndarray
-        Its airframe's spin terms at ``roll_rate``
-        (:func:`servoelastic.model.pitch_yaw.spin_coupling`): linear in the spin, so
-        ``A0(p) = A0 + (p / roll_rate - 1) * spin_part`` (embedded in the first rows).
-    roll_rate : float
-        rad/s, non-zero.
-    mode : int
-        Bending mode number (1-based); states ``zeta_mode`` and ``eta_mode``.
-    frequency : float
-        The mode's frequency, rad/s (the search runs to ``WHIRL_SEARCH_FACTOR`` times it).
-    dynamic_pressure : float
-        Pa.
-    """
-    from scipy.optimize import brentq
-
-    names = model.state_names
-    i_p, i_y = names.index(f"zeta_{mode}"), names.index(f"eta_{mode}")
-    n_air = spin_part.shape[0]
-    unit = np.zeros_like(model.A0)
-    unit[:n_air, :n_air] = spin_part / roll_rate
-    base = model.state_matrix(dynamic_pressure) - roll_rate * unit
-    sign = 1.0 if roll_rate > 0.0 else -1.0
-
-    def growth(speed: float) -> float:
-        p = sign * speed
-        root = forward_whirl_root(base + p * unit, i_p, i_y, p if p != 0.0 else sign)
-        return -math.inf if root is None else root.real
-
-    top = WHIRL_SEARCH_FACTOR * frequency
-    grid = np.linspace(0.0, top, WHIRL_SEARCH_POINTS)
-    values = [growth(float(s)) for s in grid]
-    onset = None
-    for k in range(1, grid.size):
-        if values[k - 1] < 0.0 <= values[k]:
-            onset = sign * float(brentq(growth, grid[k - 1], grid[k], xtol=1e-9 * top))
-            break
-        if k == 1 and values[0] >= 0.0:
-            onset = 0.0
-            break
-    return WhirlOnset(f"bending-{mode}", float(frequency), float(dynamic_pressure), onset, top)
-
-
 def spin_verdict(
     model: ChannelModel,
     spin_part: FloatArray,
@@ -313,6 +201,8 @@ def spin_verdict(
 
 __all__ = [
     "RESONANCE_BAND",
+    "WHIRL_SEARCH_FACTOR",
+    "WHIRL_SEARCH_POINTS",
     "SpinVerdict",
     "WhirlOnset",
     "forward_whirl_root",
