@@ -19,7 +19,14 @@ from scipy.optimize import linear_sum_assignment
 from servoelastic.aero.model import aerodynamics
 from servoelastic.api import load_case
 from servoelastic.model.pitch_yaw import build_pitch_yaw_model
-from servoelastic.stability.axisymmetric import complex_half, full_roots, state_pairs
+from servoelastic.stability.axisymmetric import (
+    complex_half,
+    deflated_half,
+    full_roots,
+    model_half,
+    state_pairs,
+)
+from servoelastic.stability.structural import deflate_structural
 from servoelastic.structure.modes import free_free_modes
 from servoelastic.vehicle import Flight
 
@@ -90,3 +97,99 @@ def test_state_pairs_need_every_state_twinned() -> None:
     assert state_pairs(("alpha", "q", "beta", "r", "pitch_sensor_1")) is None
     assert state_pairs(("alpha", "q", "beta")) is None
     assert state_pairs(("phi", "p")) is None
+
+
+def test_deflated_half_solves_the_deflated_pencil(example) -> None:
+    """The deflated pencil's roots and unit eigenvectors (2 structural zeros removed: one
+    per plane) from the 15-state complex form, against its own real ``eigvals``."""
+    vehicle, modes, aero, flight = example
+    model = build_pitch_yaw_model(modes, aero, flight, dict(vehicle.control))
+    deflation = deflate_structural(model.A0, model.A1)
+    assert deflation.n_structural == 2
+    half = model_half(model, deflation)
+    assert half is not None and 2 * half.H0.shape[0] == deflation.A0.shape[0]
+    q = np.array([0.0, 2.0e4, 6.0e4])
+    values, vectors = half.solve(q, with_vectors=True)
+    only_values, none = half.solve(q, with_vectors=False)
+    assert none is None and vectors is not None
+    np.testing.assert_allclose(only_values, values, rtol=0, atol=1e-10 * np.abs(values).max())
+    for k, qbar in enumerate(q):
+        D = deflation.A0 + qbar * deflation.A1
+        rho = float(np.max(np.abs(values[k])))
+        assert _matched_distance(np.linalg.eigvals(D), values[k]) <= 1e-10 * rho
+        assert np.abs(D @ vectors[k] - vectors[k] * values[k][None, :]).max() <= 1e-10 * rho
+        np.testing.assert_allclose(np.linalg.norm(vectors[k], axis=0), 1.0, rtol=1e-12)
+    # no form for a varied gain, nor without spin
+    assert model.loop is not None
+    other = model.with_gain(1.5 * model.loop.gain)
+    assert model_half(other, deflate_structural(other.A0, other.A1)) is None
+    still = build_pitch_yaw_model(
+        modes, aero, replace(flight, roll_rate=0.0), dict(vehicle.control)
+    )
+    assert model_half(still, deflate_structural(still.A0, still.A1)) is None
+
+
+@pytest.mark.parametrize("block_bytes", [None, 200_000])
+def test_half_size_sweep_is_the_real_sweep(example, block_bytes, monkeypatch) -> None:
+    """``sweep_roots(..., half_size=True)`` against the real sweep: the same branch names
+    and structural flags, the first point to the bit, every root within 1e-10 of the
+    spectral radius (round-off of two backward-stable solves; the tracking makes the same
+    choices). Also streamed in blocks of a few dozen points (the half-size form from the
+    second block's first point on)."""
+    import servoelastic.stability.sweep as sweep_module
+
+    if block_bytes is not None:
+        monkeypatch.setattr(sweep_module, "TRACK_BYTES", block_bytes)
+    vehicle, modes, aero, flight = example
+    model = build_pitch_yaw_model(modes, aero, flight, dict(vehicle.control))
+    assert vehicle.analysis.dynamic_pressure is not None
+    grid = vehicle.analysis.dynamic_pressure.values()
+    real = sweep_module.sweep_roots(model, grid)
+    half = sweep_module.sweep_roots(model, grid, half_size=True)
+    assert half.branch_labels == real.branch_labels
+    assert "bending-1 forward" in half.branch_labels
+    np.testing.assert_array_equal(half.structural, real.structural)
+    np.testing.assert_array_equal(half.roots[0], real.roots[0])
+    rho = np.max(np.abs(real.roots), axis=1, keepdims=True)
+    assert np.all(np.abs(half.roots - real.roots) <= 1e-10 * rho)
+    assert not np.array_equal(half.roots, real.roots)  # the other solve did run
+    np.testing.assert_allclose(half.zero_tolerance, real.zero_tolerance, rtol=1e-10)
+    # without spin the flag changes nothing, to the bit
+    still = build_pitch_yaw_model(
+        modes, aero, replace(flight, roll_rate=0.0), dict(vehicle.control)
+    )
+    np.testing.assert_array_equal(
+        sweep_module.sweep_roots(still, grid[:50], half_size=True).roots,
+        sweep_module.sweep_roots(still, grid[:50]).roots,
+    )
+
+
+def test_deflated_half_with_right_null_vectors() -> None:
+    """A synthetic pencil of the form with a state pair nothing depends on (zero columns:
+    right null vectors, whose moving eigenvectors are not inside the deflated basis, so
+    ``Q^T x`` must be normalised again), against the deflated pencil's real solve."""
+    rng = np.random.default_rng(7)
+    names = ("alpha", "q", "pitch_x", "beta", "r", "yaw_x")
+    parts = [rng.standard_normal((3, 3)) for _ in range(4)]
+    for part in parts:
+        part[:, 2] = 0.0  # the x states act on nothing
+    A0 = np.block([[parts[0], -parts[1]], [parts[1], parts[0]]])
+    A1 = np.block([[parts[2], -parts[3]], [parts[3], parts[2]]])
+    deflation = deflate_structural(A0, A1)
+    assert deflation.n_structural == 2
+    half = deflated_half(names, A0, A1, deflation.basis, deflation.null_vectors)
+    assert half is not None
+    values, vectors = half.solve(np.array([0.0, 0.7]), with_vectors=True)
+    assert vectors is not None
+    for k, qbar in enumerate((0.0, 0.7)):
+        D = deflation.A0 + qbar * deflation.A1
+        assert _matched_distance(np.linalg.eigvals(D), values[k]) <= 1e-12 * np.abs(D).max()
+        np.testing.assert_allclose(np.linalg.norm(vectors[k], axis=0), 1.0, rtol=1e-12)
+        assert np.abs(D @ vectors[k] - vectors[k] * values[k][None, :]).max() <= 1e-12 * 10
+    # a single null direction (not a pair) has no complex form
+    basis = np.hstack([deflation.basis, deflation.null_vectors[:, 1:]])
+    assert deflated_half(names, A0, A1, basis, deflation.null_vectors[:, :1]) is None
+    # two null directions of one plane only: an even number, but not a (pitch, yaw) pair
+    eye = np.eye(6)
+    nulls = eye[:, [2, 0]]
+    assert deflated_half(names, A0, A1, eye[:, [1, 3, 4, 5]], nulls) is None

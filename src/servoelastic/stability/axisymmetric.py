@@ -22,14 +22,22 @@ with a state without its twin falls back to the real solve (:func:`complex_half`
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import NDArray
 
 from servoelastic.vehicle import FloatArray
 
+if TYPE_CHECKING:
+    from servoelastic.model.channel import ChannelModel
+    from servoelastic.stability.structural import Deflation
+
 IntArray = NDArray[np.intp]
+Solved = tuple[NDArray[np.complex128], NDArray[np.complex128] | None]
+BlockSolver = Callable[[int, int], Solved]
 
 
 @dataclass(frozen=True)
@@ -115,4 +123,122 @@ def complex_half(
     return pairs, halves
 
 
-__all__ = ["HalfPairs", "complex_half", "full_roots", "state_pairs"]
+#: A deflation's removed directions must span a subspace invariant under the plane swap
+#: ``J (x_p, x_y) = (-x_y, x_p)``, i.e. their complex form ``x_p + i x_y`` have half their
+#: number as rank, singular values below this fraction of the largest counting as zero,
+#: else no half-size form of the deflated pencil is used. In exact arithmetic they do (the
+#: pencil commutes with ``J``); computed, the extra singular values are round-off (~1e-16).
+INVARIANCE_TOL = 1e-9
+
+
+@dataclass(frozen=True)
+class DeflatedHalf:
+    """The half-size complex form of a deflated ``pitch_yaw`` pencil
+    (:class:`~servoelastic.stability.structural.Deflation`, ``m`` states).
+
+    Attributes
+    ----------
+    H0, H1 : ndarray of complex, shape (m/2, m/2)
+        ``Qc^H M0 Qc`` and ``Qc^H M1 Qc``: the complex form ``M = A + i B`` of the model's
+        ``A0`` (1/s) and ``A1`` (1/(s Pa)) on ``Qc``, an orthonormal complex basis of the
+        complement of the structural zeros' directions.
+    lift : ndarray of complex, shape (m, m/2)
+        Maps an eigenvector ``xi`` of ``H0 + qbar H1`` to the deflated real pencil's
+        eigenvector ``lift @ xi`` (``Q^T [u; -i u] / sqrt(2)`` with ``u = Qc xi``); that
+        of the conjugate root is its conjugate.
+    """
+
+    H0: NDArray[np.complex128]
+    H1: NDArray[np.complex128]
+    lift: NDArray[np.complex128]
+
+    def solve(self, q: FloatArray, with_vectors: bool) -> Solved:
+        """Roots (k, m) and, with ``with_vectors``, unit eigenvectors (k, m, m) of the
+        deflated real pencil at the dynamic pressures ``q`` (k,), Pa: the roots ``s`` of
+        the complex form, then their conjugates."""
+        stack = q[:, None, None] * self.H1[None]
+        stack += self.H0[None]
+        if not with_vectors:
+            return full_roots(np.linalg.eigvals(stack)), None
+        values, xi = np.linalg.eig(stack)
+        y = np.matmul(self.lift[None], xi)  # unit: the lift is an isometry
+        return full_roots(values), np.concatenate([y, y.conj()], axis=-1)
+
+    def after_first(self, real: BlockSolver, q: FloatArray, with_vectors: bool) -> BlockSolver:
+        """A block solver for :func:`.tracking.track_in_blocks` on the grid ``q`` (Pa):
+        the first point by ``real`` (the real solve), every other by :meth:`solve`."""
+
+        def solve(start: int, stop: int) -> Solved:
+            values, vectors = self.solve(q[max(start, 1) : stop], with_vectors)
+            if start > 0:
+                return values, vectors
+            first, first_vectors = real(0, 1)
+            values = np.concatenate([first.astype(complex), values])
+            if vectors is None or first_vectors is None:
+                return values, None
+            return values, np.concatenate([first_vectors.astype(complex), vectors])
+
+        return solve
+
+
+def deflated_half(
+    state_names: tuple[str, ...],
+    A0: FloatArray,
+    A1: FloatArray,
+    basis: FloatArray,
+    null_vectors: FloatArray,
+) -> DeflatedHalf | None:
+    """The half-size form of the deflated pencil ``basis^T (A0 + qbar A1) basis`` of a
+    model (``state_names``, ``A0``, ``A1``) with the exact form (:func:`complex_half`),
+    whose structural zeros' directions ``null_vectors`` (orthonormal columns, the
+    complement of ``basis``) come in (pitch, yaw) pairs; ``None`` otherwise.
+
+    The moving roots of the real model are those of ``M = A + i B`` on the complex
+    complement ``S`` of the null directions (``M`` maps into ``S`` for left null vectors,
+    and kills them for right ones, as the real pencil does), and their conjugates.
+    """
+    found = complex_half(state_names, A0, A1)
+    if found is None:
+        return None
+    pairs, (M0, M1) = found
+    p, y = pairs.pitch, pairs.yaw
+    n = len(state_names)
+    m = basis.shape[1]
+    if m % 2 or null_vectors.shape[1] != n - m:
+        return None
+    if null_vectors.shape[1]:
+        # k real directions are k/2 complex ones exactly when their span is invariant
+        # under the plane swap J (x_p, x_y) = (-x_y, x_p)
+        complex_null = null_vectors[p] + 1j * null_vectors[y]
+        u, sigma, _ = np.linalg.svd(complex_null, full_matrices=True)
+        Qc = u[:, int(np.sum(sigma > INVARIANCE_TOL * sigma[0])) :]
+    else:
+        Qc = np.eye(n // 2, dtype=complex)
+    if 2 * Qc.shape[1] != m:  # the null directions' complex rank is not half their number
+        return None
+    lift = (basis[p].T - 1j * basis[y].T) @ Qc / np.sqrt(2.0)
+    H0 = Qc.conj().T @ M0 @ Qc
+    H1 = Qc.conj().T @ M1 @ Qc
+    return DeflatedHalf(H0=H0, H1=H1, lift=lift)
+
+
+def model_half(model: ChannelModel, deflation: Deflation) -> DeflatedHalf | None:
+    """:func:`deflated_half` of a spinning channel model and its deflation (``None`` for
+    a model without spin: its two planes are not coupled, or not paired)."""
+    if model.roll_rate == 0.0:
+        return None
+    return deflated_half(
+        model.state_names, model.A0, model.A1, deflation.basis, deflation.null_vectors
+    )
+
+
+__all__ = [
+    "INVARIANCE_TOL",
+    "DeflatedHalf",
+    "HalfPairs",
+    "complex_half",
+    "deflated_half",
+    "full_roots",
+    "model_half",
+    "state_pairs",
+]

@@ -11,6 +11,7 @@ from scipy.optimize import linear_sum_assignment
 
 from servoelastic.model.channel import ChannelModel
 from servoelastic.stability import blas
+from servoelastic.stability.axisymmetric import DeflatedHalf, model_half
 from servoelastic.stability.names import CONJ_SUFFIX, mode_name
 from servoelastic.stability.structural import Deflation, deflate_structural, zero_tolerance
 from servoelastic.stability.tracking import track_in_blocks
@@ -111,7 +112,9 @@ class RootSweep:
         return tuple(dict.fromkeys(n for n, g in zip(names, grows, strict=True) if g))
 
 
-def sweep_roots(model: ChannelModel, dynamic_pressure: FloatArray) -> RootSweep:
+def sweep_roots(
+    model: ChannelModel, dynamic_pressure: FloatArray, half_size: bool = False
+) -> RootSweep:
     """Eigenvalues of ``A0 + qbar*A1`` on a grid, tracked and labelled.
 
     Parameters
@@ -120,6 +123,11 @@ def sweep_roots(model: ChannelModel, dynamic_pressure: FloatArray) -> RootSweep:
         The channel (closed at its nominal gain when it has a loop).
     dynamic_pressure : array_like, shape (nq,)
         Ascending grid, Pa (``nq >= 2``).
+    half_size : bool
+        Solve every point but the first in the half-size complex form of an axisymmetric
+        spinning model where it holds exactly (:func:`.axisymmetric.deflated_half`; about
+        0.55 times the eigen solves' cost): roots equal to round-off, not to the bit, so
+        sweeps compared bit for bit must agree on it. Without the form, ignored.
 
     Returns
     -------
@@ -138,7 +146,8 @@ def sweep_roots(model: ChannelModel, dynamic_pressure: FloatArray) -> RootSweep:
     q = _grid(dynamic_pressure)
     with blas.one_thread():
         deflation = deflate_structural(model.A0, model.A1)
-        roots, first_vectors = tracked_roots(deflation, q, with_vectors=True)
+        half = model_half(model, deflation) if half_size else None
+        roots, first_vectors = tracked_roots(deflation, q, with_vectors=True, half=half)
     full, structural, tol = with_structural(roots, deflation.n_structural)
     labels = _labels(deflation, q, full, first_vectors, structural, model)
     return RootSweep(
@@ -199,14 +208,17 @@ def _labels(
 
 
 def tracked_roots(
-    deflation: Deflation, q: FloatArray, with_vectors: bool
+    deflation: Deflation, q: FloatArray, with_vectors: bool, half: DeflatedHalf | None = None
 ) -> tuple[ComplexArray, ComplexArray]:
     """Tracked roots of the deflated pencil on the grid ``q`` (nq, m), and the eigenvectors
     (m, m) at the first point in branch order (empty without ``with_vectors``).
 
     The pencil is stacked over the grid and solved by batched LAPACK calls, in blocks of at
     most :data:`TRACK_BYTES`; without eigenvectors the tracking uses eigenvalue distance
-    only (the cheap path of gain studies).
+    only (the cheap path of gain studies). With ``half`` (the pencil's half-size complex
+    form, :func:`.axisymmetric.deflated_half`) every point but the first is solved in that
+    form; the first is solved as without it, so the branch order and the first point's
+    roots and eigenvectors are the real solve's, to the bit.
     """
     m = deflation.A0.shape[0]
     if m == 0:  # every root structural
@@ -222,7 +234,8 @@ def tracked_roots(
         return np.linalg.eigvals(stack).astype(complex), None
 
     # blocks of bounded bytes: the eigenvectors of one block only, never of the whole grid
-    roots, first = track_in_blocks(solve, q.size, block_points(m, with_vectors))
+    solver = solve if half is None else half.after_first(solve, q, with_vectors)
+    roots, first = track_in_blocks(solver, q.size, block_points(m, with_vectors))
     if first is None:
         first = np.zeros((0, 0), dtype=complex)
     return roots, first
