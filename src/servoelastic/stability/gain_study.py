@@ -10,8 +10,10 @@ from numpy.typing import NDArray
 
 from servoelastic.model.channel import ChannelModel
 from servoelastic.stability import blas
-from servoelastic.stability.crossings import Crossing, resolved_crossings
-from servoelastic.stability.exact import EXACT_MAX_STATES, lowest_onsets
+from servoelastic.stability.crossings import Crossing
+from servoelastic.stability.exact import EXACT_MAX_STATES
+from servoelastic.stability.exact import lowest_onsets as exact_lowest_onsets
+from servoelastic.stability.prefix_onsets import Onsets, lowest_onsets, prefix_onsets
 from servoelastic.stability.structural import Deflation, deflate_structural
 from servoelastic.stability.sweep import TRACK_BYTES, _grid, start_labels, with_structural
 from servoelastic.stability.tracking import track_in_blocks
@@ -122,7 +124,9 @@ def gain_study(
     ``np.linalg.eigvals`` call and tracked at once by eigenvalue distance (no
     eigenvectors: the cheap path); sign changes are found on all branches at once, and only
     the onset brackets that can still be the lowest are refined
-    (:func:`.crossings.resolved_crossings`).
+    (:func:`.crossings.resolved_crossings`). Without ``keep_roots`` the grid is solved only
+    as far up as the lowest onsets can lie (:func:`.prefix_onsets.prefix_onsets`: the
+    same onsets, to the bit).
     """
     if model.loop is None:
         raise ValueError(f"channel {model.channel!r} has no control loop to vary the gain of")
@@ -146,12 +150,17 @@ def gain_study(
                         progress(start, values.size)
                     continue
             block = _next_block(loop.A0, loop_product, loop.A1, values, start, q.size)
-            moving_block = _tracked_block(block, q)
-            for deflation, moving, gain in zip(
-                block, moving_block, values[start : start + len(block)], strict=True
-            ):
+            gains_of_block = values[start : start + len(block)]
+            if not keep_roots:
+                # only as far up the grid as the lowest onsets can lie (.prefix_onsets)
+                for gain, (flutter, divergence) in zip(
+                    gains_of_block, _block_onsets(block, q), strict=True
+                ):
+                    points.append(_point(float(gain), flutter, divergence))
+            cube_block = _tracked_block(block, q) if keep_roots else []
+            for deflation, moving, gain in zip(block, cube_block, gains_of_block, strict=False):
                 roots, structural, tol = with_structural(moving, deflation.n_structural)
-                flutter, divergence = _lowest_onsets(deflation, q, roots, tol, structural)
+                flutter, divergence = lowest_onsets(deflation, q, roots, tol, structural)
                 points.append(_point(float(gain), flutter, divergence))
                 if keep_roots:
                     labels = start_labels(deflation, q, roots, structural, model)
@@ -213,6 +222,27 @@ def _tracked_block(block: list[Deflation], q: FloatArray) -> NDArray[np.complex1
     :data:`STACK_BYTES` and :data:`.sweep.TRACK_BYTES` (:func:`.tracking.track_in_blocks`)."""
     if block[0].A0.shape[0] == 0:  # every root structural
         return np.zeros((len(block), q.size, 0), dtype=complex)
+    return track_in_blocks(*_block_solver(block, q))[0]
+
+
+def _block_onsets(block: list[Deflation], q: FloatArray) -> list[Onsets]:
+    """The lowest onsets of each pencil of ``block``: those of :func:`_tracked_block`'s
+    roots, with the grid solved only as far as they can lie (:func:`.prefix_onsets`)."""
+    if block[0].A0.shape[0] == 0:
+        moving_block = _tracked_block(block, q)
+        return [
+            lowest_onsets(d, q, *with_structural(moving, d.n_structural))
+            for d, moving in zip(block, moving_block, strict=True)
+        ]
+    solve, _, step = _block_solver(block, q)
+    return prefix_onsets(block, q, solve, step)
+
+
+def _block_solver(
+    block: list[Deflation], q: FloatArray
+) -> tuple[Callable[[int, int], tuple[NDArray[np.complex128], None]], int, int]:
+    """The grid solver of a block (eigenvalues (b, points, m)), the grid size and the
+    points per slice for :func:`.tracking.track_in_blocks`."""
     A0 = np.stack([d.A0 for d in block])[:, None]
     A1 = np.stack([d.A1 for d in block])[:, None]
     m = A0.shape[-1]
@@ -224,13 +254,13 @@ def _tracked_block(block: list[Deflation], q: FloatArray) -> NDArray[np.complex1
         stack += A0
         return np.linalg.eigvals(stack).astype(complex), None
 
-    return track_in_blocks(solve, q.size, step)[0]
+    return solve, q.size, step
 
 
 def _exact_point(gain: float, deflation: Deflation, q: FloatArray) -> GainPoint:
     """The critical values at one gain from the exact pencils (:mod:`.exact`), over the
     grid's range ``[q[0], q[-1]]``: no sweep, and no crossing missed between grid points."""
-    flutter, divergence = lowest_onsets(deflation, float(q[0]), float(q[-1]))
+    flutter, divergence = exact_lowest_onsets(deflation, float(q[0]), float(q[-1]))
     return GainPoint(
         gain=gain,
         flutter_dynamic_pressure=None if flutter is None else flutter.dynamic_pressure,
@@ -248,42 +278,12 @@ def _point(gain: float, flutter: Crossing | None, divergence: Crossing | None) -
     )
 
 
-def _lowest_onsets(
-    deflation: Deflation,
-    q: FloatArray,
-    roots: NDArray[np.complex128],
-    tol: FloatArray,
-    structural: NDArray[np.bool_],
-) -> tuple[Crossing | None, Crossing | None]:
-    """The lowest flutter onset and lowest divergence onset, refining as few brackets as
-    possible: candidates in order of their bracket start, stopping once a refined value of
-    each kind lies below every remaining bracket."""
-    best: dict[str, Crossing] = {}
-    for group in resolved_crossings(deflation, q, roots, tol, structural, onsets_only=True):
-        if not group:
-            continue
-        if all(k in best and best[k].dynamic_pressure <= group[0].lower for k in _KINDS):
-            break
-        for found in group:
-            if not found.onset:
-                continue
-            current = best.get(found.crossing.kind)
-            if current is None or found.crossing.dynamic_pressure < current.dynamic_pressure:
-                best[found.crossing.kind] = found.crossing
-    return best.get("flutter"), best.get("divergence")
-
-
-_KINDS = ("flutter", "divergence")
-
-
 def swept_onsets(deflation: Deflation, q: FloatArray) -> tuple[Crossing | None, Crossing | None]:
     """The lowest flutter onset and lowest divergence onset of a deflated pencil on the
     grid ``q`` (Pa) by the gain study's sweep path: eigenvalues only (no eigenvectors),
     tracked by distance and prediction in blocks of bounded bytes, onsets refined."""
     with blas.one_thread():
-        moving = _tracked_block([deflation], q)[0]
-        roots, structural, tol = with_structural(moving, deflation.n_structural)
-        return _lowest_onsets(deflation, q, roots, tol, structural)
+        return _block_onsets([deflation], q)[0]
 
 
 __all__ = ["GainPoint", "GainStudy", "ProgressCallback", "gain_study", "swept_onsets"]

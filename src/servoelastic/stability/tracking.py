@@ -14,7 +14,7 @@ Hungarian algorithm (``scipy.optimize.linear_sum_assignment``) only on the other
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 
 import numpy as np
 from numpy.typing import NDArray
@@ -194,10 +194,28 @@ def track_in_blocks(
     prediction runs on across the seam; only the eigenvectors of one block are held. A grid
     of at most ``step`` points is one block: exactly :func:`track` on the whole grid.
     """
-    step = max(int(step), OVERLAP)
     pieces: list[NDArray[np.complex128]] = []
-    carry: tuple[NDArray[np.complex128], NDArray[np.complex128] | None] | None = None
     first_vectors = None
+    for piece, first, order in tracked_pieces(solve, nq, step):
+        pieces.append(piece)
+        if first is not None:
+            first_vectors = first
+        if orders is not None:
+            orders.append(order)
+    return np.concatenate(pieces, axis=-2), first_vectors
+
+
+def tracked_pieces(
+    solve: Callable[[int, int], tuple[NDArray[np.complex128], NDArray[np.complex128] | None]],
+    nq: int,
+    step: int,
+) -> Iterator[tuple[NDArray[np.complex128], NDArray[np.complex128] | None, IntArray]]:
+    """:func:`track_in_blocks` one block at a time, solved only when asked for: yields each
+    block's new tracked roots ``(..., points, n)``, the first point's eigenvectors in branch
+    order (with the first block, when ``solve`` gives vectors; else ``None``) and the block's
+    new branch order; concatenated, the pieces are :func:`track_in_blocks`'s roots."""
+    step = max(int(step), OVERLAP)
+    carry: tuple[NDArray[np.complex128], NDArray[np.complex128] | None] | None = None
     start = 0
     while start < nq:
         stop = min(nq, start + step)
@@ -209,21 +227,20 @@ def track_in_blocks(
         order = track(values, vectors, ordered_start=carry is not None)
         tracked = np.take_along_axis(values, order, axis=-1)
         tracked_vectors = None
+        first_vectors = None
         if vectors is not None:
             # only the carried points' and the first point's vectors are kept
-            if first_vectors is None:
+            if carry is None:
                 first_vectors = np.take_along_axis(
                     vectors[..., 0, :, :], order[..., 0, None, :], -1
                 )
             tracked_vectors = np.take_along_axis(
                 vectors[..., -OVERLAP:, :, :], order[..., -OVERLAP:, None, :], axis=-1
             )
-        pieces.append(tracked if carry is None else tracked[..., OVERLAP:, :])
-        if orders is not None:
-            orders.append(order if carry is None else order[..., OVERLAP:, :])
+        new = slice(None) if carry is None else slice(OVERLAP, None)
+        yield tracked[..., new, :], first_vectors, order[..., new, :]
         carry = (tracked[..., -OVERLAP:, :], tracked_vectors)
         start = stop
-    return np.concatenate(pieces, axis=-2), first_vectors
 
 
 __all__ = [
@@ -233,4 +250,5 @@ __all__ = [
     "STEP_FLOOR",
     "track",
     "track_in_blocks",
+    "tracked_pieces",
 ]
