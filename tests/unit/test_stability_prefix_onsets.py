@@ -96,3 +96,15 @@ def test_unseen_start_is_the_earliest_last_off_band_point() -> None:
     skip[1] = True
     assert prefix.unseen_start(roots, tol, skip) == 5
     assert prefix.unseen_start(roots[:, :0], tol, skip[:0]) == 5
+
+
+def test_worth_refining_skips_only_prefixes_that_cannot_newly_settle() -> None:
+    q = np.linspace(0.0, 100.0, 11)
+    assert prefix.worth_refining(q, 4, np.array([70.0]), None)  # the first time
+    assert prefix.worth_refining(q, 4, np.zeros(0), (30.0, False))  # no divergence possible
+    assert prefix.worth_refining(q, 4, np.array([70.0]), (30.0, True))  # flutter to settle
+    # a divergence candidate beyond q[4], none between the last floor and this one
+    assert not prefix.worth_refining(q, 4, np.array([0.0, 70.0]), (30.0, False))
+    assert prefix.worth_refining(q, 4, np.array([35.0, 70.0]), (30.0, False))
+    assert prefix.worth_refining(q, 7, np.array([0.0, 70.0]), (30.0, False))  # reached
+    assert prefix.worth_refining(q, 4, np.array([0.0, 170.0]), (30.0, False))  # off the grid

@@ -117,6 +117,24 @@ def settled(
     return not np.any((candidates >= floor - slack) & (candidates <= q[-1] + slack))
 
 
+def worth_refining(
+    q: FloatArray, bound: int, candidates: FloatArray, last: tuple[float, bool] | None
+) -> bool:
+    """A cheap test before a prefix's onsets are refined again: false where :func:`settled`
+    cannot newly hold. ``last`` is ``(floor, divergence settled)`` of the previous
+    refinement (``None`` before the first). When a possible divergence lies beyond
+    ``q[bound]`` and none was settled before, a divergence at or below ``q[bound]`` must be
+    a new one, between the previous floor and this one: with no candidate there, false."""
+    if last is None:
+        return True
+    slack = 1e-9 * float(q[-1] - q[0])
+    floor = float(q[bound])
+    beyond = np.any((candidates >= floor - slack) & (candidates <= q[-1] + slack))
+    if not beyond or last[1]:
+        return True
+    return bool(np.any((candidates > last[0] - slack) & (candidates <= floor + slack)))
+
+
 def prefix_onsets(
     block: list[Deflation],
     q: FloatArray,
@@ -127,6 +145,7 @@ def prefix_onsets(
     solving blocks of ``step`` points (``solve(start, stop)``: eigenvalues (b, points, m))
     only until every pencil's onsets are :func:`settled`."""
     found: list[Onsets | None] = [None] * len(block)
+    last: list[tuple[float, bool] | None] = [None] * len(block)
     candidates = [divergence_candidates(d, float(q[-1])) for d in block]
     pieces: list[NDArray[np.complex128]] = []
     for piece, _, _ in tracked_pieces(solve, q.size, step):
@@ -137,14 +156,20 @@ def prefix_onsets(
             if found[i] is not None:
                 continue
             roots, structural, tol = with_structural(moving[i], deflation.n_structural)
-            onsets = lowest_onsets(deflation, q[:stop], roots, tol, structural)
             if stop == q.size:
-                found[i] = onsets
+                found[i] = lowest_onsets(deflation, q, roots, tol, structural)
                 continue
-            moving_flags = structural[: roots.shape[1] - deflation.n_structural]
+            if np.any(structural[: roots.shape[1] - deflation.n_structural]):
+                continue  # a moving branch neutral throughout: its flag may change
             bound = unseen_start(roots, tol, structural)
-            if settled(onsets, q, bound, candidates[i], not np.any(moving_flags)):
+            if not worth_refining(q, bound, candidates[i], last[i]):
+                continue
+            onsets = lowest_onsets(deflation, q[:stop], roots, tol, structural)
+            if settled(onsets, q, bound, candidates[i], True):
                 found[i] = onsets
+            divergence = onsets[1]
+            floor = float(q[bound])
+            last[i] = (floor, divergence is not None and divergence.dynamic_pressure <= floor)
         if all(f is not None for f in found):
             break
     return [f for f in found if f is not None]
@@ -158,4 +183,5 @@ __all__ = [
     "prefix_onsets",
     "settled",
     "unseen_start",
+    "worth_refining",
 ]

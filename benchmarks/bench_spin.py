@@ -1,0 +1,121 @@
+"""Benchmark: the spinning case's stability stages (docs/spin.md, "Cost"; issue 28 item 2).
+
+Prints (no assertions, not a test), for the bundled example at ``flight.roll_rate = 20``
+rad/s (the coupled ``pitch_yaw`` channel, 32 states, 30 after deflation; 401 points to
+600 kPa), BLAS on one thread, CPU time (best of ``--repeats``) of:
+
+- ``whirl``: the spin verdict's ten whirl-onset searches
+  (``flight.spin.vehicle_spin_verdict``);
+- ``gain study``: ``stability.gain_study.gain_study`` of the channel over the case's 11
+  gains;
+- ``sweep real`` / ``sweep half``: ``stability.sweep.sweep_roots`` of the channel, by the
+  real eigen solves and with ``half_size=True`` (the half-size complex form,
+  ``stability.axisymmetric``), and the largest difference of their roots relative to the
+  spectral radius;
+- with ``--fins``, ``fin gain study``: the same study of the pitch channel of the bundled
+  example with an 8-mode coupled G10 plate on its fins (32 states; ``bench_fins.py``).
+
+The script runs on any checkout (``PYTHONPATH=<checkout>/src``): a stage the checkout does
+not have (``half_size``) is skipped, so the parent commit and a change can be timed back to
+back. BENCHMARK-RESULT lines: ``spin_whirl_cpu``, ``spin_gain_study_cpu``,
+``spin_sweep_half_over_real`` (no goals: the pipeline's figure is ``bench_run.py``'s
+``spin_cpu_over_plain``).
+
+Run: ``python benchmarks/bench_spin.py [--repeats N] [--fins]``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import time
+from collections.abc import Callable
+
+import numpy as np
+from threadpoolctl import threadpool_limits
+
+from bench_result import emit
+
+
+def cpu(fn: Callable[[], object], repeats: int) -> float:
+    """Best CPU time (s) of ``repeats`` calls of ``fn``."""
+    best = float("inf")
+    for _ in range(repeats):
+        start = time.process_time()
+        fn()
+        best = min(best, time.process_time() - start)
+    return best
+
+
+def spinning_case(roll_rate: float = 20.0):  # type: ignore[no-untyped-def]
+    """The bundled example at ``roll_rate`` (rad/s): vehicle, modes, pitch_yaw model."""
+    from servoelastic.aero.model import aerodynamics
+    from servoelastic.cli.common import load_vehicle
+    from servoelastic.model.build import channel_models
+    from servoelastic.structure.modes import free_free_modes
+
+    vehicle = load_vehicle(None, [f"flight.roll_rate={roll_rate}"])
+    analysis = vehicle.analysis
+    modes = free_free_modes(vehicle.structure, analysis.bending_modes, analysis.torsion_modes)
+    aero = aerodynamics(vehicle.aerodynamics, vehicle.flight, modes.cg_station)
+    return vehicle, modes, channel_models(vehicle, modes, aero)["pitch_yaw"]
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--fins", action="store_true", help="also the 8-mode fin gain study")
+    args = parser.parse_args()
+    from servoelastic.flight.spin import vehicle_spin_verdict
+    from servoelastic.stability.gain_study import gain_study
+    from servoelastic.stability.sweep import sweep_roots
+
+    vehicle, modes, model = spinning_case()
+    grid = vehicle.analysis.dynamic_pressure.values()
+    gains = vehicle.analysis.gain_sweep.values
+    print(f"load average {os.getloadavg()[0]:.2f}; pitch_yaw {model.n_states} states")
+    with threadpool_limits(1):
+        whirl = cpu(lambda: vehicle_spin_verdict(vehicle, modes, model), args.repeats)
+        study = cpu(lambda: gain_study(model, gains, grid), args.repeats)
+        real = cpu(lambda: sweep_roots(model, grid), args.repeats)
+        print(f"whirl (10 onset searches): {whirl:.3f} s CPU")
+        print(f"gain study ({len(gains)} gains, {grid.size} points): {study:.3f} s CPU")
+        print(f"sweep real: {real:.3f} s CPU")
+        emit("spin_whirl_cpu", whirl, "s", None, "spin verdict's whirl searches, CPU")
+        emit("spin_gain_study_cpu", study, "s", None, "spinning channel's gain study, CPU")
+        try:
+            half_sweep = sweep_roots(model, grid, half_size=True)  # type: ignore[call-arg]
+        except TypeError:
+            print("sweep half: not in this checkout")
+        else:
+            half = cpu(lambda: sweep_roots(model, grid, half_size=True), args.repeats)  # type: ignore[call-arg]
+            full = sweep_roots(model, grid)
+            rho = np.max(np.abs(full.roots), axis=1, keepdims=True)
+            worst = float(np.max(np.abs(half_sweep.roots - full.roots) / rho))
+            same = half_sweep.branch_labels == full.branch_labels
+            print(
+                f"sweep half: {half:.3f} s CPU, {half / real:.2f} x real; largest root change "
+                f"{worst:.2g} of the spectral radius; same branch names: {same}"
+            )
+            emit("spin_sweep_half_over_real", half / real, "x real sweep", None)
+        if args.fins:
+            import bench_fins
+            from servoelastic.aero.model import aerodynamics
+            from servoelastic.model.build import channel_models
+            from servoelastic.structure.modes import free_free_modes
+
+            fin_vehicle = bench_fins.bench_vehicle(coupled_modes=8)
+            a = fin_vehicle.analysis
+            fin_modes = free_free_modes(fin_vehicle.structure, a.bending_modes, a.torsion_modes)
+            fin_aero = aerodynamics(
+                fin_vehicle.aerodynamics, fin_vehicle.flight, fin_modes.cg_station
+            )
+            pitch = channel_models(fin_vehicle, fin_modes, fin_aero)["pitch"]
+            fin_grid = a.dynamic_pressure.values()
+            fin = cpu(lambda: gain_study(pitch, a.gain_sweep.values, fin_grid), args.repeats)
+            print(f"fin gain study (pitch, {pitch.n_states} states): {fin:.3f} s CPU")
+            emit("fin_gain_study_cpu", fin, "s", None, "8-mode fin pitch gain study, CPU")
+
+
+if __name__ == "__main__":
+    main()
