@@ -108,3 +108,16 @@ def test_worth_refining_skips_only_prefixes_that_cannot_newly_settle() -> None:
     assert prefix.worth_refining(q, 4, np.array([35.0, 70.0]), (30.0, False))
     assert prefix.worth_refining(q, 7, np.array([0.0, 70.0]), (30.0, False))  # reached
     assert prefix.worth_refining(q, 4, np.array([0.0, 170.0]), (30.0, False))  # off the grid
+
+
+def test_a_pencil_of_structural_zeros_only_has_no_onset() -> None:
+    from servoelastic.stability.gain_study import _block_onsets, _tracked_block
+    from servoelastic.stability.structural import Deflation
+    from servoelastic.stability.sweep import with_structural
+
+    empty = Deflation(np.zeros((2, 0)), np.zeros((0, 0)), np.zeros((0, 0)), np.eye(2))
+    q = np.linspace(0.0, 1.0, 5)
+    assert _block_onsets([empty, empty], q) == [(None, None), (None, None)]
+    moving = _tracked_block([empty], q)[0]
+    roots, structural, tol = with_structural(moving, 2)
+    assert prefix.lowest_onsets(empty, q, roots, tol, structural) == (None, None)

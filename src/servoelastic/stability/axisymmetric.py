@@ -159,7 +159,7 @@ class DeflatedHalf:
         stack = q[:, None, None] * self.H1[None]
         stack += self.H0[None]
         if not with_vectors:
-            return full_roots(np.linalg.eigvals(stack)), None
+            return full_roots(np.asarray(np.linalg.eigvals(stack), dtype=complex)), None
         values, xi = np.linalg.eig(stack)
         y = np.matmul(self.lift[None], xi)  # unit: the lift is an isometry
         return full_roots(values), np.concatenate([y, y.conj()], axis=-1)

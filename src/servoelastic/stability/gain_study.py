@@ -157,12 +157,14 @@ def gain_study(
                     gains_of_block, _block_onsets(block, q), strict=True
                 ):
                     points.append(_point(float(gain), flutter, divergence))
-            cube_block = _tracked_block(block, q) if keep_roots else []
-            for deflation, moving, gain in zip(block, cube_block, gains_of_block, strict=False):
-                roots, structural, tol = with_structural(moving, deflation.n_structural)
-                flutter, divergence = lowest_onsets(deflation, q, roots, tol, structural)
-                points.append(_point(float(gain), flutter, divergence))
-                if keep_roots:
+            else:
+                moving_block = _tracked_block(block, q)
+                for deflation, moving, gain in zip(
+                    block, moving_block, gains_of_block, strict=True
+                ):
+                    roots, structural, tol = with_structural(moving, deflation.n_structural)
+                    flutter, divergence = lowest_onsets(deflation, q, roots, tol, structural)
+                    points.append(_point(float(gain), flutter, divergence))
                     labels = start_labels(deflation, q, roots, structural, model)
                     if branch_order is not None and sorted(labels) == sorted(branch_order):
                         roots = roots[:, [labels.index(b) for b in branch_order]]
@@ -228,12 +230,8 @@ def _tracked_block(block: list[Deflation], q: FloatArray) -> NDArray[np.complex1
 def _block_onsets(block: list[Deflation], q: FloatArray) -> list[Onsets]:
     """The lowest onsets of each pencil of ``block``: those of :func:`_tracked_block`'s
     roots, with the grid solved only as far as they can lie (:func:`.prefix_onsets`)."""
-    if block[0].A0.shape[0] == 0:
-        moving_block = _tracked_block(block, q)
-        return [
-            lowest_onsets(d, q, *with_structural(moving, d.n_structural))
-            for d, moving in zip(block, moving_block, strict=True)
-        ]
+    if block[0].A0.shape[0] == 0:  # every root structural: no onset
+        return [(None, None) for _ in block]
     solve, _, step = _block_solver(block, q)
     return prefix_onsets(block, q, solve, step)
 
