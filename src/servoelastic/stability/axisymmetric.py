@@ -10,8 +10,8 @@ of an axisymmetric vehicle whose two loops are the same reads::
 complex form"). In ``z = x_p + i x_y`` it is ``z' = (A + i B) z``: each root ``s`` of the
 complex ``M = A + i B`` (half the states) is a root of the real model with eigenvector
 ``[u; -i u]`` (``u`` that of ``M``), and ``conj(s)`` is one with ``[conj(u); i conj(u)]``
-(the roots of ``A - i B``). A complex eigen solve of half the size costs about 0.6 times the
-real one (``benchmarks/bench_spin.py``).
+(the roots of ``A - i B``). A sweep solved so costs 0.72-0.74 of the real one
+(``benchmarks/bench_spin.py``, docs/spin.md "Half-size complex form").
 
 The form is used only where it holds *exactly* (every entry equal, to the bit): a case
 whose pitch and yaw loops differ (gains, sensor stations, compensators), a loop closed at

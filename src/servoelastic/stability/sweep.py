@@ -125,9 +125,10 @@ def sweep_roots(
         Ascending grid, Pa (``nq >= 2``).
     half_size : bool
         Solve every point but the first in the half-size complex form of an axisymmetric
-        spinning model where it holds exactly (:func:`.axisymmetric.deflated_half`; about
-        0.55 times the eigen solves' cost): roots equal to round-off, not to the bit, so
-        sweeps compared bit for bit must agree on it. Without the form, ignored.
+        spinning model where it holds exactly (:func:`.axisymmetric.deflated_half`; 0.72-0.74
+        of the real sweep's CPU, ``benchmarks/bench_spin.py``): roots equal to round-off,
+        not to the bit, so sweeps compared bit for bit must agree on it. Without the form,
+        ignored.
 
     Returns
     -------
