@@ -135,9 +135,12 @@ def test_exact_seeds_are_the_sweep_crossings(overrides):
 )
 def test_envelope_is_the_same_with_sweep_seeds(overrides, monkeypatch):
     """The bundled envelope with exact seeds equals the one seeded by labelled sweeps (the
-    path above ``EXACT_MAX_STATES``, forced here): every crossing, branch name, iteration
-    count and flag equal, values to 1e-9 relative (both refined by the stability core to
-    1e-10)."""
+    path above ``EXACT_MAX_STATES``, forced here): every crossing, branch name and flag
+    equal, values to 1e-9 relative (the fixed point's QBAR_RTOL; the sweep's crossings
+    are refined to 1e-10, the local ones by Newton's method). The swept seeds are named,
+    so each of their fixed points whose local iteration converges is the local one
+    (``local_result``, no sweep: ``iterations`` 0); the others end on the same sweeps as
+    the exact seeds' do. With ``local=False`` the iteration counts are equal too."""
     import importlib
 
     from servoelastic.case.load import load_case
@@ -150,19 +153,33 @@ def test_envelope_is_the_same_with_sweep_seeds(overrides, monkeypatch):
     exact = envelope_analysis(vehicle, modes).to_list()
     monkeypatch.setattr(fixed_point, "exact_seeds", lambda model, grid: None)
     swept = envelope_analysis(vehicle, modes).to_list()
-    _assert_same(exact, swept)
-    assert sum(len(m["channels"][c]) for m in exact for c in m["channels"]) >= 10
+    _assert_same(exact, swept, skip={"iterations"})
+    counts = [
+        (a["iterations"], b["iterations"])
+        for m, n in zip(exact, swept, strict=True)
+        for c in m["channels"]
+        for a, b in zip(
+            m["channels"][c]["instabilities"], n["channels"][c]["instabilities"], strict=True
+        )
+    ]
+    # where the local iteration does not converge both end on the same sweeps
+    assert all(b in (0, a) for a, b in counts)
+    assert sum(b == 0 for _, b in counts) >= 10
+    full = fixed_point.matched_crossings
+    monkeypatch.setattr(fixed_point, "matched_crossings", lambda *args: full(*args, local=False))
+    _assert_same(exact, envelope_analysis(vehicle, modes).to_list())
 
 
-def _assert_same(a, b):
+def _assert_same(a, b, skip=frozenset()):
     if isinstance(a, dict):
         assert a.keys() == b.keys()
         for key in a:
-            _assert_same(a[key], b[key])
+            if key not in skip:
+                _assert_same(a[key], b[key], skip)
     elif isinstance(a, list | tuple):
         assert len(a) == len(b)
         for x, y in zip(a, b, strict=True):
-            _assert_same(x, y)
+            _assert_same(x, y, skip)
     elif isinstance(a, float) and isinstance(b, float):
         assert a == pytest.approx(b, rel=1e-9, nan_ok=True)
     else:

@@ -174,13 +174,14 @@ def test_matched_crossings_equal_those_without_sharing(
     monkeypatch.setattr(
         importlib.import_module("servoelastic.flight.envelope_fixed_point"), "SpeedSweeps", Counted
     )
-    shared = matched_crossings(build, first, mach, grid)
+    # the full method (every crossing ends on a sweep): what the sharing is for
+    shared = matched_crossings(build, first, mach, grid, local=False)
     assert sum(s.reused for s in used) == shared_sweeps
 
     monkeypatch.setattr(sweeps_module, "prefix_sweep", lambda sweep, stop: None)
     monkeypatch.setattr(Counted, "model", lambda self, speed: build(speed))
     used.clear()
-    alone = matched_crossings(build, first, mach, grid)
+    alone = matched_crossings(build, first, mach, grid, local=False)
     assert sum(s.reused for s in used) == 0
     assert len(shared) >= 3
     assert shared == alone

@@ -62,6 +62,8 @@ def matched_crossings(
     mach: float,
     grid: FloatArray,
     temperature_offset: float = 0.0,
+    *,
+    local: bool = True,
 ) -> tuple[MatchedCrossing, ...]:
     """The crossings of one channel on the matched sweep at ``mach``, each a fixed point.
 
@@ -76,6 +78,10 @@ def matched_crossings(
         Ascending dynamic pressures, Pa.
     temperature_offset : float
         K, the day of the atmosphere.
+    local : bool
+        Keep a named seed's local fixed point where it converges (:func:`local_result`)
+        instead of ending on a sweep at its speed; ``False``: every crossing a sweep's
+        (the full method, for the tests and benchmarks).
     """
     sweeps = SpeedSweeps(build, grid)
     exact = exact_seeds(first, grid)
@@ -83,9 +89,14 @@ def matched_crossings(
     swept: tuple[Instability, ...] | None = None if exact is not None else seeds
     # each fixed point's local start, then its sweeps, the longest first: a shorter sweep
     # at a speed already swept is read off the longer one (the same numbers)
-    starts = [local_start(sweeps.model, seed, mach, grid, temperature_offset)[0] for seed in seeds]
-    found: list[MatchedCrossing | None] = [None] * len(seeds)
-    for i in sorted(range(len(seeds)), key=lambda i: -_first_stop(grid, seeds[i], starts[i])):
+    locals_ = [local_start(sweeps.model, seed, mach, grid, temperature_offset) for seed in seeds]
+    starts = [trial for trial, _, _ in locals_]
+    found: list[MatchedCrossing | None] = [
+        local_result(sweeps.model, seed, done, mach, temperature_offset) if local else None
+        for seed, (_, _, done) in zip(seeds, locals_, strict=True)
+    ]
+    swept_here = [i for i in range(len(seeds)) if found[i] is None]
+    for i in sorted(swept_here, key=lambda i: -_first_stop(grid, seeds[i], starts[i])):
         found[i] = _fixed_point(sweeps, seeds[i], starts[i], mach, temperature_offset)
     out = []
     for seed, crossing in zip(seeds, found, strict=True):
@@ -210,14 +221,15 @@ def local_start(
     mach: float,
     grid: FloatArray,
     temperature_offset: float,
-) -> tuple[float, int]:
-    """A start for the fixed point of ``seed`` (Pa) from local crossings, and the
-    fixed-speed analyses it took.
+) -> tuple[float, int, tuple[Instability, float] | None]:
+    """A start for the fixed point of ``seed`` (Pa) from local crossings, the fixed-speed
+    analyses it took, and where it converged the local fixed point: the crossing and the
+    trial (Pa) whose matched speed's model gave it.
 
     The fixed-point and secant steps of the sweep-based iteration, each ``q_c(u)``
     :func:`local_crossing` from the previous crossing; it stops at convergence
     (:data:`~servoelastic.flight.envelope.QBAR_RTOL`) or where the local crossing is lost
-    (leaves the grid's range), returning the last trial it reached.
+    (leaves the grid's range), returning the last trial it reached (and ``None``).
     """
     scale_floor = float(grid[-1]) * 1e-12
     crossing = seed
@@ -233,10 +245,72 @@ def local_start(
         crossing = found
         residual = crossing.dynamic_pressure - trial
         if abs(residual) <= QBAR_RTOL * max(abs(crossing.dynamic_pressure), scale_floor):
-            return crossing.dynamic_pressure, iterations
+            return crossing.dynamic_pressure, iterations, (crossing, trial)
         history.append((trial, residual))
         trial = _secant(history, crossing.dynamic_pressure, grid)
-    return trial, iterations
+    return trial, iterations, None
+
+
+def local_result(
+    build: Callable[[float], ChannelModel],
+    seed: Instability,
+    done: tuple[Instability, float] | None,
+    mach: float,
+    temperature_offset: float,
+) -> MatchedCrossing | None:
+    """The local fixed point of a named ``seed`` as the envelope's crossing, or ``None``
+    where a sweep must end it (:func:`_fixed_point`).
+
+    ``done``: :func:`local_start`'s converged crossing and its trial (Pa); ``None`` where it
+    did not converge inside the grid. A seed a labelled sweep named (above
+    :data:`~servoelastic.stability.exact.EXACT_MAX_STATES`) keeps its branch: the local
+    crossing is its root continued from the seed in ``qbar`` and speed by Newton's method,
+    the root the converged speed's sweep finds nearest the seed on the same branch (on the
+    three cases of ``benchmarks/envelope_table.py`` every such crossing, its name and flags
+    equal those of the sweep; docs/envelope.md, "Local fixed points"). Kept only where the
+    crossing's direction (:func:`crossing_onset`) is the seed's, and converged, with no
+    sweep (``iterations`` 0); an unnamed seed (from the exact pencils) is named by a sweep.
+    """
+    if done is None or not seed.branch:
+        return None
+    crossing, trial = done
+    point = matched_point(mach, trial, temperature_offset)
+    if crossing_onset(build(point.speed), crossing) is not seed.onset:
+        return None
+    return MatchedCrossing(
+        kind=seed.kind,
+        onset=seed.onset,
+        dynamic_pressure=crossing.dynamic_pressure,
+        frequency_hz=crossing.frequency_hz,
+        branch=seed.branch,
+        point=point,
+        iterations=0,
+        converged=True,
+    )
+
+
+def crossing_onset(model: ChannelModel, crossing: Instability) -> bool | None:
+    """Whether the root of ``model`` on the axis at ``crossing`` (Pa, Hz) moves into the
+    right half-plane as ``qbar`` grows (an onset), from the slope ``d lambda / d qbar =
+    (w^H A1 v) / (w^H v)`` (1/(s Pa)) of the deflated model's root nearest ``j 2 pi f``
+    (``0`` for divergence), ``w`` and ``v`` its left and right eigenvectors: an onset where
+    its real part is positive; ``None`` where the root is defective or the real part zero
+    (no direction)."""
+    from servoelastic.stability.eigen import eig_lr
+    from servoelastic.stability.structural import deflate_structural
+
+    deflation = deflate_structural(model.A0, model.A1)
+    if deflation.A0.shape[0] == 0:
+        return None
+    eigen = eig_lr(deflation.A0 + crossing.dynamic_pressure * deflation.A1)
+    # a divergence's frequency is 0: its root nearest the origin
+    k = int(np.argmin(np.abs(eigen.values - 2j * np.pi * crossing.frequency_hz)))
+    w, v = eigen.left(k), eigen.right(k)
+    overlap = complex(np.vdot(w, v))
+    if abs(overlap) <= 1e-8 * np.linalg.norm(w) * np.linalg.norm(v):
+        return None
+    slope = complex(np.vdot(w, deflation.A1 @ v)) / overlap
+    return None if slope.real == 0.0 else bool(slope.real > 0.0)
 
 
 def local_crossing(model: ChannelModel, previous: Instability) -> Instability | None:
@@ -278,4 +352,12 @@ def local_crossing(model: ChannelModel, previous: Instability) -> Instability | 
     return replace(previous, dynamic_pressure=q, frequency_hz=root.imag / (2.0 * np.pi))
 
 
-__all__ = ["LOCAL_PASSES", "exact_seeds", "local_crossing", "local_start", "matched_crossings"]
+__all__ = [
+    "LOCAL_PASSES",
+    "crossing_onset",
+    "exact_seeds",
+    "local_crossing",
+    "local_result",
+    "local_start",
+    "matched_crossings",
+]
