@@ -75,53 +75,80 @@ def spinning_at_mach_4_2():
     return build(1282.0), grid
 
 
-def test_crossing_onset_is_the_sweep_direction(spinning_at_mach_4_2):
+def test_the_local_direction_is_the_sweep_direction(spinning_at_mach_4_2):
     """Independent model: the direction a labelled sweep gives each crossing (the sign of
-    the tracked root's real part before and after it); onsets and recoveries both occur."""
-    from servoelastic.flight.envelope_fixed_point import crossing_onset
+    the tracked root's real part before and after it); onsets and recoveries both occur.
+    The local crossing, started 1 % away, reports the same."""
+    from servoelastic.flight.envelope_fixed_point import local_crossing_onset
     from servoelastic.flight.matched import fixed_speed_crossings
 
     model, grid = spinning_at_mach_4_2
     crossings = fixed_speed_crossings(model, grid)
     assert {c.onset for c in crossings} == {True, False}
     for c in crossings:
-        assert crossing_onset(model, c) is c.onset
+        found = local_crossing_onset(model, replace(c, dynamic_pressure=1.01 * c.dynamic_pressure))
+        assert found is not None
+        assert found[0].dynamic_pressure == pytest.approx(c.dynamic_pressure, rel=1e-8)
+        assert found[1] is c.onset
 
 
-def test_crossing_onset_of_a_divergence():
-    """Plain pitch at Mach 4.2: its divergence onset (a real root through zero) and the
-    flutter onset and recovery, each in the sweep's direction."""
+def test_the_local_direction_of_a_divergence():
+    """Plain pitch at Mach 4.2: its divergence onset (a real root through zero, from the
+    pencil's slope) and the flutter onset and recovery, each in the sweep's direction."""
     from test_envelope_sweeps import _channel_at
 
-    from servoelastic.flight.envelope_fixed_point import crossing_onset
+    from servoelastic.flight.envelope_fixed_point import local_crossing_onset
     from servoelastic.flight.matched import fixed_speed_crossings
 
     _, first, grid = _channel_at([], 4.2, "pitch")
     crossings = fixed_speed_crossings(first, grid)
     assert {(c.kind, c.onset) for c in crossings} >= {("divergence", True), ("flutter", False)}
     for c in crossings:
-        assert crossing_onset(first, c) is c.onset
+        found = local_crossing_onset(first, replace(c, dynamic_pressure=1.01 * c.dynamic_pressure))
+        assert found is not None and found[1] is c.onset
 
 
 def test_a_local_fixed_point_is_refused(spinning_at_mach_4_2):
     """Where the sweep must decide, ``local_result`` gives ``None``: the local iteration did
     not converge, the seed is unnamed (the exact pencils'), or the converged crossing runs
-    the other way than the seed (a recovery where an onset was seeded)."""
+    the other way than the seed (a recovery where an onset was seeded), or has no
+    direction (a defective root)."""
     from servoelastic.flight.envelope_fixed_point import local_result
     from servoelastic.flight.matched import fixed_speed_crossings
 
     model, grid = spinning_at_mach_4_2
     onset = next(c for c in fixed_speed_crossings(model, grid) if c.onset and c.branch)
-    # a trial whose matched speed's model is ``model`` (build ignores the speed here)
-    done = (onset, onset.dynamic_pressure)
-
-    def build(speed):
-        return model
-
-    kept = local_result(build, onset, done, 4.2, 0.0)
-    assert kept is not None and kept.branch == onset.branch and kept.iterations == 0
-    assert local_result(build, onset, None, 4.2, 0.0) is None
-    assert local_result(build, replace(onset, branch=""), done, 4.2, 0.0) is None
-    flipped = replace(onset, onset=False)
-    assert local_result(build, flipped, (flipped, onset.dynamic_pressure), 4.2, 0.0) is None
+    done = (onset, onset.dynamic_pressure, True)
+    kept = local_result(onset, done, 4.2, 0.0)
+    assert kept is not None and kept.iterations == 0 and kept.converged
+    assert (kept.kind, kept.onset, kept.branch) == (onset.kind, True, onset.branch)
+    assert kept.dynamic_pressure == onset.dynamic_pressure
+    assert local_result(onset, None, 4.2, 0.0) is None
+    assert local_result(replace(onset, branch=""), done, 4.2, 0.0) is None
+    assert local_result(onset, (onset, onset.dynamic_pressure, False), 4.2, 0.0) is None
+    assert local_result(onset, (onset, onset.dynamic_pressure, None), 4.2, 0.0) is None
     assert isinstance(onset, Instability)
+
+
+@pytest.mark.parametrize("rate", [1e-5, -1e-5], ids=["onset", "recovery"])
+def test_the_local_direction_in_closed_form(rate):
+    """Closed form: ``A0 + qbar A1`` with a real root ``s0 + rate qbar`` (1/s) and a pair
+    ``s0 + rate qbar +- j w``, ``w`` = 2 pi 3 Hz: each crosses the axis at ``qbar = -s0 /
+    rate`` = 1e5 Pa, an onset where ``rate > 0``, a recovery where it is negative."""
+    from types import SimpleNamespace
+
+    import numpy as np
+
+    from servoelastic.flight.envelope_fixed_point import local_crossing_onset
+
+    s0, w = -1.0 if rate > 0 else 1.0, 2.0 * np.pi * 3.0
+    A0 = np.array([[s0, 0.0, 0.0], [0.0, s0, w], [0.0, -w, s0]])
+    A1 = np.diag([rate, rate, rate])
+    model = SimpleNamespace(A0=A0, A1=A1)
+    for kind, frequency in (("divergence", 0.0), ("flutter", 3.0)):
+        previous = Instability(kind, rate > 0, 0.97e5, 0.99 * frequency, "mode")
+        found = local_crossing_onset(model, previous)
+        assert found is not None
+        assert found[0].dynamic_pressure == pytest.approx(1e5, rel=1e-12)
+        assert found[0].frequency_hz == pytest.approx(frequency, rel=1e-12)
+        assert found[1] is (rate > 0)

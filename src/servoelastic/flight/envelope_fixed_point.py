@@ -92,7 +92,7 @@ def matched_crossings(
     locals_ = [local_start(sweeps.model, seed, mach, grid, temperature_offset) for seed in seeds]
     starts = [trial for trial, _, _ in locals_]
     found: list[MatchedCrossing | None] = [
-        local_result(sweeps.model, seed, done, mach, temperature_offset) if local else None
+        local_result(seed, done, mach, temperature_offset) if local else None
         for seed, (_, _, done) in zip(seeds, locals_, strict=True)
     ]
     swept_here = [i for i in range(len(seeds)) if found[i] is None]
@@ -221,10 +221,11 @@ def local_start(
     mach: float,
     grid: FloatArray,
     temperature_offset: float,
-) -> tuple[float, int, tuple[Instability, float] | None]:
+) -> tuple[float, int, tuple[Instability, float, bool | None] | None]:
     """A start for the fixed point of ``seed`` (Pa) from local crossings, the fixed-speed
-    analyses it took, and where it converged the local fixed point: the crossing and the
-    trial (Pa) whose matched speed's model gave it.
+    analyses it took, and where it converged the local fixed point: the crossing, the
+    trial (Pa) whose matched speed's model gave it, and its direction
+    (:func:`local_crossing_onset`).
 
     The fixed-point and secant steps of the sweep-based iteration, each ``q_c(u)``
     :func:`local_crossing` from the previous crossing; it stops at convergence
@@ -238,44 +239,43 @@ def local_start(
     iterations = 0
     while iterations < MAX_ITERATIONS:
         speed = matched_point(mach, trial, temperature_offset).speed
-        found = local_crossing(build(speed), crossing)
+        found = local_crossing_onset(build(speed), crossing)
         iterations += 1
-        if found is None or not grid[0] <= found.dynamic_pressure <= grid[-1]:
+        if found is None or not grid[0] <= found[0].dynamic_pressure <= grid[-1]:
             break
-        crossing = found
+        crossing, onset = found
         residual = crossing.dynamic_pressure - trial
         if abs(residual) <= QBAR_RTOL * max(abs(crossing.dynamic_pressure), scale_floor):
-            return crossing.dynamic_pressure, iterations, (crossing, trial)
+            return crossing.dynamic_pressure, iterations, (crossing, trial, onset)
         history.append((trial, residual))
         trial = _secant(history, crossing.dynamic_pressure, grid)
     return trial, iterations, None
 
 
 def local_result(
-    build: Callable[[float], ChannelModel],
     seed: Instability,
-    done: tuple[Instability, float] | None,
+    done: tuple[Instability, float, bool | None] | None,
     mach: float,
     temperature_offset: float,
 ) -> MatchedCrossing | None:
     """The local fixed point of a named ``seed`` as the envelope's crossing, or ``None``
     where a sweep must end it (:func:`_fixed_point`).
 
-    ``done``: :func:`local_start`'s converged crossing and its trial (Pa); ``None`` where it
-    did not converge inside the grid. A seed a labelled sweep named (above
-    :data:`~servoelastic.stability.exact.EXACT_MAX_STATES`) keeps its branch: the local
-    crossing is its root continued from the seed in ``qbar`` and speed by Newton's method,
-    the root the converged speed's sweep finds nearest the seed on the same branch (on the
-    three cases of ``benchmarks/envelope_table.py`` every such crossing, its name and flags
-    equal those of the sweep; docs/envelope.md, "Local fixed points"). Kept only where the
-    crossing's direction (:func:`crossing_onset`) is the seed's, and converged, with no
-    sweep (``iterations`` 0); an unnamed seed (from the exact pencils) is named by a sweep.
+    ``done``: :func:`local_start`'s converged crossing, its trial (Pa) and its direction;
+    ``None`` where it did not converge inside the grid. A seed a labelled sweep named
+    (above :data:`~servoelastic.stability.exact.EXACT_MAX_STATES`) keeps its branch: the
+    local crossing is its root continued from the seed in ``qbar`` and speed by Newton's
+    method, the root the converged speed's sweep finds nearest the seed on the same
+    branch (on the three cases of ``benchmarks/envelope_table.py`` every such crossing,
+    its name and flags equal those of the sweep; docs/envelope.md, "Local fixed points").
+    Kept only where the crossing runs the seed's way (an onset where the seed is one),
+    converged, with no sweep (``iterations`` 0); an unnamed seed (from the exact pencils)
+    is named by a sweep.
     """
     if done is None or not seed.branch:
         return None
-    crossing, trial = done
-    point = matched_point(mach, trial, temperature_offset)
-    if crossing_onset(build(point.speed), crossing) is not seed.onset:
+    crossing, trial, onset = done
+    if onset is not seed.onset:
         return None
     return MatchedCrossing(
         kind=seed.kind,
@@ -283,46 +283,37 @@ def local_result(
         dynamic_pressure=crossing.dynamic_pressure,
         frequency_hz=crossing.frequency_hz,
         branch=seed.branch,
-        point=point,
+        point=matched_point(mach, trial, temperature_offset),
         iterations=0,
         converged=True,
     )
 
 
-def crossing_onset(model: ChannelModel, crossing: Instability) -> bool | None:
-    """Whether the root of ``model`` on the axis at ``crossing`` (Pa, Hz) moves into the
-    right half-plane as ``qbar`` grows (an onset), from the slope ``d lambda / d qbar =
-    (w^H A1 v) / (w^H v)`` (1/(s Pa)) of the deflated model's root nearest ``j 2 pi f``
-    (``0`` for divergence), ``w`` and ``v`` its left and right eigenvectors: an onset where
-    its real part is positive; ``None`` where the root is defective or the real part zero
-    (no direction)."""
-    from servoelastic.stability.eigen import eig_lr
-    from servoelastic.stability.structural import deflate_structural
-
-    deflation = deflate_structural(model.A0, model.A1)
-    if deflation.A0.shape[0] == 0:
-        return None
-    eigen = eig_lr(deflation.A0 + crossing.dynamic_pressure * deflation.A1)
-    # a divergence's frequency is 0: its root nearest the origin
-    k = int(np.argmin(np.abs(eigen.values - 2j * np.pi * crossing.frequency_hz)))
-    w, v = eigen.left(k), eigen.right(k)
-    overlap = complex(np.vdot(w, v))
-    if abs(overlap) <= 1e-8 * np.linalg.norm(w) * np.linalg.norm(v):
-        return None
-    slope = complex(np.vdot(w, deflation.A1 @ v)) / overlap
-    return None if slope.real == 0.0 else bool(slope.real > 0.0)
-
-
 def local_crossing(model: ChannelModel, previous: Instability) -> Instability | None:
     """The crossing of ``model`` of ``previous``'s kind nearest ``previous`` (Pa, Hz), found
-    locally; ``None`` where there is none near.
+    locally; ``None`` where there is none near (:func:`local_crossing_onset` without the
+    direction)."""
+    found = local_crossing_onset(model, previous)
+    return None if found is None else found[0]
+
+
+def local_crossing_onset(
+    model: ChannelModel, previous: Instability
+) -> tuple[Instability, bool | None] | None:
+    """The crossing of ``model`` of ``previous``'s kind nearest ``previous`` (Pa, Hz), found
+    locally, and whether its root moves into the right half-plane as ``qbar`` grows (an
+    onset; ``None`` where the root is defective or its slope's real part zero); ``None``
+    where there is no crossing near.
 
     Flutter: Newton's method on ``Re lambda(qbar) = 0`` from the root ``j 2 pi f`` at
     ``previous``'s dynamic pressure (:func:`servoelastic.stability.exact._newton`, the
-    exact crossings' polish), kept when the root ends on the axis at a positive frequency.
-    Divergence: the real finite generalised eigenvalue of ``(A0, -A1)`` nearest
-    ``previous`` (:func:`servoelastic.stability.real_crossings.pencil_roots`). The branch is
-    ``previous``'s: the sweep that follows names the crossing again.
+    exact crossings' polish), kept when the root ends on the axis at a positive frequency;
+    the direction is the sign of the real part of Newton's last slope ``d lambda / d qbar
+    = (w^H A1 v) / (w^H v)`` (1/(s Pa); ``w``, ``v`` the root's left and right
+    eigenvectors). Divergence: the real finite generalised eigenvalue of ``(A0, -A1)``
+    nearest ``previous``, with the slope of the root through zero there
+    (:func:`servoelastic.stability.real_crossings.pencil_roots`). The kind, direction
+    flag and branch of the returned crossing are ``previous``'s.
     """
     from servoelastic.stability.exact import _newton
     from servoelastic.stability.real_crossings import pencil_roots
@@ -333,13 +324,16 @@ def local_crossing(model: ChannelModel, previous: Instability) -> Instability | 
         return None
     q = previous.dynamic_pressure
     if previous.kind == "divergence":
-        mu, _ = pencil_roots(deflation.A0, deflation.A1)
+        mu, slopes = pencil_roots(deflation.A0, deflation.A1)
         if mu.size == 0:
             return None
-        return replace(previous, dynamic_pressure=float(mu[np.argmin(np.abs(mu - q))]))
+        k = int(np.argmin(np.abs(mu - q)))
+        found = replace(previous, dynamic_pressure=float(mu[k]))
+        return found, _direction(complex(slopes[k]))
     root = complex(0.0, 2.0 * np.pi * previous.frequency_hz)
+    slope: complex | None = None
     for _ in range(LOCAL_PASSES):
-        moved, root, _slope = _newton(deflation.A0, deflation.A1, q, root)
+        moved, root, slope = _newton(deflation.A0, deflation.A1, q, root)
         if moved is None or not np.isfinite(moved):
             return None
         done = abs(moved - q) <= 1e-13 * max(abs(moved), 1.0)
@@ -349,14 +343,22 @@ def local_crossing(model: ChannelModel, previous: Instability) -> Instability | 
     scale = float(np.max(np.abs(np.linalg.eigvals(deflation.A0 + q * deflation.A1))))
     if abs(root.real) > ZERO_RTOL * scale or root.imag <= ZERO_RTOL * scale:
         return None
-    return replace(previous, dynamic_pressure=q, frequency_hz=root.imag / (2.0 * np.pi))
+    found = replace(previous, dynamic_pressure=q, frequency_hz=root.imag / (2.0 * np.pi))
+    return found, None if slope is None else _direction(slope)
+
+
+def _direction(slope: complex) -> bool | None:
+    # an onset where the root's real part grows with qbar; none where it does not move
+    if not np.isfinite(slope.real) or slope.real == 0.0:
+        return None
+    return bool(slope.real > 0.0)
 
 
 __all__ = [
     "LOCAL_PASSES",
-    "crossing_onset",
     "exact_seeds",
     "local_crossing",
+    "local_crossing_onset",
     "local_result",
     "local_start",
     "matched_crossings",
