@@ -9,14 +9,22 @@
   ``bench_fins.bench_vehicle()`` (pitch and yaw 32 states, and the fin set's own envelope),
 
 and writes every crossing (per case, Mach, channel: kind, onset, branch, dynamic pressure
-Pa, frequency Hz, speed m/s, converged, iterations) with the envelope's CPU time per case.
+Pa, frequency Hz, speed m/s, converged, iterations) with the envelope's CPU time per case
+(modes and fin analyses computed outside it, BLAS on one thread). ``--full``: the full
+method, every crossing ending on a labelled sweep at its converged speed
+(``matched_crossings(..., local=False)``, patched in), for a comparison within one tree.
 
 ``python benchmarks/envelope_table.py compare BEFORE.json AFTER.json`` pairs the crossings
 by (case, Mach, channel, kind, onset, branch, rank) and prints the largest relative change
 of the dynamic pressure and of the frequency, any crossing found by one and not the other,
 and the CPU ratio per case. The envelope's own tolerance on an onset is the fixed point's
 :data:`servoelastic.flight.matched.QBAR_RTOL` (1e-9 relative, docs/envelope.md) on top of
-the stability core's refinement; a change above ``--rtol`` (default 1e-8) is listed.
+the stability core's refinement; a change above ``--rtol`` (default 1e-8) is listed, and
+the exit status is 1 when anything is lost, new or changed.
+
+Run: ``python benchmarks/envelope_table.py dump OUT.json [--full] [--case NAME ...]``, then
+``python benchmarks/envelope_table.py compare BEFORE.json AFTER.json [--rtol R]`` (for a
+parent commit: ``PYTHONPATH`` on a copy of its ``src``).
 """
 
 from __future__ import annotations
@@ -83,8 +91,19 @@ def table(vehicle: Any) -> tuple[list[dict[str, Any]], float]:
     return rows, took
 
 
-def dump(out: Path, names: list[str]) -> None:
+def dump(out: Path, names: list[str], full: bool = False) -> None:
     warnings.simplefilter("ignore")
+    if full:
+        import servoelastic.flight.envelope_fins as fins_module
+        import servoelastic.flight.envelope_fixed_point as fixed_point
+
+        local = fixed_point.matched_crossings
+
+        def everything_swept(*args: Any) -> Any:
+            return local(*args, local=False)
+
+        fixed_point.matched_crossings = everything_swept  # type: ignore[assignment]
+        fins_module.matched_crossings = everything_swept  # type: ignore[assignment]
     data = {}
     for name, vehicle in cases().items():
         if names and name not in names:
@@ -146,13 +165,14 @@ def main() -> None:
     d = sub.add_parser("dump")
     d.add_argument("out", type=Path)
     d.add_argument("--case", nargs="*", default=[], choices=["example", "spinning", "fins"])
+    d.add_argument("--full", action="store_true", help="every crossing ends on a sweep")
     c = sub.add_parser("compare")
     c.add_argument("before", type=Path)
     c.add_argument("after", type=Path)
     c.add_argument("--rtol", type=float, default=1e-8)
     args = parser.parse_args()
     if args.command == "dump":
-        dump(args.out, args.case)
+        dump(args.out, args.case, args.full)
     else:
         sys.exit(1 if compare(args.before, args.after, args.rtol) else 0)
 

@@ -13,8 +13,17 @@ by Newton's method on the root on the axis (flutter) or taken from the real gene
 eigenvalues of ``(A0, -A1)`` nearest it (divergence), a few eigenproblems instead of a
 sweep. The sweep-based iteration then runs from there exactly as from the seed, so its
 first step usually meets :data:`~servoelastic.flight.envelope.QBAR_RTOL` at once: the reported
-crossing is a sweep's at the converged speed as before, with one sweep per crossing
-instead of two or more.
+crossing is a sweep's at the converged speed, with one sweep per crossing instead of two
+or more.
+
+Where the seed is already named (a labelled sweep's, above
+:data:`~servoelastic.stability.exact.EXACT_MAX_STATES`) and the local iteration converges
+inside the grid with the seed's direction, that last sweep is skipped
+(:func:`local_result`): the local fixed point is the crossing, with the seed's branch and
+``iterations`` 0. Its value is the root on the axis to Newton's precision at the same
+fixed-point tolerance, where the sweep's is refined to 1e-10; the name is the seed's
+where the sweep would name the root it continues (docs/envelope.md, "Local fixed
+points"). ``matched_crossings(..., local=False)`` ends every crossing on a sweep.
 
 The seeds themselves, the crossings of the first fixed-speed model, come from the exact
 pencils (:func:`exact_seeds`) up to
