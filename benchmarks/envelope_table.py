@@ -8,6 +8,9 @@
 - ``fins``: the bundled example with the 8-mode coupled G10 plate of
   ``bench_fins.bench_vehicle()`` (pitch and yaw 32 states, and the fin set's own envelope),
 
+(``--case``: any of these and ``spin5``, ``spin50`` (roll rates 5 and 50 rad/s),
+``modes12`` (``analysis.bending_modes = 12``: pitch 30 states), ``modes12spin`` (the same
+spinning at 20 rad/s: 60 states), ``plate4`` (the plate with ``coupled_modes = 4``)),
 and writes every crossing (per case, Mach, channel: kind, onset, branch, dynamic pressure
 Pa, frequency Hz, speed m/s, converged, iterations) with the envelope's CPU time per case
 (modes and fin analyses computed outside it, BLAS on one thread). ``--full``: the full
@@ -35,7 +38,6 @@ import sys
 import time
 import warnings
 from collections import Counter
-from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
@@ -44,17 +46,34 @@ from threadpoolctl import threadpool_limits
 sys.path.insert(0, str(Path(__file__).parent))
 
 
-def cases() -> dict[str, Any]:
-    """The three cases by name."""
+#: More cases (``--case``): overrides of the bundled example (``plate4``: the plate at 4
+#: coupled modes).
+EXTRA: dict[str, list[str]] = {
+    "spin5": ["flight.roll_rate=5"],
+    "spin50": ["flight.roll_rate=50"],
+    "modes12": ["analysis.bending_modes=12"],
+    "modes12spin": ["analysis.bending_modes=12", "flight.roll_rate=20"],
+    "plate4": [],
+}
+
+
+def cases(names: list[str] | None = None) -> dict[str, Any]:
+    """The cases by name: ``example``, ``spinning`` and ``fins``, or ``names`` (of those and
+    :data:`EXTRA`)."""
     from bench_fins import bench_vehicle
     from servoelastic.case.load import load_case
-    from servoelastic.vehicle import Flight
 
-    example = load_case(None)
-    assert example.flight is not None
-    spinning = replace(example, flight=replace(example.flight, roll_rate=20.0))
-    assert isinstance(spinning.flight, Flight)
-    return {"example": example, "spinning": spinning, "fins": bench_vehicle()}
+    out: dict[str, Any] = {}
+    for name in names or ["example", "spinning", "fins"]:
+        if name == "fins":
+            out[name] = bench_vehicle()
+        elif name == "plate4":
+            out[name] = bench_vehicle(coupled_modes=4)
+        elif name == "spinning":
+            out[name] = load_case(None, ["flight.roll_rate=20"])
+        else:
+            out[name] = load_case(None, EXTRA.get(name, []))
+    return out
 
 
 def table(vehicle: Any) -> tuple[list[dict[str, Any]], float]:
@@ -105,9 +124,7 @@ def dump(out: Path, names: list[str], full: bool = False) -> None:
         fixed_point.matched_crossings = everything_swept  # type: ignore[assignment]
         fins_module.matched_crossings = everything_swept  # type: ignore[assignment]
     data = {}
-    for name, vehicle in cases().items():
-        if names and name not in names:
-            continue
+    for name, vehicle in cases(names).items():
         rows, took = table(vehicle)
         data[name] = {"cpu": took, "rows": rows}
         print(f"{name}: {len(rows)} crossings, envelope {took:.2f} s CPU")
@@ -164,7 +181,7 @@ def main() -> None:
     sub = parser.add_subparsers(dest="command", required=True)
     d = sub.add_parser("dump")
     d.add_argument("out", type=Path)
-    d.add_argument("--case", nargs="*", default=[], choices=["example", "spinning", "fins"])
+    d.add_argument("--case", nargs="*", default=[], choices=["example", "spinning", "fins", *EXTRA])
     d.add_argument("--full", action="store_true", help="every crossing ends on a sweep")
     c = sub.add_parser("compare")
     c.add_argument("before", type=Path)
