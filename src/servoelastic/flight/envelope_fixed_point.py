@@ -45,7 +45,6 @@ from dataclasses import replace
 from typing import TYPE_CHECKING
 
 import numpy as np
-from threadpoolctl import threadpool_limits
 
 from servoelastic.flight.envelope_sweeps import SpeedSweeps, nearest, nearest_at_speed, short_stop
 from servoelastic.flight.matched import (
@@ -126,6 +125,7 @@ def exact_seeds(model: ChannelModel, grid: FloatArray) -> tuple[Instability, ...
     pressure and frequency, unnamed (``branch`` ""; the fixed point's sweep names each).
     ``None`` above :data:`~servoelastic.stability.exact.EXACT_MAX_STATES` deflated states,
     where the pencils cost more than the sweep."""
+    from servoelastic.stability import blas
     from servoelastic.stability.crossings import Instability
     from servoelastic.stability.exact import EXACT_MAX_STATES, crossings_after_start
     from servoelastic.stability.structural import deflate_structural
@@ -133,7 +133,7 @@ def exact_seeds(model: ChannelModel, grid: FloatArray) -> tuple[Instability, ...
     deflation = deflate_structural(model.A0, model.A1)
     if deflation.A0.shape[0] > EXACT_MAX_STATES:
         return None
-    with threadpool_limits(1):
+    with blas.one_thread():
         crossings = crossings_after_start(deflation, float(grid[0]), float(grid[-1]))
     return tuple(
         Instability(
