@@ -21,8 +21,8 @@ Where the seed is already named (a labelled sweep's, above
 inside the grid with the seed's direction, that last sweep is skipped
 (:func:`local_result`): the local fixed point is the crossing, with the seed's branch and
 ``iterations`` 0. Its value is the root on the axis to Newton's precision at the same
-fixed-point tolerance, where the sweep's is refined to 1e-10; the name is the seed's
-where the sweep would name the root it continues (docs/envelope.md, "Local fixed
+fixed-point tolerance, where the sweep's is refined to 1e-10; its name is the seed's,
+which the sweep gives it too wherever it was checked (docs/envelope.md, "Local fixed
 points"). ``matched_crossings(..., local=False)`` ends every crossing on a sweep.
 
 The seeds themselves, the crossings of the first fixed-speed model, come from the exact
@@ -274,12 +274,12 @@ def local_result(
     ``None`` where it did not converge inside the grid. A seed a labelled sweep named
     (above :data:`~servoelastic.stability.exact.EXACT_MAX_STATES`) keeps its branch: the
     local crossing is its root continued from the seed in ``qbar`` and speed by Newton's
-    method, the root the converged speed's sweep finds nearest the seed on the same
-    branch (on the three cases of ``benchmarks/envelope_table.py`` every such crossing,
-    its name and flags equal those of the sweep; docs/envelope.md, "Local fixed points").
-    Kept only where the crossing runs the seed's way (an onset where the seed is one),
-    converged, with no sweep (``iterations`` 0); an unnamed seed (from the exact pencils)
-    is named by a sweep.
+    method, which the converged speed's sweep would name as the seed's sweep did unless
+    the two sweeps track their branches differently (not proven; on the eight cases of
+    ``benchmarks/envelope_table.py`` every such crossing, its name and flags equal the
+    sweep-ended one's; docs/envelope.md, "Local fixed points"). Kept only where the
+    crossing runs the seed's way (an onset where the seed is one), converged, with no
+    sweep (``iterations`` 0); an unnamed seed (from the exact pencils) is named by a sweep.
     """
     if done is None or not seed.branch:
         return None
