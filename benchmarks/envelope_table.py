@@ -10,7 +10,10 @@
 
 (``--case``: any of these and ``spin5``, ``spin50`` (roll rates 5 and 50 rad/s),
 ``modes12`` (``analysis.bending_modes = 12``: pitch 30 states), ``modes12spin`` (the same
-spinning at 20 rad/s: 60 states), ``plate4`` (the plate with ``coupled_modes = 4``)),
+spinning at 20 rad/s: 60 states), ``plate4`` (the plate with ``coupled_modes = 4``),
+``band_spin`` (spinning at 20 rad/s, the envelope over the 0-30 km band), ``hot_spin``
+(the same on a +20 K day), ``cold_spin10`` (10 rad/s on a -15 K day), ``gain_spin`` (20
+rad/s, pitch gain 0.05)),
 and writes every crossing (per case, Mach, channel: kind, onset, branch, dynamic pressure
 Pa, frequency Hz, speed m/s, converged, iterations) with the envelope's CPU time per case
 (modes and fin analyses computed outside it, BLAS on one thread). ``--full``: the full
@@ -54,6 +57,14 @@ EXTRA: dict[str, list[str]] = {
     "modes12": ["analysis.bending_modes=12"],
     "modes12spin": ["analysis.bending_modes=12", "flight.roll_rate=20"],
     "plate4": [],
+    "band_spin": [
+        "flight.roll_rate=20",
+        "analysis.envelope.altitude.min=0",
+        "analysis.envelope.altitude.max=30000",
+    ],
+    "hot_spin": ["flight.roll_rate=20", "atmosphere.temperature_offset=20"],
+    "cold_spin10": ["flight.roll_rate=10", "atmosphere.temperature_offset=-15"],
+    "gain_spin": ["flight.roll_rate=20", "control.pitch.gain=0.05"],
 }
 
 

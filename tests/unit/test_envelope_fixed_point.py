@@ -34,7 +34,7 @@ def pitch_at_mach_4_2():
 
 def test_local_crossing_lands_on_each_sweep_crossing(pitch_at_mach_4_2):
     from servoelastic.flight.envelope import fixed_speed_crossings
-    from servoelastic.flight.envelope_fixed_point import local_crossing
+    from servoelastic.flight.envelope_local import local_crossing
 
     model, grid = pitch_at_mach_4_2
     crossings = fixed_speed_crossings(model, grid)
@@ -56,7 +56,8 @@ def test_the_local_start_leaves_one_sweep_per_crossing():
     from servoelastic.aero.model import aerodynamics
     from servoelastic.case.load import load_case
     from servoelastic.flight.envelope import envelope_grid, matched_point
-    from servoelastic.flight.envelope_fixed_point import local_crossing, matched_crossings
+    from servoelastic.flight.envelope_fixed_point import matched_crossings
+    from servoelastic.flight.envelope_local import local_crossing
     from servoelastic.model.build import channel_model
     from servoelastic.stability.crossings import Instability
     from servoelastic.structure.modes import free_free_modes

@@ -1,4 +1,4 @@
-"""The envelope's local fixed points (:func:`servoelastic.flight.envelope_fixed_point.
+"""The envelope's local fixed points (:func:`servoelastic.flight.envelope_local.
 local_result`) give the crossings of the full method, where every crossing ends on a
 labelled sweep at its converged speed.
 
@@ -79,7 +79,7 @@ def test_the_local_direction_is_the_sweep_direction(spinning_at_mach_4_2):
     """Independent model: the direction a labelled sweep gives each crossing (the sign of
     the tracked root's real part before and after it); onsets and recoveries both occur.
     The local crossing, started 1 % away, reports the same."""
-    from servoelastic.flight.envelope_fixed_point import local_crossing_onset
+    from servoelastic.flight.envelope_local import local_crossing_onset
     from servoelastic.flight.matched import fixed_speed_crossings
 
     model, grid = spinning_at_mach_4_2
@@ -97,7 +97,7 @@ def test_the_local_direction_of_a_divergence():
     pencil's slope) and the flutter onset and recovery, each in the sweep's direction."""
     from test_envelope_sweeps import _channel_at
 
-    from servoelastic.flight.envelope_fixed_point import local_crossing_onset
+    from servoelastic.flight.envelope_local import local_crossing_onset
     from servoelastic.flight.matched import fixed_speed_crossings
 
     _, first, grid = _channel_at([], 4.2, "pitch")
@@ -113,7 +113,7 @@ def test_a_local_fixed_point_is_refused(spinning_at_mach_4_2):
     not converge, the seed is unnamed (the exact pencils'), or the converged crossing runs
     the other way than the seed (a recovery where an onset was seeded), or has no
     direction (a defective root)."""
-    from servoelastic.flight.envelope_fixed_point import local_result
+    from servoelastic.flight.envelope_local import local_result
     from servoelastic.flight.matched import fixed_speed_crossings
 
     model, grid = spinning_at_mach_4_2
@@ -139,7 +139,7 @@ def test_the_local_direction_in_closed_form(rate):
 
     import numpy as np
 
-    from servoelastic.flight.envelope_fixed_point import local_crossing_onset
+    from servoelastic.flight.envelope_local import local_crossing_onset
 
     s0, w = -1.0 if rate > 0 else 1.0, 2.0 * np.pi * 3.0
     A0 = np.array([[s0, 0.0, 0.0], [0.0, s0, w], [0.0, -w, s0]])
@@ -152,3 +152,37 @@ def test_the_local_direction_in_closed_form(rate):
         assert found[0].dynamic_pressure == pytest.approx(1e5, rel=1e-12)
         assert found[0].frequency_hz == pytest.approx(frequency, rel=1e-12)
         assert found[1] is (rate > 0)
+
+
+@pytest.mark.parametrize(
+    ("overrides", "mach"),
+    [
+        (["flight.roll_rate=20", "control.pitch.gain=0.05"], 1.5),
+        (
+            [
+                "flight.roll_rate=20",
+                "analysis.envelope.altitude.min=0",
+                "analysis.envelope.altitude.max=30000",
+            ],
+            5.1,
+        ),
+    ],
+    ids=["spinning-gain-0.05-mach-1.5", "spinning-band-mach-5.1"],
+)
+def test_local_fixed_points_on_one_crossing_end_on_sweeps(overrides, mach, monkeypatch):
+    """The spinning coupled channel where a bending-1 backward seed's local iteration goes
+    over to the bending-1 forward onset another seed continues (the two local fixed
+    points on one crossing, named differently; the full method names both forward):
+    those end on sweeps (``_shared``) and the crossings equal the full method's. Without
+    that rule the names differ (checked), so the case needs it."""
+    from test_envelope_sweeps import _channel_at
+
+    fixed_point = importlib.import_module("servoelastic.flight.envelope_fixed_point")
+    build, first, grid = _channel_at(overrides, mach, "pitch_yaw")
+    full = fixed_point.matched_crossings(build, first, mach, grid, local=False)
+    local = fixed_point.matched_crossings(build, first, mach, grid)
+    _same(local, full)
+    assert any(c.iterations == 0 for c in local)  # the other crossings stay local
+    monkeypatch.setattr(fixed_point, "_shared", lambda found, kept: [])
+    raw = fixed_point.matched_crossings(build, first, mach, grid)
+    assert [c.branch for c in raw] != [c.branch for c in full]

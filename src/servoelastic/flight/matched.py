@@ -79,9 +79,9 @@ class MatchedCrossing:
         Altitude (m) and speed (m/s) of the crossing.
     iterations : int
         Fixed-speed sweeps the fixed point took after the first sweep (not counting the
-        local analyses that start it, :func:`servoelastic.flight.envelope_fixed_point.local_start`);
+        local analyses that start it, :func:`servoelastic.flight.envelope_local.local_start`);
         0 where the local fixed point is the crossing, with no sweep
-        (:func:`servoelastic.flight.envelope_fixed_point.local_result`).
+        (:func:`servoelastic.flight.envelope_local.local_result`).
     converged : bool
         The iteration met :data:`QBAR_RTOL` within :data:`MAX_ITERATIONS`.
     """
