@@ -89,18 +89,20 @@ def local_result(
     temperature_offset: float,
 ) -> MatchedCrossing | None:
     """The local fixed point of a named ``seed`` as the envelope's crossing, or ``None``
-    where a sweep must end it (:func:`_fixed_point`).
+    where a sweep must end it (``envelope_fixed_point._fixed_point``).
 
     ``done``: :func:`local_start`'s converged crossing, its trial (Pa) and its direction;
     ``None`` where it did not converge inside the grid. A seed a labelled sweep named
     (above :data:`~servoelastic.stability.exact.EXACT_MAX_STATES`) keeps its branch: the
     local crossing is its root continued from the seed in ``qbar`` and speed by Newton's
     method, which the converged speed's sweep would name as the seed's sweep did unless
-    the two sweeps track their branches differently (not proven; on the eight cases of
-    ``benchmarks/envelope_table.py`` every such crossing, its name and flags equal the
-    sweep-ended one's; docs/envelope.md, "Local fixed points"). Kept only where the
-    crossing runs the seed's way (an onset where the seed is one), converged, with no
-    sweep (``iterations`` 0); an unnamed seed (from the exact pencils) is named by a sweep.
+    the two sweeps track their branches differently or the iteration went over to another
+    root (that one :func:`~servoelastic.flight.envelope_fixed_point.matched_crossings`
+    catches where the root is another seed's; the rest is not proven: on the twelve cases
+    of ``benchmarks/envelope_table.py`` every crossing, its name and flags equal the full
+    method's; docs/envelope.md, "Local fixed points"). Kept only where the crossing runs
+    the seed's way (an onset where the seed is one), converged, with no sweep
+    (``iterations`` 0); an unnamed seed (from the exact pencils) is named by a sweep.
     """
     if done is None or not seed.branch:
         return None
