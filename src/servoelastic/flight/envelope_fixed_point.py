@@ -8,13 +8,25 @@ fixed_speed_crossings` up to just past the crossing): its value refined by the s
 core and its branch named as a sweep names it.
 
 The iteration is started close to its fixed point by a cheap local one
-(:func:`local_start`): the same steps, each ``q_c(u)`` followed from the previous crossing
-by Newton's method on the root on the axis (flutter) or taken from the real generalised
-eigenvalues of ``(A0, -A1)`` nearest it (divergence), a few eigenproblems instead of a
-sweep. The sweep-based iteration then runs from there exactly as from the seed, so its
-first step usually meets :data:`~servoelastic.flight.envelope.QBAR_RTOL` at once: the reported
-crossing is a sweep's at the converged speed as before, with one sweep per crossing
-instead of two or more.
+(:func:`~servoelastic.flight.envelope_local.local_start`): the same steps, each ``q_c(u)``
+followed from the previous crossing by Newton's method on the root on the axis (flutter)
+or taken from the real generalised eigenvalues of ``(A0, -A1)`` nearest it (divergence),
+a few eigenproblems instead of a sweep. The sweep-based iteration then runs from there
+exactly as from the seed, so its first step usually meets
+:data:`~servoelastic.flight.envelope.QBAR_RTOL` at once: the reported crossing is a
+sweep's at the converged speed, with one sweep per crossing instead of two or more.
+
+Where the seed is already named (a labelled sweep's, above
+:data:`~servoelastic.stability.exact.EXACT_MAX_STATES`) and the local iteration converges
+inside the grid with the seed's direction, that last sweep is skipped
+(:func:`~servoelastic.flight.envelope_local.local_result`): the local fixed point is the
+crossing, with the seed's branch and ``iterations`` 0. Its value is the root on the axis
+to Newton's precision at the same fixed-point tolerance, where the sweep's is refined to
+1e-10; its name is the seed's, which the sweep gives it too wherever it was checked. A
+local fixed point on the same crossing as another seed's (:func:`_shared`: its Newton
+iteration went over to a root another seed continues) is ended on a sweep after all, as
+are the others there (docs/envelope.md, "Local fixed points").
+``matched_crossings(..., local=False)`` ends every crossing on a sweep.
 
 The seeds themselves, the crossings of the first fixed-speed model, come from the exact
 pencils (:func:`exact_seeds`) up to
@@ -36,8 +48,8 @@ from dataclasses import replace
 from typing import TYPE_CHECKING
 
 import numpy as np
-from threadpoolctl import threadpool_limits
 
+from servoelastic.flight.envelope_local import local_result, local_start, secant_trial
 from servoelastic.flight.envelope_sweeps import SpeedSweeps, nearest, nearest_at_speed, short_stop
 from servoelastic.flight.matched import (
     MAX_ITERATIONS,
@@ -51,10 +63,6 @@ if TYPE_CHECKING:
     from servoelastic.model.channel import ChannelModel
     from servoelastic.stability.crossings import Instability
 
-#: Newton passes (each :data:`servoelastic.stability.exact.NEWTON_STEPS` steps) of a local
-#: flutter crossing; it stops earlier once the crossing moves by less than 1e-13 relative.
-LOCAL_PASSES = 4
-
 
 def matched_crossings(
     build: Callable[[float], ChannelModel],
@@ -62,6 +70,8 @@ def matched_crossings(
     mach: float,
     grid: FloatArray,
     temperature_offset: float = 0.0,
+    *,
+    local: bool = True,
 ) -> tuple[MatchedCrossing, ...]:
     """The crossings of one channel on the matched sweep at ``mach``, each a fixed point.
 
@@ -76,6 +86,11 @@ def matched_crossings(
         Ascending dynamic pressures, Pa.
     temperature_offset : float
         K, the day of the atmosphere.
+    local : bool
+        Keep a named seed's local fixed point where it converges
+        (:func:`~servoelastic.flight.envelope_local.local_result`) and shares its crossing
+        with no other seed, instead of ending on a sweep at its speed; ``False``: every
+        crossing a sweep's (the full method, for the tests and benchmarks).
     """
     sweeps = SpeedSweeps(build, grid)
     exact = exact_seeds(first, grid)
@@ -83,10 +98,21 @@ def matched_crossings(
     swept: tuple[Instability, ...] | None = None if exact is not None else seeds
     # each fixed point's local start, then its sweeps, the longest first: a shorter sweep
     # at a speed already swept is read off the longer one (the same numbers)
-    starts = [local_start(sweeps.model, seed, mach, grid, temperature_offset)[0] for seed in seeds]
-    found: list[MatchedCrossing | None] = [None] * len(seeds)
-    for i in sorted(range(len(seeds)), key=lambda i: -_first_stop(grid, seeds[i], starts[i])):
-        found[i] = _fixed_point(sweeps, seeds[i], starts[i], mach, temperature_offset)
+    locals_ = [local_start(sweeps.model, seed, mach, grid, temperature_offset) for seed in seeds]
+    starts = [trial for trial, _, _ in locals_]
+    found: list[MatchedCrossing | None] = [
+        local_result(seed, done, mach, temperature_offset) if local else None
+        for seed, (_, _, done) in zip(seeds, locals_, strict=True)
+    ]
+    kept = [c is not None for c in found]
+    swept_here = [i for i in range(len(seeds)) if not kept[i]]
+    while swept_here:
+        for i in sorted(swept_here, key=lambda i: -_first_stop(grid, seeds[i], starts[i])):
+            found[i] = _fixed_point(sweeps, seeds[i], starts[i], mach, temperature_offset)
+            kept[i] = False
+        # a local fixed point on another one's crossing (its Newton iteration went over to
+        # a root another seed continues): the sweeps decide, as without the local ones
+        swept_here = _shared(found, kept)
     out = []
     for seed, crossing in zip(seeds, found, strict=True):
         assert crossing is not None
@@ -100,12 +126,37 @@ def matched_crossings(
     return tuple(sorted(out, key=lambda c: (c.dynamic_pressure, c.branch)))
 
 
+#: Two crossings of one kind and direction this close (relative) are the same crossing.
+SAME_RTOL = 1e-8
+
+
+def _shared(found: list[MatchedCrossing | None], kept: list[bool]) -> list[int]:
+    """The local fixed points (``kept``) on the same crossing as another of ``found``: of
+    its kind and direction, ``qbar`` within :data:`SAME_RTOL` relative."""
+    out = []
+    for i, a in enumerate(found):
+        if not kept[i] or a is None:
+            continue
+        for j, b in enumerate(found):
+            if (
+                j != i
+                and b is not None
+                and (a.kind, a.onset) == (b.kind, b.onset)
+                and abs(a.dynamic_pressure - b.dynamic_pressure)
+                <= SAME_RTOL * max(abs(a.dynamic_pressure), abs(b.dynamic_pressure))
+            ):
+                out.append(i)
+                break
+    return out
+
+
 def exact_seeds(model: ChannelModel, grid: FloatArray) -> tuple[Instability, ...] | None:
     """The crossings a sweep of ``model`` over ``grid`` (Pa) reports, from the exact pencils
     (:func:`servoelastic.stability.exact.crossings_after_start`): kind, onset, dynamic
     pressure and frequency, unnamed (``branch`` ""; the fixed point's sweep names each).
     ``None`` above :data:`~servoelastic.stability.exact.EXACT_MAX_STATES` deflated states,
     where the pencils cost more than the sweep."""
+    from servoelastic.stability import blas
     from servoelastic.stability.crossings import Instability
     from servoelastic.stability.exact import EXACT_MAX_STATES, crossings_after_start
     from servoelastic.stability.structural import deflate_structural
@@ -113,7 +164,7 @@ def exact_seeds(model: ChannelModel, grid: FloatArray) -> tuple[Instability, ...
     deflation = deflate_structural(model.A0, model.A1)
     if deflation.A0.shape[0] > EXACT_MAX_STATES:
         return None
-    with threadpool_limits(1):
+    with blas.one_thread():
         crossings = crossings_after_start(deflation, float(grid[0]), float(grid[-1]))
     return tuple(
         Instability(
@@ -158,7 +209,7 @@ def _fixed_point(
             break
         history.append((trial, residual))
         trial = crossing.dynamic_pressure
-        trial = _secant(history, trial, grid)
+        trial = secant_trial(history, trial, grid)
     return MatchedCrossing(
         kind=crossing.kind,
         onset=crossing.onset,
@@ -193,89 +244,4 @@ def _crossing_at_speed(
     return match
 
 
-def _secant(history: list[tuple[float, float]], trial: float, grid: FloatArray) -> float:
-    # a secant step on g(q) = q_c(u(q)) - q once two residuals are known, inside the grid
-    if len(history) >= 2:
-        (q0, g0), (q1, g1) = history[-2], history[-1]
-        if g1 != g0:
-            secant = q1 - g1 * (q1 - q0) / (g1 - g0)
-            if grid[0] <= secant <= grid[-1]:
-                return secant
-    return trial
-
-
-def local_start(
-    build: Callable[[float], ChannelModel],
-    seed: Instability,
-    mach: float,
-    grid: FloatArray,
-    temperature_offset: float,
-) -> tuple[float, int]:
-    """A start for the fixed point of ``seed`` (Pa) from local crossings, and the
-    fixed-speed analyses it took.
-
-    The fixed-point and secant steps of the sweep-based iteration, each ``q_c(u)``
-    :func:`local_crossing` from the previous crossing; it stops at convergence
-    (:data:`~servoelastic.flight.envelope.QBAR_RTOL`) or where the local crossing is lost
-    (leaves the grid's range), returning the last trial it reached.
-    """
-    scale_floor = float(grid[-1]) * 1e-12
-    crossing = seed
-    trial = seed.dynamic_pressure
-    history: list[tuple[float, float]] = []
-    iterations = 0
-    while iterations < MAX_ITERATIONS:
-        speed = matched_point(mach, trial, temperature_offset).speed
-        found = local_crossing(build(speed), crossing)
-        iterations += 1
-        if found is None or not grid[0] <= found.dynamic_pressure <= grid[-1]:
-            break
-        crossing = found
-        residual = crossing.dynamic_pressure - trial
-        if abs(residual) <= QBAR_RTOL * max(abs(crossing.dynamic_pressure), scale_floor):
-            return crossing.dynamic_pressure, iterations
-        history.append((trial, residual))
-        trial = _secant(history, crossing.dynamic_pressure, grid)
-    return trial, iterations
-
-
-def local_crossing(model: ChannelModel, previous: Instability) -> Instability | None:
-    """The crossing of ``model`` of ``previous``'s kind nearest ``previous`` (Pa, Hz), found
-    locally; ``None`` where there is none near.
-
-    Flutter: Newton's method on ``Re lambda(qbar) = 0`` from the root ``j 2 pi f`` at
-    ``previous``'s dynamic pressure (:func:`servoelastic.stability.exact._newton`, the
-    exact crossings' polish), kept when the root ends on the axis at a positive frequency.
-    Divergence: the real finite generalised eigenvalue of ``(A0, -A1)`` nearest
-    ``previous`` (:func:`servoelastic.stability.real_crossings.pencil_roots`). The branch is
-    ``previous``'s: the sweep that follows names the crossing again.
-    """
-    from servoelastic.stability.exact import _newton
-    from servoelastic.stability.real_crossings import pencil_roots
-    from servoelastic.stability.structural import ZERO_RTOL, deflate_structural
-
-    deflation = deflate_structural(model.A0, model.A1)
-    if deflation.A0.shape[0] == 0:
-        return None
-    q = previous.dynamic_pressure
-    if previous.kind == "divergence":
-        mu, _ = pencil_roots(deflation.A0, deflation.A1)
-        if mu.size == 0:
-            return None
-        return replace(previous, dynamic_pressure=float(mu[np.argmin(np.abs(mu - q))]))
-    root = complex(0.0, 2.0 * np.pi * previous.frequency_hz)
-    for _ in range(LOCAL_PASSES):
-        moved, root, _slope = _newton(deflation.A0, deflation.A1, q, root)
-        if moved is None or not np.isfinite(moved):
-            return None
-        done = abs(moved - q) <= 1e-13 * max(abs(moved), 1.0)
-        q = moved
-        if done:
-            break
-    scale = float(np.max(np.abs(np.linalg.eigvals(deflation.A0 + q * deflation.A1))))
-    if abs(root.real) > ZERO_RTOL * scale or root.imag <= ZERO_RTOL * scale:
-        return None
-    return replace(previous, dynamic_pressure=q, frequency_hz=root.imag / (2.0 * np.pi))
-
-
-__all__ = ["LOCAL_PASSES", "exact_seeds", "local_crossing", "local_start", "matched_crossings"]
+__all__ = ["SAME_RTOL", "exact_seeds", "matched_crossings"]

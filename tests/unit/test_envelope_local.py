@@ -1,0 +1,188 @@
+"""The envelope's local fixed points (:func:`servoelastic.flight.envelope_local.
+local_result`) give the crossings of the full method, where every crossing ends on a
+labelled sweep at its converged speed.
+
+Independent model: ``matched_crossings(..., local=False)``, the sweep-based fixed point
+(its crossings refined by the stability core to 1e-10 relative). The local crossings must
+be the same list (kind, direction, branch name, flags exactly), their dynamic pressures,
+speeds and frequencies to 1e-9 relative: the fixed point's ``QBAR_RTOL``, within which both
+iterations stop (the largest offset on these cases is about 3e-11). The cases have several
+crossings each, of several branches, taken by the local fixed point without a sweep.
+"""
+
+from __future__ import annotations
+
+import importlib
+from dataclasses import replace
+
+import pytest
+
+from servoelastic.stability.crossings import Instability
+
+
+def _same(local, full) -> None:
+    assert len(local) == len(full)
+    for a, b in zip(local, full, strict=True):
+        assert (a.kind, a.onset, a.branch, a.converged) == (b.kind, b.onset, b.branch, b.converged)
+        assert a.point.below_sea_level == b.point.below_sea_level
+        assert a.point.above_model_top == b.point.above_model_top
+        assert a.dynamic_pressure == pytest.approx(b.dynamic_pressure, rel=1e-9)
+        assert a.frequency_hz == pytest.approx(b.frequency_hz, rel=1e-9, abs=1e-9)
+        assert a.point.speed == pytest.approx(b.point.speed, rel=1e-9)
+
+
+@pytest.mark.parametrize(
+    ("overrides", "mach", "channel", "swept_seeds"),
+    [
+        (["flight.roll_rate=20"], 4.2, "pitch_yaw", False),
+        (["flight.roll_rate=20"], 3.3, "pitch_yaw", False),
+        ([], 4.2, "pitch", True),
+        ([], 6.0, "pitch", True),
+    ],
+    ids=["spinning-4.2", "spinning-3.3", "pitch-4.2", "pitch-6.0"],
+)
+def test_local_fixed_points_equal_the_full_method(
+    overrides, mach, channel, swept_seeds, monkeypatch
+):
+    """The spinning coupled channel (32 states: seeds from a labelled sweep) at Mach 4.2
+    (four flutter onsets and recoveries of three branches) and 3.3; plain pitch (16
+    states, seeds from a sweep forced here) at Mach 4.2 (flutter onset and recovery,
+    divergence) and 6. Every crossing is a local one (``iterations`` 0) and equals the
+    full method's."""
+    from test_envelope_sweeps import _channel_at
+
+    from servoelastic.flight.envelope_fixed_point import matched_crossings
+
+    if swept_seeds:
+        fixed_point = importlib.import_module("servoelastic.flight.envelope_fixed_point")
+        monkeypatch.setattr(fixed_point, "exact_seeds", lambda model, grid: None)
+    build, first, grid = _channel_at(overrides, mach, channel)
+    local = matched_crossings(build, first, mach, grid)
+    full = matched_crossings(build, first, mach, grid, local=False)
+    assert len(local) >= 2 and len({c.branch for c in local}) >= 2
+    assert all(c.iterations == 0 for c in local)
+    assert all(c.iterations >= 1 for c in full)
+    _same(local, full)
+    if swept_seeds:
+        assert {c.kind for c in local} == {"flutter", "divergence"} or mach == 6.0
+
+
+@pytest.fixture(scope="module")
+def spinning_at_mach_4_2():
+    from test_envelope_sweeps import _channel_at
+
+    build, _, grid = _channel_at(["flight.roll_rate=20"], 4.2, "pitch_yaw")
+    return build(1282.0), grid
+
+
+def test_the_local_direction_is_the_sweep_direction(spinning_at_mach_4_2):
+    """Independent model: the direction a labelled sweep gives each crossing (the sign of
+    the tracked root's real part before and after it); onsets and recoveries both occur.
+    The local crossing, started 1 % away, reports the same."""
+    from servoelastic.flight.envelope_local import local_crossing_onset
+    from servoelastic.flight.matched import fixed_speed_crossings
+
+    model, grid = spinning_at_mach_4_2
+    crossings = fixed_speed_crossings(model, grid)
+    assert {c.onset for c in crossings} == {True, False}
+    for c in crossings:
+        found = local_crossing_onset(model, replace(c, dynamic_pressure=1.01 * c.dynamic_pressure))
+        assert found is not None
+        assert found[0].dynamic_pressure == pytest.approx(c.dynamic_pressure, rel=1e-8)
+        assert found[1] is c.onset
+
+
+def test_the_local_direction_of_a_divergence():
+    """Plain pitch at Mach 4.2: its divergence onset (a real root through zero, from the
+    pencil's slope) and the flutter onset and recovery, each in the sweep's direction."""
+    from test_envelope_sweeps import _channel_at
+
+    from servoelastic.flight.envelope_local import local_crossing_onset
+    from servoelastic.flight.matched import fixed_speed_crossings
+
+    _, first, grid = _channel_at([], 4.2, "pitch")
+    crossings = fixed_speed_crossings(first, grid)
+    assert {(c.kind, c.onset) for c in crossings} >= {("divergence", True), ("flutter", False)}
+    for c in crossings:
+        found = local_crossing_onset(first, replace(c, dynamic_pressure=1.01 * c.dynamic_pressure))
+        assert found is not None and found[1] is c.onset
+
+
+def test_a_local_fixed_point_is_refused(spinning_at_mach_4_2):
+    """Where the sweep must decide, ``local_result`` gives ``None``: the local iteration did
+    not converge, the seed is unnamed (the exact pencils'), or the converged crossing runs
+    the other way than the seed (a recovery where an onset was seeded), or has no
+    direction (a defective root)."""
+    from servoelastic.flight.envelope_local import local_result
+    from servoelastic.flight.matched import fixed_speed_crossings
+
+    model, grid = spinning_at_mach_4_2
+    onset = next(c for c in fixed_speed_crossings(model, grid) if c.onset and c.branch)
+    done = (onset, onset.dynamic_pressure, True)
+    kept = local_result(onset, done, 4.2, 0.0)
+    assert kept is not None and kept.iterations == 0 and kept.converged
+    assert (kept.kind, kept.onset, kept.branch) == (onset.kind, True, onset.branch)
+    assert kept.dynamic_pressure == onset.dynamic_pressure
+    assert local_result(onset, None, 4.2, 0.0) is None
+    assert local_result(replace(onset, branch=""), done, 4.2, 0.0) is None
+    assert local_result(onset, (onset, onset.dynamic_pressure, False), 4.2, 0.0) is None
+    assert local_result(onset, (onset, onset.dynamic_pressure, None), 4.2, 0.0) is None
+    assert isinstance(onset, Instability)
+
+
+@pytest.mark.parametrize("rate", [1e-5, -1e-5], ids=["onset", "recovery"])
+def test_the_local_direction_in_closed_form(rate):
+    """Closed form: ``A0 + qbar A1`` with a real root ``s0 + rate qbar`` (1/s) and a pair
+    ``s0 + rate qbar +- j w``, ``w`` = 2 pi 3 Hz: each crosses the axis at ``qbar = -s0 /
+    rate`` = 1e5 Pa, an onset where ``rate > 0``, a recovery where it is negative."""
+    from types import SimpleNamespace
+
+    import numpy as np
+
+    from servoelastic.flight.envelope_local import local_crossing_onset
+
+    s0, w = -1.0 if rate > 0 else 1.0, 2.0 * np.pi * 3.0
+    A0 = np.array([[s0, 0.0, 0.0], [0.0, s0, w], [0.0, -w, s0]])
+    A1 = np.diag([rate, rate, rate])
+    model = SimpleNamespace(A0=A0, A1=A1)
+    for kind, frequency in (("divergence", 0.0), ("flutter", 3.0)):
+        previous = Instability(kind, rate > 0, 0.97e5, 0.99 * frequency, "mode")
+        found = local_crossing_onset(model, previous)
+        assert found is not None
+        assert found[0].dynamic_pressure == pytest.approx(1e5, rel=1e-12)
+        assert found[0].frequency_hz == pytest.approx(frequency, rel=1e-12)
+        assert found[1] is (rate > 0)
+
+
+@pytest.mark.parametrize(
+    ("overrides", "mach"),
+    [
+        (["flight.roll_rate=20", "control.pitch.gain=0.05"], 1.5),
+        (
+            [
+                "flight.roll_rate=20",
+                "analysis.envelope.altitude.min=0",
+                "analysis.envelope.altitude.max=30000",
+            ],
+            5.1,
+        ),
+    ],
+    ids=["spinning-gain-0.05-mach-1.5", "spinning-band-mach-5.1"],
+)
+def test_local_fixed_points_on_one_crossing_end_on_sweeps(overrides, mach, monkeypatch):
+    """The spinning coupled channel where a bending-1 backward seed's local iteration goes
+    over to the bending-1 forward onset another seed continues (the two local fixed
+    points on one crossing, named differently; the full method names both forward):
+    those end on sweeps (``_shared``) and the crossings equal the full method's. Without
+    that rule the names differ (checked), so the case needs it."""
+    from test_envelope_sweeps import _channel_at
+
+    fixed_point = importlib.import_module("servoelastic.flight.envelope_fixed_point")
+    build, first, grid = _channel_at(overrides, mach, "pitch_yaw")
+    full = fixed_point.matched_crossings(build, first, mach, grid, local=False)
+    local = fixed_point.matched_crossings(build, first, mach, grid)
+    _same(local, full)
+    assert any(c.iterations == 0 for c in local)  # the other crossings stay local
+    monkeypatch.setattr(fixed_point, "_shared", lambda found, kept: [])
+    raw = fixed_point.matched_crossings(build, first, mach, grid)
+    assert [c.branch for c in raw] != [c.branch for c in full]
