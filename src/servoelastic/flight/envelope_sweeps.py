@@ -123,7 +123,7 @@ class SpeedSweeps:
                 self.reused += 1
                 return prefix
         kept = self._sweeps.get(model.speed)
-        sweep = sweep_roots(model, self.grid[:stop])
+        sweep = sweep_roots(model, self.grid[:stop], half_size=True)
         self.solved += 1
         if kept is None or kept[1].dynamic_pressure.size < stop:
             self._sweeps[model.speed] = (model, sweep)  # the longest kept
