@@ -11,10 +11,10 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 from PIL import Image
 
+from servoelastic.plot.agg_text import CachedTextCanvas
 from servoelastic.plot.png import encode_png
 from servoelastic.plot.render import DPI, save
 
@@ -46,7 +46,9 @@ def test_a_figure_is_written_with_the_pixels_savefig_writes(tmp_path: Path) -> N
     ax.fill_between([0.0, 1.0], [0.0, 0.5], alpha=0.3)
     ax.legend()
     ax.set_xlabel("qbar (kPa)")
-    FigureCanvasAgg(reference)
+    # drawn on the same canvas class as save() draws (its text path is tested against
+    # matplotlib's own in test_plot_agg_text.py): here the encoding is compared
+    CachedTextCanvas(reference)
     reference.savefig(tmp_path / "matplotlib.png", dpi=DPI)
     with Image.open(tmp_path / "ours.png") as ours, Image.open(tmp_path / "matplotlib.png") as ref:
         assert ours.size == ref.size == (3 * DPI, 2 * DPI)

@@ -102,13 +102,13 @@ def save(figure: Figure, path: str | Path) -> None:
     :func:`servoelastic.plot.png.encode_png` (the same pixels as ``savefig``, with its
     ``Software`` text and resolution)."""
     from matplotlib import __version__
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
 
+    from servoelastic.plot.agg_text import CachedTextCanvas
     from servoelastic.plot.png import encode_png
 
     canvas = figure.canvas
-    if not isinstance(canvas, FigureCanvasAgg):
-        canvas = FigureCanvasAgg(figure)
+    if not isinstance(canvas, CachedTextCanvas):
+        canvas = CachedTextCanvas(figure)
     figure.set_dpi(DPI)
     canvas.draw()
     software = f"Matplotlib version{__version__}, https://matplotlib.org/"

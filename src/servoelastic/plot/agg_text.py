@@ -1,0 +1,125 @@
+"""An Agg canvas whose plain text is drawn as one cached bitmap per string.
+
+matplotlib 3.11's Agg renderer draws a string glyph by glyph (a FreeType layout, then one
+render and one blit per glyph) and measures it again on every new renderer; the figures
+of a run repeat the same strings (tick labels, axis labels, legend entries) on renderers
+of their own. :class:`CachedTextRenderer` draws a horizontal plain-text string (no
+mathtext, no TeX, no font features or language) the way matplotlib 3.10's Agg renderer
+did: the whole string laid out by ``FT2Font.set_text``, drawn into the font's bitmap
+(``draw_glyphs_to_bitmap``) and blitted once (``draw_text_image``), and keeps the bitmap
+and its offsets in a process-wide cache keyed by the string, the font properties, the
+resolution and the antialiasing; every string's extent (rotated or not) is cached the
+same way. Anything else (mathtext, rotated text: the y axis labels) is drawn by
+matplotlib itself. The text is the same string in the same font at the same place (the
+same rows of pixels; a glyph's edge may move by one column: whole-string hinting, as
+matplotlib 3.10 drew it; ``tests/unit/test_plot_agg_text.py``, docs/performance.md).
+
+Imports matplotlib: import this module lazily.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from matplotlib.backends.backend_agg import FigureCanvasAgg, RendererAgg, get_hinting_flag
+
+#: Most strings :data:`BITMAPS` and :data:`EXTENTS` keep before they are emptied (a run of
+#: the bundled example draws a few hundred distinct strings).
+CACHE_LIMIT = 4096
+
+#: ``(string, font properties, dpi, antialiased)`` -> ``(bitmap, x offset, y offset,
+#: descent)``: the string's bitmap (uint8, rows top first) and its offsets in pixels.
+BITMAPS: dict[tuple[Any, ...], tuple[np.ndarray, float, float, float]] = {}
+
+#: ``(string, font properties, dpi, ismath)`` -> ``(width, height, descent)`` in pixels.
+EXTENTS: dict[tuple[Any, ...], tuple[float, float, float]] = {}
+
+
+def plain(s: str, ismath: bool | str, mtext: Any) -> bool:
+    """Whether ``s`` takes the fast path: no mathtext or TeX, and no font features or
+    language asked of its Text (the whole-string layout knows neither)."""
+    if ismath:
+        return False
+    if mtext is not None and (mtext.get_fontfeatures() or mtext.get_language()):
+        return False
+    return True
+
+
+def _remember(cache: dict[tuple[Any, ...], Any], key: tuple[Any, ...], value: Any) -> Any:
+    if len(cache) >= CACHE_LIMIT:
+        cache.clear()
+    cache[key] = value
+    return value
+
+
+class CachedTextRenderer(RendererAgg):  # type: ignore[misc]  # matplotlib is untyped here
+    """:class:`~matplotlib.backends.backend_agg.RendererAgg` with plain text drawn from
+    :data:`BITMAPS` and measured from :data:`EXTENTS` (see the module's docstring)."""
+
+    def draw_text(
+        self,
+        gc: Any,
+        x: float,
+        y: float,
+        s: str,
+        prop: Any,
+        angle: float,
+        ismath: bool | str = False,
+        mtext: Any = None,
+    ) -> None:
+        """Draw ``s`` with its bottom left at ``(x, y)`` (pixels, y downwards), rotated
+        by ``angle`` (degrees): horizontal plain text from the cache, the rest as
+        matplotlib draws it."""
+        if angle or not plain(s, ismath, mtext):
+            super().draw_text(gc, x, y, s, prop, angle, ismath, mtext)
+            return
+        antialiased = bool(gc.get_antialiased())
+        key = (s, prop.copy(), self.dpi, antialiased)
+        found = BITMAPS.get(key)
+        if found is None:
+            font = self._prepare_font(prop)
+            font.set_text(s, 0, flags=get_hinting_flag())
+            font.draw_glyphs_to_bitmap(antialiased=antialiased)
+            xo, yo = font.get_bitmap_offset()
+            image = np.array(font.get_image(), dtype=np.uint8, copy=True)
+            descent = font.get_descent() / 64.0  # FreeType's 26.6 fixed point: 64ths of a pixel
+            found = _remember(BITMAPS, key, (image, xo / 64.0, yo / 64.0, descent))
+        image, xo, yo, descent = found
+        # the bitmap's bottom row sits the descent below the baseline (y is downwards)
+        self._renderer.draw_text_image(image, round(x + xo), round(y + yo + descent) + 1, 0, gc)
+
+    def get_text_width_height_descent(
+        self, s: str, prop: Any, ismath: bool | str
+    ) -> tuple[float, float, float]:
+        """Width, height and descent of ``s`` (pixels), as matplotlib measures it, cached."""
+        if ismath == "TeX":  # depends on the TeX set-up in rcParams: not cached
+            return super().get_text_width_height_descent(s, prop, ismath)  # type: ignore[no-any-return]
+        key = (s, prop.copy(), self.dpi, ismath)
+        found = EXTENTS.get(key)
+        if found is None:
+            found = _remember(EXTENTS, key, super().get_text_width_height_descent(s, prop, ismath))
+        return found
+
+
+class CachedTextCanvas(FigureCanvasAgg):  # type: ignore[misc]
+    """An Agg canvas drawing with a :class:`CachedTextRenderer`."""
+
+    def get_renderer(self) -> CachedTextRenderer:
+        """The canvas's renderer (a new one when its size or resolution changed)."""
+        w, h = self.get_width_height(physical=True)
+        key = w, h, self.figure.dpi
+        if self._lastKey != key or not isinstance(self.renderer, CachedTextRenderer):
+            self.renderer = CachedTextRenderer(w, h, self.figure.dpi)
+            self._lastKey = key
+        return self.renderer  # type: ignore[no-any-return]
+
+
+__all__ = [
+    "BITMAPS",
+    "CACHE_LIMIT",
+    "EXTENTS",
+    "CachedTextCanvas",
+    "CachedTextRenderer",
+    "plain",
+]

@@ -1,0 +1,119 @@
+"""The cached-text Agg canvas (servoelastic.plot.agg_text) draws the text matplotlib draws.
+
+Independent model: matplotlib's own ``FigureCanvasAgg`` drawing the same figure. The cached
+path rasterises a string as a whole (FreeType's layout of the full string, as matplotlib
+3.10 did) where matplotlib 3.11 places glyph by glyph, so the pixels are not bit-identical;
+what must agree is where the ink is and how much of it there is. Tolerances: the ink's
+bounding box on the same rows and within 1 px in columns (hinting of the whole string
+moves a glyph's edge by a fraction of a pixel sideways, never the baseline), the ink's
+total within 1 % (measured: equal to 0.1 %). Rotated text is left to matplotlib and must
+be the same pixels. A sign error in the descent or the bitmap offset moves a 10 pt label
+at 120 dpi by 3 px or more, a dropped pixel of offset moves it by one row, and a string
+drawn twice or not at all doubles or removes its ink, so each fails here.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+
+from servoelastic.plot import agg_text
+from servoelastic.plot.agg_text import CachedTextCanvas, CachedTextRenderer, plain
+
+DPI = 120
+
+
+def _draw(canvas_class: type, text: str, rotation: float = 0.0, **kw: object) -> np.ndarray:
+    """Ink (0..1, 1 = black) of ``text`` drawn alone on a white 3 x 1.5 in figure."""
+    figure = Figure(figsize=(3.0, 1.5), dpi=DPI)
+    figure.text(0.2, 0.3, text, rotation=rotation, fontsize=10, **kw)
+    canvas = canvas_class(figure)
+    canvas.draw()
+    grey = np.asarray(canvas.buffer_rgba())[:, :, :3].astype(float).mean(axis=2)
+    return 1.0 - grey / 255.0
+
+
+def _box(ink: np.ndarray) -> tuple[int, int, int, int]:
+    rows, cols = np.nonzero(ink > 0.25)
+    return rows.min(), rows.max(), cols.min(), cols.max()
+
+
+@pytest.mark.parametrize("text", ["100", "−0.004", "qbar (kPa)", "bending-1 (conj)", "Ag"])
+def test_horizontal_text_lands_where_matplotlib_draws_it(text: str) -> None:
+    """Plain text: the same ink box (1 px) and amount (5 %) as matplotlib's own canvas."""
+    agg_text.BITMAPS.clear()
+    ours, theirs = _draw(CachedTextCanvas, text), _draw(FigureCanvasAgg, text)
+    (top, bottom, left, right), box = _box(ours), _box(theirs)
+    assert (top, bottom) == box[:2]
+    assert abs(left - box[2]) <= 1 and abs(right - box[3]) <= 1
+    assert ours.sum() == pytest.approx(theirs.sum(), rel=0.01)
+
+
+@pytest.mark.parametrize("rotation", [90.0, 30.0])
+def test_rotated_text_is_matplotlib_s_own(rotation: float) -> None:
+    """A rotated label (the y axis labels are at 90 degrees): matplotlib's pixels."""
+    agg_text.BITMAPS.clear()
+    text = "damping ratio (-)"
+    ours = _draw(CachedTextCanvas, text, rotation)
+    np.testing.assert_array_equal(ours, _draw(FigureCanvasAgg, text, rotation))
+    assert not agg_text.BITMAPS
+
+
+def test_a_string_is_laid_out_once_then_drawn_from_the_cache(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """The second figure drawing the same string does not lay it out again, and draws the
+    same pixels as the first."""
+    agg_text.BITMAPS.clear()
+    first = _draw(CachedTextCanvas, "frequency (Hz)")
+    assert any(key[0] == "frequency (Hz)" for key in agg_text.BITMAPS)
+
+    def no_layout(*args: object, **kwargs: object) -> None:
+        raise AssertionError("the string was laid out again")
+
+    monkeypatch.setattr(CachedTextRenderer, "_prepare_font", no_layout)
+    again = _draw(CachedTextCanvas, "frequency (Hz)")
+    np.testing.assert_array_equal(again, first)
+
+
+def test_mathtext_and_font_features_take_matplotlib_s_own_path() -> None:
+    """Mathtext is drawn by matplotlib (the same pixels as its own canvas) and never cached;
+    a Text with font features is not plain."""
+    agg_text.BITMAPS.clear()
+    math = r"$\zeta_1^2$"
+    np.testing.assert_array_equal(_draw(CachedTextCanvas, math), _draw(FigureCanvasAgg, math))
+    assert not any(key[0] == math for key in agg_text.BITMAPS)
+    figure = Figure()
+    text = figure.text(0, 0, "x", fontfeatures=["-kern"])
+    assert not plain("x", False, text)
+    assert plain("x", False, figure.text(0, 0, "x"))
+    assert not plain("x", True, None)
+
+
+def test_the_text_extent_is_matplotlib_s() -> None:
+    """Measured extents (layout of labels, legends) are matplotlib's values, cached per
+    string and kind: the same string as plain text and as mathtext measures differently."""
+    from matplotlib.backends.backend_agg import RendererAgg
+    from matplotlib.font_manager import FontProperties
+
+    prop = FontProperties(size=10)
+    ours = CachedTextRenderer(100, 100, DPI)
+    theirs = RendererAgg(100, 100, DPI)
+    for s in ("0.015", r"$\zeta_1^2$"):
+        plain_extent = ours.get_text_width_height_descent(s, prop, False)
+        assert plain_extent == theirs.get_text_width_height_descent(s, prop, False)
+        assert (s, prop, DPI, False) in agg_text.EXTENTS
+    math = ours.get_text_width_height_descent(r"$\zeta_1^2$", prop, True)
+    assert math == theirs.get_text_width_height_descent(r"$\zeta_1^2$", prop, True)
+    assert math != plain_extent
+
+
+def test_the_caches_are_bounded(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Past :data:`CACHE_LIMIT` strings the cache starts again rather than grow."""
+    monkeypatch.setattr(agg_text, "CACHE_LIMIT", 3)
+    agg_text.BITMAPS.clear()
+    for k in range(7):
+        _draw(CachedTextCanvas, f"label {k}")
+    assert 0 < len(agg_text.BITMAPS) <= 3
