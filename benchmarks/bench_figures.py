@@ -19,9 +19,10 @@ Prints (no assertions, not a test), for the bundled example (or ``--example boos
   alive before it frozen, as ``render_all`` does, on trees that do);
 - the sums, and all the figures once more through :func:`plot.render.render` (build and
   save in one call, as a run does);
-- where the drawing goes: one more warm pass with matplotlib's text drawing and measuring,
-  tick update, creation and drawing, legend drawing and its ``loc="best"`` search timed
-  (:data:`PARTS`; the shares overlap).
+- where the drawing goes: one more warm pass with matplotlib's text drawing and measuring
+  (and the cached-text canvas's, ``plot.agg_text``, where the tree has it), tick update,
+  creation and drawing, legend creation, drawing and its ``loc="best"`` search, axes
+  creation and line drawing timed (:data:`PARTS`; the shares overlap).
 
 Old trees (before ``plot.render.save``) are measured too: ``savefig`` at the default PNG
 compression, so the script can compare a ``git archive`` of an earlier commit.
@@ -261,6 +262,16 @@ PARTS = (
         "get_text_width_height_descent",
         "Agg text measuring",
     ),
+    ("servoelastic.plot.agg_text", "CachedTextRenderer", "draw_text", "cached-text drawing"),
+    (
+        "servoelastic.plot.agg_text",
+        "CachedTextRenderer",
+        "get_text_width_height_descent",
+        "cached-text measuring",
+    ),
+    ("matplotlib.axes._base", "_AxesBase", "__init__", "axes creation"),
+    ("matplotlib.legend", "Legend", "__init__", "legend creation"),
+    ("matplotlib.lines", "Line2D", "draw", "line drawing"),
 )
 
 
@@ -282,8 +293,11 @@ def parts(jobs: list[Any], directory: str, render: Callable[..., str]) -> None:
         return wrapper
 
     for module, owner, name, what in PARTS:
-        cls = getattr(importlib.import_module(module), owner)
-        if hasattr(cls, name):
+        try:
+            cls = getattr(importlib.import_module(module), owner)
+        except (ImportError, AttributeError):  # an older tree: not there
+            continue
+        if name in cls.__dict__:  # its own method (a subclass's is timed on its own line)
             originals.append((cls, name, cls.__dict__.get(name)))
             setattr(cls, name, timed(what, getattr(cls, name)))
     try:

@@ -98,17 +98,21 @@ def render(job: FigureJob, directory: str | Path) -> str:
 
 def save(figure: Figure, path: str | Path) -> None:
     """Write ``figure`` as a PNG at :data:`DPI`: drawn on an Agg canvas attached directly
-    (no pyplot, no backend switch), its pixels encoded by
-    :func:`servoelastic.plot.png.encode_png` (the same pixels as ``savefig``, with its
-    ``Software`` text and resolution)."""
+    (no pyplot, no backend switch) whose plain text is drawn from cached bitmaps
+    (:class:`servoelastic.plot.agg_text.CachedTextCanvas`), with no tick objects made for
+    the ticks outside the view (:func:`servoelastic.plot.ticks.ticks_in_view`), its pixels
+    encoded by :func:`servoelastic.plot.png.encode_png` (the same pixels as ``savefig`` on
+    that canvas, with its ``Software`` text and resolution)."""
     from matplotlib import __version__
 
     from servoelastic.plot.agg_text import CachedTextCanvas
     from servoelastic.plot.png import encode_png
+    from servoelastic.plot.ticks import ticks_in_view
 
     canvas = figure.canvas
     if not isinstance(canvas, CachedTextCanvas):
         canvas = CachedTextCanvas(figure)
+    ticks_in_view(figure)
     figure.set_dpi(DPI)
     canvas.draw()
     software = f"Matplotlib version{__version__}, https://matplotlib.org/"
