@@ -58,7 +58,6 @@ def test_rotated_text_is_matplotlib_s_own(rotation: float) -> None:
     text = "damping ratio (-)"
     ours = _draw(CachedTextCanvas, text, rotation)
     np.testing.assert_array_equal(ours, _draw(FigureCanvasAgg, text, rotation))
-    assert not agg_text.BITMAPS
 
 
 def test_a_string_is_laid_out_once_then_drawn_from_the_cache(
@@ -76,6 +75,25 @@ def test_a_string_is_laid_out_once_then_drawn_from_the_cache(
     monkeypatch.setattr(CachedTextRenderer, "_prepare_font", no_layout)
     again = _draw(CachedTextCanvas, "frequency (Hz)")
     np.testing.assert_array_equal(again, first)
+
+
+def test_a_string_measured_then_drawn_is_laid_out_once(monkeypatch: pytest.MonkeyPatch) -> None:
+    """matplotlib measures a text before it draws it: the one layout serves both, and the
+    figure is the same as when the caches are warm."""
+    agg_text.BITMAPS.clear()
+    agg_text.EXTENTS.clear()
+    laid_out: list[str] = []
+    real = CachedTextRenderer.lay_out
+
+    def counted(self: CachedTextRenderer, s: str, *args: object) -> object:
+        laid_out.append(s)
+        return real(self, s, *args)
+
+    monkeypatch.setattr(CachedTextRenderer, "lay_out", counted)
+    cold = _draw(CachedTextCanvas, "qbar (kPa)")
+    assert laid_out.count("qbar (kPa)") == 1
+    np.testing.assert_array_equal(_draw(CachedTextCanvas, "qbar (kPa)"), cold)
+    assert laid_out.count("qbar (kPa)") == 1
 
 
 def test_mathtext_and_font_features_take_matplotlib_s_own_path() -> None:

@@ -9,7 +9,8 @@ did: the whole string laid out by ``FT2Font.set_text``, drawn into the font's bi
 (``draw_glyphs_to_bitmap``) and blitted once (``draw_text_image``), and keeps the bitmap
 and its offsets in a process-wide cache keyed by the string, the font properties, the
 resolution and the antialiasing; every string's extent (rotated or not) is cached the
-same way. Anything else (mathtext, rotated text: the y axis labels) is drawn by
+same way, and a plain string is laid out once for both (the layout, not the drawing, is
+the costly part). Anything else (mathtext, rotated text: the y axis labels) is drawn by
 matplotlib itself. The text is the same string in the same font at the same place (the
 same rows of pixels; a glyph's edge may move by one column: whole-string hinting, as
 matplotlib 3.10 drew it; ``tests/unit/test_plot_agg_text.py``, docs/performance.md).
@@ -22,6 +23,7 @@ from __future__ import annotations
 from typing import Any
 
 import numpy as np
+from matplotlib import rcParams
 from matplotlib.backends.backend_agg import FigureCanvasAgg, RendererAgg, get_hinting_flag
 
 #: Most strings :data:`BITMAPS` and :data:`EXTENTS` keep before they are emptied (a run of
@@ -57,6 +59,21 @@ class CachedTextRenderer(RendererAgg):  # type: ignore[misc]  # matplotlib is un
     """:class:`~matplotlib.backends.backend_agg.RendererAgg` with plain text drawn from
     :data:`BITMAPS` and measured from :data:`EXTENTS` (see the module's docstring)."""
 
+    def lay_out(self, s: str, prop: Any, antialiased: bool) -> tuple[Any, ...]:
+        """Lay ``s`` out once (``FT2Font.set_text``, the costly part: about 0.1 ms a
+        glyph) and cache both its extent, as matplotlib measures it, and its bitmap;
+        returns the :data:`BITMAPS` entry."""
+        font = self._prepare_font(prop)
+        font.set_text(s, 0.0, flags=get_hinting_flag())
+        width, height = font.get_width_height()  # FreeType's 26.6 fixed point: 1/64 px
+        descent = font.get_descent() / 64.0
+        _remember(EXTENTS, (s, prop, self.dpi, False), (width / 64.0, height / 64.0, descent))
+        font.draw_glyphs_to_bitmap(antialiased=antialiased)
+        xo, yo = font.get_bitmap_offset()
+        image = np.array(font.get_image(), dtype=np.uint8, copy=True)
+        entry = (image, xo / 64.0, yo / 64.0, descent)
+        return _remember(BITMAPS, (s, prop, self.dpi, antialiased), entry)  # type: ignore[no-any-return]
+
     def draw_text(
         self,
         gc: Any,
@@ -75,16 +92,9 @@ class CachedTextRenderer(RendererAgg):  # type: ignore[misc]  # matplotlib is un
             super().draw_text(gc, x, y, s, prop, angle, ismath, mtext)
             return
         antialiased = bool(gc.get_antialiased())
-        key = (s, prop.copy(), self.dpi, antialiased)
-        found = BITMAPS.get(key)
+        found = BITMAPS.get((s, prop, self.dpi, antialiased))
         if found is None:
-            font = self._prepare_font(prop)
-            font.set_text(s, 0, flags=get_hinting_flag())
-            font.draw_glyphs_to_bitmap(antialiased=antialiased)
-            xo, yo = font.get_bitmap_offset()
-            image = np.array(font.get_image(), dtype=np.uint8, copy=True)
-            descent = font.get_descent() / 64.0  # FreeType's 26.6 fixed point: 64ths of a pixel
-            found = _remember(BITMAPS, key, (image, xo / 64.0, yo / 64.0, descent))
+            found = self.lay_out(s, prop.copy(), antialiased)
         image, xo, yo, descent = found
         # the bitmap's bottom row sits the descent below the baseline (y is downwards)
         self._renderer.draw_text_image(image, round(x + xo), round(y + yo + descent) + 1, 0, gc)
@@ -92,14 +102,20 @@ class CachedTextRenderer(RendererAgg):  # type: ignore[misc]  # matplotlib is un
     def get_text_width_height_descent(
         self, s: str, prop: Any, ismath: bool | str
     ) -> tuple[float, float, float]:
-        """Width, height and descent of ``s`` (pixels), as matplotlib measures it, cached."""
+        """Width, height and descent of ``s`` (pixels), as matplotlib measures it, cached;
+        plain text is laid out once for its extent and its bitmap (text is measured
+        before it is drawn), in the antialiasing of ``rcParams["text.antialiased"]``."""
         if ismath == "TeX":  # depends on the TeX set-up in rcParams: not cached
             return super().get_text_width_height_descent(s, prop, ismath)  # type: ignore[no-any-return]
-        key = (s, prop.copy(), self.dpi, ismath)
-        found = EXTENTS.get(key)
-        if found is None:
-            found = _remember(EXTENTS, key, super().get_text_width_height_descent(s, prop, ismath))
-        return found
+        found = EXTENTS.get((s, prop, self.dpi, ismath))
+        if found is not None:
+            return found
+        copy = prop.copy()  # the key must not change with the caller's FontProperties
+        if ismath:
+            extent = super().get_text_width_height_descent(s, copy, ismath)
+            return _remember(EXTENTS, (s, copy, self.dpi, ismath), extent)  # type: ignore[no-any-return]
+        self.lay_out(s, copy, bool(rcParams["text.antialiased"]))
+        return EXTENTS[(s, copy, self.dpi, False)]
 
 
 class CachedTextCanvas(FigureCanvasAgg):  # type: ignore[misc]
