@@ -3,11 +3,15 @@
 Prints (no assertions, not a test), for the bundled example (or ``--example boost``):
 
 - the CPU time (s) of importing ``matplotlib.figure`` and the Agg backend in a fresh
-  interpreter (a child process, so this process's own imports do not hide it), and of
-  the pyplot import for comparison;
+  interpreter (a child process, so this process's own imports do not hide it), of the
+  pyplot import for comparison, and of ``plot.mpl_import.import_for_drawing`` (the same
+  modules without the artists' docstring tables, as ``servoelastic run`` imports them)
+  where the tree has it;
 - the CPU time of ``report.output.write_plots`` inside a real ``servoelastic run --quiet``
   of the bundled example (child process; matplotlib's import, every figure and the
   in-process ``render_all`` with its garbage-collector freeze), best of ``--repeats``;
+  on trees whose ``run`` imports matplotlib first (``plot.mpl_import``), that import is
+  added in;
 - per figure job of the run (``servoelastic.report.output.figure_jobs``): the CPU time of
   its first render in this process (``cold``: what ``servoelastic run`` pays; the first
   figure also the font cache and the plot modules' imports), then, best of ``--repeats``,
@@ -54,12 +58,29 @@ import runpy, sys, time
 import servoelastic.report.output as output
 
 real = output.write_plots
+spent = [0.0]  # matplotlib's import where the command does it first (plot.mpl_import)
+
+try:
+    import servoelastic.plot.mpl_import as mpl_import
+except ImportError:  # an older tree
+    mpl_import = None
+else:
+    real_import = mpl_import.import_for_drawing
+
+    def timed_import():
+        start = time.process_time()
+        try:
+            return real_import()
+        finally:
+            spent[0] += time.process_time() - start
+
+    mpl_import.import_for_drawing = timed_import
 
 
 def timed(result, directory, *workers):
     start = time.process_time()
     names = real(result, directory, *workers)
-    print(f"{time.process_time() - start:.3f}", file=sys.__stderr__)
+    print(f"{time.process_time() - start + spent[0]:.3f}", file=sys.__stderr__)
     return names
 
 
@@ -75,11 +96,20 @@ import {modules}
 print(time.process_time() - start)
 """
 
+LEAN_IMPORT_SNIPPET = """
+import time
+start = time.process_time()
+from servoelastic.plot.mpl_import import import_for_drawing
+import_for_drawing()
+print(time.process_time() - start)
+"""
 
-def import_cpu(modules: str, env: dict[str, str]) -> float:
-    """CPU time (s) of ``import MODULES`` in a fresh interpreter (after numpy)."""
+
+def import_cpu(modules: str, env: dict[str, str], snippet: str = IMPORT_SNIPPET) -> float:
+    """CPU time (s) of ``import MODULES`` (or of ``snippet``) in a fresh interpreter
+    (after numpy)."""
     out = subprocess.run(
-        [sys.executable, "-c", "import numpy\n" + IMPORT_SNIPPET.format(modules=modules)],
+        [sys.executable, "-c", "import numpy\n" + snippet.format(modules=modules)],
         capture_output=True,
         text=True,
         check=True,
@@ -129,6 +159,9 @@ def main() -> None:
     pyplot = min(import_cpu("matplotlib.pyplot", env) for _ in range(args.repeats))
     print(f"import matplotlib.figure + backend_agg: {agg:.3f} s CPU (fresh interpreter)")
     print(f"import matplotlib.pyplot (for comparison): {pyplot:.3f} s CPU")
+    if (Path(src) / "servoelastic" / "plot" / "mpl_import.py").exists():
+        lean = min(import_cpu("", env, LEAN_IMPORT_SNIPPET) for _ in range(args.repeats))
+        print(f"plot.mpl_import.import_for_drawing (no docstring tables): {lean:.3f} s CPU")
     if args.example is None:
         plots = min(run_plots_cpu(env) for _ in range(args.repeats))
         print(f"write_plots inside `servoelastic run` (import and all figures): {plots:.3f} s CPU")

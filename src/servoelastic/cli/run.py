@@ -99,6 +99,10 @@ def command(
             result = run_pipeline(vehicle, progress)
         for message in result.warnings:  # recorded by the pipeline, shown once each
             err_console.print(f"[bold yellow]warning:[/] {escape(message)}", soft_wrap=True)
+        if not no_plots:  # only drawn here: no docstring tables (plot/mpl_import.py)
+            from servoelastic.plot.mpl_import import import_for_drawing
+
+            import_for_drawing()
         with (
             err_console.status(
                 "writing results and report" if no_plots else "writing results, plots and report",
