@@ -6,8 +6,10 @@ path rasterises a string as a whole (FreeType's layout of the full string, as ma
 what must agree is where the ink is and how much of it there is. Tolerances: the ink's
 bounding box on the same rows and within 1 px in columns (hinting of the whole string
 moves a glyph's edge by a fraction of a pixel sideways, never the baseline), the ink's
-total within 1 % (measured: equal to 0.1 %). Rotated text is left to matplotlib and must
-be the same pixels. A sign error in the descent or the bitmap offset moves a 10 pt label
+total within 1 % (measured: equal to 0.1 %). Text turned by a quarter turn (the y axis
+labels) is the horizontal bitmap turned exactly: its ink box within 1 px (the long axis
+labels: the same box); text at other angles is left to matplotlib and must be the same
+pixels. A sign error in the descent or the bitmap offset moves a 10 pt label
 at 120 dpi by 3 px or more, a dropped pixel of offset moves it by one row, and a string
 drawn twice or not at all doubles or removes its ink, so each fails here.
 """
@@ -51,10 +53,23 @@ def test_horizontal_text_lands_where_matplotlib_draws_it(text: str) -> None:
     assert ours.sum() == pytest.approx(theirs.sum(), rel=0.01)
 
 
-@pytest.mark.parametrize("rotation", [90.0, 30.0])
-def test_rotated_text_is_matplotlib_s_own(rotation: float) -> None:
-    """A rotated label (the y axis labels are at 90 degrees): matplotlib's pixels."""
+@pytest.mark.parametrize("text", ["damping ratio (-)", "frequency (Hz)", "100", "Ag"])
+def test_a_quarter_turn_lands_where_matplotlib_draws_it(text: str) -> None:
+    """A label turned by 90 degrees (the y axis labels): the horizontal bitmap turned
+    exactly, its ink box within 1 px of matplotlib's (which places each glyph at a
+    fraction of a pixel: the same box for the axis labels measured) and the same ink."""
     agg_text.BITMAPS.clear()
+    ours, theirs = _draw(CachedTextCanvas, text, 90.0), _draw(FigureCanvasAgg, text, 90.0)
+    assert any(key[0] == text for key in agg_text.BITMAPS)
+    assert np.abs(np.subtract(_box(ours), _box(theirs))).max() <= 1
+    assert ours.sum() == pytest.approx(theirs.sum(), rel=0.01)
+    if len(text) > 10:  # the axis labels: the same box
+        assert _box(ours) == _box(theirs)
+
+
+@pytest.mark.parametrize("rotation", [30.0, 270.0])
+def test_other_rotations_are_matplotlib_s_own(rotation: float) -> None:
+    """Text at any other angle is drawn by matplotlib: its pixels."""
     text = "damping ratio (-)"
     ours = _draw(CachedTextCanvas, text, rotation)
     np.testing.assert_array_equal(ours, _draw(FigureCanvasAgg, text, rotation))

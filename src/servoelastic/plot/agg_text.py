@@ -88,7 +88,7 @@ class CachedTextRenderer(RendererAgg):  # type: ignore[misc]  # matplotlib is un
         """Draw ``s`` with its bottom left at ``(x, y)`` (pixels, y downwards), rotated
         by ``angle`` (degrees): horizontal plain text from the cache, the rest as
         matplotlib draws it."""
-        if angle or not plain(s, ismath, mtext):
+        if angle not in (0, 90) or not plain(s, ismath, mtext):
             super().draw_text(gc, x, y, s, prop, angle, ismath, mtext)
             return
         antialiased = bool(gc.get_antialiased())
@@ -96,8 +96,17 @@ class CachedTextRenderer(RendererAgg):  # type: ignore[misc]  # matplotlib is un
         if found is None:
             found = self.lay_out(s, prop.copy(), antialiased)
         image, xo, yo, descent = found
-        # the bitmap's bottom row sits the descent below the baseline (y is downwards)
-        self._renderer.draw_text_image(image, round(x + xo), round(y + yo + descent) + 1, 0, gc)
+        if angle == 0:
+            # the bitmap's bottom row sits the descent below the baseline (y is downwards)
+            self._renderer.draw_text_image(image, round(x + xo), round(y + yo + descent) + 1, 0, gc)
+            return
+        # a quarter turn anticlockwise (the y axis labels), pixels turned exactly: the
+        # baseline is the column at x, the string runs upwards from y; ``draw_text_image``
+        # takes the left column and the row below the bitmap
+        height = image.shape[0]
+        left = round(x + (yo + descent + 1.0 - height))
+        bottom = round(y - xo)
+        self._renderer.draw_text_image(np.ascontiguousarray(np.rot90(image)), left, bottom, 0, gc)
 
     def get_text_width_height_descent(
         self, s: str, prop: Any, ismath: bool | str
