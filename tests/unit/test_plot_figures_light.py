@@ -147,6 +147,51 @@ def test_render_all_unfreezes_the_garbage_collector(tmp_path: Path) -> None:
     assert gc.get_freeze_count() == before
 
 
+def test_render_all_collects_once_per_figure_and_restores_the_collector(tmp_path: Path) -> None:
+    """In process: no automatic collection while a figure is drawn, one full collection
+    after each figure (its garbage freed: the memory of one figure), and the collector
+    enabled or disabled afterwards as it was before, also when a job fails."""
+    import gc
+
+    import pytest
+
+    from servoelastic.plot.render import render_all
+
+    job = FigureJob("locus.png", "servoelastic.plot.stability:root_locus_figure", (SWEEP,))
+    collections: list[int] = []
+    enabled_while_drawing: list[bool] = []
+    real = render_module.render
+
+    def spy(job: FigureJob, directory: str | Path) -> str:
+        enabled_while_drawing.append(gc.isenabled())
+        return real(job, directory)
+
+    def watch(phase: str, info: dict[str, int]) -> None:
+        if phase == "start":
+            collections.append(info["generation"])
+
+    gc.callbacks.append(watch)
+    try:
+        with pytest.MonkeyPatch.context() as patch:
+            patch.setattr(render_module, "render", spy)
+            render_all([job, job, job], tmp_path, workers=1)
+    finally:
+        gc.callbacks.remove(watch)
+    assert enabled_while_drawing == [False, False, False]
+    assert collections == [2, 2, 2]  # the three explicit ones, nothing automatic
+    assert gc.isenabled()
+    gc.disable()
+    try:
+        render_all([job], tmp_path, workers=1)
+        assert not gc.isenabled()  # left as the caller had it
+    finally:
+        gc.enable()
+    bad = FigureJob("x.png", "servoelastic.plot.stability:no_such_figure")
+    with pytest.raises(AttributeError):
+        render_all([bad], tmp_path, workers=1)
+    assert gc.isenabled()
+
+
 def test_unstable_points_are_shaded_as_one_span_per_run() -> None:
     """Consecutive unstable points are one interval, from halfway to the stable
     neighbour before the run to halfway to the one after it (the grid's end at an end);

@@ -229,14 +229,26 @@ def _render_here(jobs: Sequence[FigureJob], directory: str | Path) -> list[str]:
     """Render the jobs in this process, the objects alive before them frozen out of the
     garbage collector meanwhile (``gc.freeze``): a figure leaves cyclic garbage that calls
     for full collections, and each would traverse the run's results and every imported
-    module again (``benchmarks/bench_figures.py`` prints the collections' CPU). They are
-    unfrozen afterwards, whatever happens."""
+    module again (``benchmarks/bench_figures.py`` prints the collections' CPU). While a
+    figure is built and drawn the automatic collections are off (its tens of thousands of
+    new objects would set off young collections that find nothing to free: the figure is
+    alive until it is saved); one collection after each figure frees its garbage, so the
+    memory stays that of one figure. The collector's state is restored afterwards,
+    whatever happens."""
     import gc
 
+    enabled = gc.isenabled()
     gc.freeze()
+    gc.disable()
     try:
-        return [render(job, directory) for job in jobs]
+        names = []
+        for job in jobs:
+            names.append(render(job, directory))
+            gc.collect()
+        return names
     finally:
+        if enabled:
+            gc.enable()
         gc.unfreeze()
 
 
