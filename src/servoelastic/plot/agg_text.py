@@ -55,7 +55,7 @@ def _remember(cache: dict[tuple[Any, ...], Any], key: tuple[Any, ...], value: An
     return value
 
 
-class CachedTextRenderer(RendererAgg):  # type: ignore[misc]  # matplotlib is untyped here
+class CachedTextRenderer(RendererAgg):
     """:class:`~matplotlib.backends.backend_agg.RendererAgg` with plain text drawn from
     :data:`BITMAPS` and measured from :data:`EXTENTS` (see the module's docstring)."""
 
@@ -72,7 +72,7 @@ class CachedTextRenderer(RendererAgg):  # type: ignore[misc]  # matplotlib is un
         xo, yo = font.get_bitmap_offset()
         image = np.array(font.get_image(), dtype=np.uint8, copy=True)
         entry = (image, xo / 64.0, yo / 64.0, descent)
-        return _remember(BITMAPS, (s, prop, self.dpi, antialiased), entry)  # type: ignore[no-any-return]
+        return _remember(BITMAPS, (s, prop, self.dpi, antialiased), entry)
 
     def draw_text(
         self,
@@ -115,19 +115,19 @@ class CachedTextRenderer(RendererAgg):  # type: ignore[misc]  # matplotlib is un
         plain text is laid out once for its extent and its bitmap (text is measured
         before it is drawn), in the antialiasing of ``rcParams["text.antialiased"]``."""
         if ismath == "TeX":  # depends on the TeX set-up in rcParams: not cached
-            return super().get_text_width_height_descent(s, prop, ismath)  # type: ignore[no-any-return]
+            return super().get_text_width_height_descent(s, prop, ismath)
         found = EXTENTS.get((s, prop, self.dpi, ismath))
         if found is not None:
             return found
         copy = prop.copy()  # the key must not change with the caller's FontProperties
         if ismath:
             extent = super().get_text_width_height_descent(s, copy, ismath)
-            return _remember(EXTENTS, (s, copy, self.dpi, ismath), extent)  # type: ignore[no-any-return]
+            return _remember(EXTENTS, (s, copy, self.dpi, ismath), extent)
         self.lay_out(s, copy, bool(rcParams["text.antialiased"]))
         return EXTENTS[(s, copy, self.dpi, False)]
 
 
-class CachedTextCanvas(FigureCanvasAgg):  # type: ignore[misc]
+class CachedTextCanvas(FigureCanvasAgg):
     """An Agg canvas drawing with a :class:`CachedTextRenderer`."""
 
     def get_renderer(self) -> CachedTextRenderer:
@@ -137,7 +137,7 @@ class CachedTextCanvas(FigureCanvasAgg):  # type: ignore[misc]
         if self._lastKey != key or not isinstance(self.renderer, CachedTextRenderer):
             self.renderer = CachedTextRenderer(w, h, self.figure.dpi)
             self._lastKey = key
-        return self.renderer  # type: ignore[no-any-return]
+        return self.renderer
 
 
 __all__ = [

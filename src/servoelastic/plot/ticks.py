@@ -26,7 +26,7 @@ class PlainLogFormatter(LogFormatter):
         return f"{x:g}" if super().__call__(x, pos) else ""
 
 
-class InViewLocator(Locator):  # type: ignore[misc]  # matplotlib's Locator is untyped
+class InViewLocator(Locator):
     """Another locator's ticks less those outside the axis's view.
 
     matplotlib's automatic locators return a tick beyond each end of the view, and the
@@ -58,10 +58,11 @@ class InViewLocator(Locator):  # type: ignore[misc]  # matplotlib's Locator is u
         """``locs`` (data units) less those outside the view, tested in the axis's scale
         (pixels are linear in it: log for a log axis) as ``Axis._update_ticks`` tests."""
         locs = np.asarray(locs)
-        if self.axis is None or locs.size == 0:
+        axis: Any = self.axis  # an Axis (set_axis), whose scale has a transform
+        if axis is None or locs.size == 0:
             return locs
-        transform = self.axis.get_transform()
-        low, high = transform.transform(np.sort(np.asarray(self.axis.get_view_interval(), float)))
+        transform = axis.get_transform()
+        low, high = transform.transform(np.sort(np.asarray(axis.get_view_interval(), float)))
         with np.errstate(invalid="ignore", divide="ignore"):
             scaled = transform.transform(locs.astype(float))
         slack = (high - low) * VIEW_RTOL
@@ -75,11 +76,11 @@ class InViewLocator(Locator):  # type: ignore[misc]  # matplotlib's Locator is u
 
     def nonsingular(self, v0: float, v1: float) -> tuple[float, float]:
         """The wrapped locator's expansion of a degenerate range."""
-        return self.base.nonsingular(v0, v1)  # type: ignore[no-any-return]
+        return self.base.nonsingular(v0, v1)
 
     def view_limits(self, vmin: float, vmax: float) -> tuple[float, float]:
         """The wrapped locator's view limits (autoscaling)."""
-        return self.base.view_limits(vmin, vmax)  # type: ignore[no-any-return]
+        return self.base.view_limits(vmin, vmax)
 
 
 def ticks_in_view(figure: Any) -> None:
