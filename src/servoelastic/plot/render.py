@@ -233,8 +233,10 @@ def _render_here(jobs: Sequence[FigureJob], directory: str | Path) -> list[str]:
     figure is built and drawn the automatic collections are off (its tens of thousands of
     new objects would set off young collections that find nothing to free: the figure is
     alive until it is saved); one collection after each figure frees its garbage, so the
-    memory stays that of one figure. The collector's state is restored afterwards,
-    whatever happens."""
+    memory stays that of one figure, and what survives it (matplotlib's caches, the
+    modules the first figure imports) is frozen in turn, so that the next collection
+    traverses the next figure's objects only. The collector's state is restored
+    afterwards, whatever happens."""
     import gc
 
     enabled = gc.isenabled()
@@ -245,6 +247,7 @@ def _render_here(jobs: Sequence[FigureJob], directory: str | Path) -> list[str]:
         for job in jobs:
             names.append(render(job, directory))
             gc.collect()
+            gc.freeze()  # what the figure left alive (caches, modules it imported) too
         return names
     finally:
         if enabled:
