@@ -98,17 +98,21 @@ def render(job: FigureJob, directory: str | Path) -> str:
 
 def save(figure: Figure, path: str | Path) -> None:
     """Write ``figure`` as a PNG at :data:`DPI`: drawn on an Agg canvas attached directly
-    (no pyplot, no backend switch), its pixels encoded by
-    :func:`servoelastic.plot.png.encode_png` (the same pixels as ``savefig``, with its
-    ``Software`` text and resolution)."""
+    (no pyplot, no backend switch) whose plain text is drawn from cached bitmaps
+    (:class:`servoelastic.plot.agg_text.CachedTextCanvas`), with no tick objects made for
+    the ticks outside the view (:func:`servoelastic.plot.ticks.ticks_in_view`), its pixels
+    encoded by :func:`servoelastic.plot.png.encode_png` (the same pixels as ``savefig`` on
+    that canvas, with its ``Software`` text and resolution)."""
     from matplotlib import __version__
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
 
+    from servoelastic.plot.agg_text import CachedTextCanvas
     from servoelastic.plot.png import encode_png
+    from servoelastic.plot.ticks import ticks_in_view
 
     canvas = figure.canvas
-    if not isinstance(canvas, FigureCanvasAgg):
-        canvas = FigureCanvasAgg(figure)
+    if not isinstance(canvas, CachedTextCanvas):
+        canvas = CachedTextCanvas(figure)
+    ticks_in_view(figure)
     figure.set_dpi(DPI)
     canvas.draw()
     software = f"Matplotlib version{__version__}, https://matplotlib.org/"
@@ -225,14 +229,29 @@ def _render_here(jobs: Sequence[FigureJob], directory: str | Path) -> list[str]:
     """Render the jobs in this process, the objects alive before them frozen out of the
     garbage collector meanwhile (``gc.freeze``): a figure leaves cyclic garbage that calls
     for full collections, and each would traverse the run's results and every imported
-    module again (``benchmarks/bench_figures.py`` prints the collections' CPU). They are
-    unfrozen afterwards, whatever happens."""
+    module again (``benchmarks/bench_figures.py`` prints the collections' CPU). While a
+    figure is built and drawn the automatic collections are off (its tens of thousands of
+    new objects would set off young collections that find nothing to free: the figure is
+    alive until it is saved); one collection after each figure frees its garbage, so the
+    memory stays that of one figure, and what survives it (matplotlib's caches, the
+    modules the first figure imports) is frozen in turn, so that the next collection
+    traverses the next figure's objects only. The collector's state is restored
+    afterwards, whatever happens."""
     import gc
 
+    enabled = gc.isenabled()
     gc.freeze()
+    gc.disable()
     try:
-        return [render(job, directory) for job in jobs]
+        names = []
+        for job in jobs:
+            names.append(render(job, directory))
+            gc.collect()
+            gc.freeze()  # what the figure left alive (caches, modules it imported) too
+        return names
     finally:
+        if enabled:
+            gc.enable()
         gc.unfreeze()
 
 
