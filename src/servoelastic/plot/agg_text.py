@@ -43,8 +43,12 @@ def plain(s: str, ismath: bool | str, mtext: Any) -> bool:
     language asked of its Text (the whole-string layout knows neither)."""
     if ismath:
         return False
-    if mtext is not None and (mtext.get_fontfeatures() or mtext.get_language()):
-        return False
+    if mtext is not None:
+        # font features and language are matplotlib 3.11's: an older Text has neither
+        for name in ("get_fontfeatures", "get_language"):
+            getter = getattr(mtext, name, None)
+            if getter is not None and getter():
+                return False
     return True
 
 

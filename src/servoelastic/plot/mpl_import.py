@@ -37,13 +37,18 @@ def _no_table(artist: object) -> str:
 
 def import_for_drawing() -> bool:
     """Import :data:`MODULES` without building the artists' property tables (see the
-    module's docstring); ``False`` (nothing done) when ``matplotlib.figure`` is already
-    imported. The real ``kwdoc`` is back afterwards, whatever happens."""
+    module's docstring); ``False`` when ``matplotlib.figure`` is already imported (nothing
+    done) or when this matplotlib has no ``kwdoc`` (imported as it is). The real ``kwdoc``
+    is back afterwards, whatever happens."""
     if "matplotlib.figure" in sys.modules:
         return False
     import matplotlib.artist as artist
 
-    real = artist.kwdoc
+    real = getattr(artist, "kwdoc", None)
+    if real is None:  # another matplotlib without it: imported as it is
+        for name in MODULES:
+            importlib.import_module(name)
+        return False
     artist.kwdoc = _no_table
     try:
         for name in MODULES:
