@@ -1,9 +1,10 @@
-"""A continuation solves each point of its path once (``continuation._Solved``).
+"""A continuation solves each factor of its loop once (``continuation.SolvedRoots``).
 
-``continued_roots`` refines its shared path pass by pass (the unclear steps split, every
-point kept); each pass used to solve the eigenvalues of every point again. Now the points
-already solved keep their roots. Independent computation: the same continuations with the
-roots of every pass solved afresh (``continuation.tracked_roots``, the path before); the
+``continued_roots`` refines its shared path pass by pass (the unclear steps split at points
+of the farthest row's lattice, every point kept), a row left unclear takes its own path and
+then its whole lattice (the definition); every path of a loop's rows shares one
+``SolvedRoots``, so a factor solved on one path is not solved again on another. Independent
+computation: the same continuations with every path's roots solved afresh (no cache); the
 starts are eigenvalues of the same nominal matrices, so they are compared exactly, on every
 gain and phase row of the spinning channel's margin study on a small grid (whose whirls
 are close in frequency, so that paths are refined), and the cache must save work.
@@ -43,6 +44,7 @@ def _starts(model, qs):
     for q in qs:
         loop = open_loop(model, q)
         margins = loop_margins(loop)
+        solved = continuation.SolvedRoots(loop)
         for factors, step, pairs in (
             (
                 cr._gain_factors,
@@ -56,7 +58,7 @@ def _starts(model, qs):
             ),
         ):
             spans, omegas = [s for s, _ in pairs], [w for _, w in pairs]
-            out += continuation.continued_roots(loop, factors, spans, step, omegas)
+            out += continuation.continued_roots(loop, factors, spans, step, omegas, solved)
     return out
 
 
@@ -74,11 +76,11 @@ def test_cached_points_give_the_uncached_starts(monkeypatch: pytest.MonkeyPatch)
     cached = _starts(model, qs)
     with_cache = solved[0]
 
-    def afresh(self, u, factors):
-        return continuation.tracked_roots(self.loop, factors)
+    def afresh(self, factors):
+        return continuation._roots(self.loop, np.asarray(factors))
 
     solved[0] = 0
-    monkeypatch.setattr(continuation._Solved, "tracked", afresh)
+    monkeypatch.setattr(continuation.SolvedRoots, "roots", afresh)
     fresh = _starts(model, qs)
     assert len(cached) >= 20
     assert cached == fresh  # exact: the same eigenvalues of the same matrices
@@ -87,18 +89,42 @@ def test_cached_points_give_the_uncached_starts(monkeypatch: pytest.MonkeyPatch)
 
 def test_a_refined_path_reuses_its_points() -> None:
     """Solving a path, then the path with points added, solves only the added ones and
-    returns what solving the longer path afresh returns."""
+    returns what solving the longer path afresh returns; the same lattice is the same
+    factors, bit for bit."""
     _, model = _coupled()
     loop = open_loop(model, 1.5e5)
-    u = np.linspace(0.0, 1.0, 5)
-    finer = np.sort(np.concatenate([u, [0.1, 0.6, 0.65]]))
-    solved = continuation._Solved(loop)
-    solved.tracked(u, cr._phase_factors(90.0 * u))
-    np.testing.assert_array_equal(
-        solved.tracked(finer, cr._phase_factors(90.0 * finer)),
-        continuation.tracked_roots(loop, cr._phase_factors(90.0 * finer)),
-    )
-    np.testing.assert_array_equal(solved.u, finer)
+    solved = continuation.SolvedRoots(loop)
+    lattice = solved.lattice(cr._phase_factors, 90.0, 46)
+    assert solved.lattice(cr._phase_factors, 90.0, 46) is lattice
+    np.testing.assert_array_equal(lattice, cr._phase_factors(np.linspace(0.0, 90.0, 46)))
+    coarse = lattice[::9]
+    solved.roots(coarse)
+    assert solved.solved == coarse.size
+    finer = lattice[::3]
+    np.testing.assert_array_equal(solved.roots(finer), continuation._roots(loop, finer))
+    assert solved.solved == finer.size  # lattice[::9] is in lattice[::3]: not solved again
+    # a gain factor and a phase factor of the same value are different matrices (real and
+    # complex): not the same entry
+    solved.roots(np.array([1.0]))
+    assert solved.solved == finer.size + 1
+
+
+def test_the_fine_fallback_is_the_lattice_tracked() -> None:
+    """``_fine_root`` (the definition a row left unclear falls back to) tracks the row's
+    whole lattice, ``linspace(0, span, fine_points(span, step))``: the root of the old
+    fine path, whatever the cache held before."""
+    _, model = _coupled()
+    loop = open_loop(model, 1.5e5)
+    span, omega = -150.0, 20.0
+    fine = continuation.fine_points(span, cr.PHASE_STEP_DEG)
+    assert fine == 76
+    tracked = continuation.tracked_roots(loop, cr._phase_factors(np.linspace(0.0, span, fine)))
+    expected = complex(tracked[0, int(np.argmin(np.abs(tracked[-1] - 1j * omega)))])
+    solved = continuation.SolvedRoots(loop)
+    solved.roots(solved.lattice(cr._phase_factors, span, fine)[::5])
+    got = continuation._fine_root(loop, cr._phase_factors, span, cr.PHASE_STEP_DEG, omega, solved)
+    assert got == expected
+    assert solved.solved == fine  # the 16 points solved first were not solved again
 
 
 def test_a_step_is_unclear_when_it_nears_either_neighbour() -> None:

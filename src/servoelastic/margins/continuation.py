@@ -4,15 +4,25 @@ A margin row is named after the root that its change of the loop (a gain factor,
 rotation; :mod:`~servoelastic.margins.crossing_roots`) carries onto the imaginary axis: the
 roots are followed from ``t = 0`` (the nominal closed loop) to the row's ``t`` by the
 sweep's tracker on eigenvalues alone (:func:`servoelastic.stability.tracking.track`), and
-the row takes the root it started from. The path is fine (steps of at most ``step``) only
-where it has to be: it starts on steps :data:`COARSE` times longer and splits only the steps
-on which the followed root is not clear of the others (:func:`unclear_steps`), so a long
-path on which the roots barely move costs a few eigenproblems.
+the row takes the root it started from.
+
+The fine path of a row is its lattice: ``t`` from 0 to the row's end in equal steps of at
+most ``step`` (:func:`_fine_root`, the definition). A continuation is first tried on a part
+of that lattice: every :data:`COARSE`-th point, then the points of the lattice inside the
+steps on which the followed root is not clear of the others (:func:`unclear_steps`), each
+such step split in :data:`SPLIT`; a row whose root is clear at every step of its path takes
+its start from there (the rule: a root that moves by less than :data:`CLEAR_RATIO` of its
+distance to every other root, either way, is the same branch at both ends of the step, so
+every clear path follows the same branch). Where an unclear step is already a step of the
+lattice, the row is continued on the whole lattice; the points already solved are not
+solved again (:class:`SolvedRoots`: the same factor, bit for bit, is the same matrix and so
+the same eigenvalues), so falling back to the definition costs only the lattice points the
+path did not hold.
 
 :func:`continued_roots` follows the rows of one loop on one shared path: the rows of a
 margin study's point all continue the same family (``A + f gain B C`` for the gain rows,
-``A + e^(-j phi) gain B C`` for the phase rows), so one tracked path to the farthest row,
-with every row's end on it, replaces one path per row.
+``A + e^(-j phi) gain B C`` for the phase rows), so one tracked path on the farthest row's
+lattice, with every row's end on it, replaces one path per row.
 """
 
 from __future__ import annotations
@@ -23,13 +33,15 @@ import numpy as np
 
 from servoelastic.margins.frequency_response import OpenLoop
 
-#: A continuation is first tried on steps this many times longer than the fine ones; each
-#: step of a followed root that is not clear of the others by 1 / :data:`CLEAR_RATIO` times
-#: its move is split in :data:`SPLIT`, until every step is clear or an unclear one is a fine
-#: step. A 160 dB gain-stabilised row of a 66-state loop (a 1 kHz bending mode of the
-#: 30-mode example) is 544 eigenproblems on the fine steps and a few tens this way.
-COARSE = 16
-SPLIT = 4
+#: A continuation is first tried on every ``COARSE``-th point of its lattice (steps this
+#: many times the fine one); each step of a followed root that is not clear of the others
+#: by 1 / :data:`CLEAR_RATIO` times its move is split in :data:`SPLIT` at lattice points,
+#: until every step is clear or an unclear one is a lattice step. A 160 dB gain-stabilised
+#: row of a 66-state loop (a 1 kHz bending mode of the 30-mode example) is 544 eigenproblems
+#: on the fine steps and a few tens this way. Halving (``SPLIT = 2``) adds only the points
+#: an unclear step needs (docs/performance.md, "Margin names on the fine lattice").
+COARSE = 32
+SPLIT = 2
 CLEAR_RATIO = 0.25
 
 #: ``factor_of(t)``: the loop-term factors (gain factors, phase rotations) along the path.
@@ -54,30 +66,44 @@ def _tracked(values: np.ndarray) -> np.ndarray:
     return np.asarray(np.take_along_axis(values, track(values), axis=-1))
 
 
-class _Solved:
-    """The roots of one path's points already solved, by the path parameter ``u``: a
-    refined path keeps its points and adds some (:func:`_split`), so each pass of
-    :func:`continued_roots` solves only the new ones. The matrix of a point is the same
-    array whatever path holds it, so its roots are the same numbers
-    (``tests/unit/test_margins_continuation_cache.py``)."""
+class SolvedRoots:
+    """The roots of one loop's ``A + f gain B C`` already solved, by the bits of ``f``.
+
+    The matrix of a factor is built from the factor alone, element by element, so one
+    factor (its dtype and bytes) is one matrix and its eigenvalues are the same numbers
+    whichever path holds it: a refined path, a row's own path, its lattice
+    (``tests/unit/test_margins_continuation_cache.py``). The lattices themselves are kept,
+    so the same lattice is the same factors. ``solved`` counts the eigenproblems solved.
+    """
 
     def __init__(self, loop: OpenLoop) -> None:
         self.loop = loop
-        self.u = np.zeros(0)
-        self.values: np.ndarray | None = None
+        self.solved = 0
+        self._rows: dict[bytes, np.ndarray] = {}
+        self._lattices: dict[tuple[Factors, float, int], np.ndarray] = {}
 
-    def tracked(self, u: np.ndarray, factors: np.ndarray) -> np.ndarray:
-        """:func:`tracked_roots` of ``factors`` (the factors at the points ``u``)."""
-        known = np.isin(u, self.u)
-        new = _roots(self.loop, factors[~known])
-        if self.values is None:
-            values = new
-        else:
-            values = np.empty((u.size, new.shape[1]), dtype=complex)
-            values[~known] = new
-            values[known] = self.values[np.searchsorted(self.u, u[known])]
-        self.u, self.values = u, values
-        return _tracked(values)
+    def roots(self, factors: np.ndarray) -> np.ndarray:
+        """:func:`_roots` of ``factors``, solving only the factors not solved before."""
+        factors = np.asarray(factors)
+        tag = factors.dtype.str.encode()
+        keys = [tag + f.tobytes() for f in factors]
+        new = {k: i for i, k in enumerate(keys) if k not in self._rows}
+        if new:
+            values = _roots(self.loop, factors[list(new.values())])
+            self._rows.update(zip(new, values, strict=True))
+            self.solved += len(new)
+        return np.stack([self._rows[k] for k in keys])
+
+    def tracked(self, factors: np.ndarray) -> np.ndarray:
+        """:func:`tracked_roots` of ``factors``."""
+        return _tracked(self.roots(factors))
+
+    def lattice(self, factor_of: Factors, span: float, points: int) -> np.ndarray:
+        """``factor_of(linspace(0, span, points))``, computed once."""
+        key = (factor_of, float(span), int(points))
+        if key not in self._lattices:
+            self._lattices[key] = np.asarray(factor_of(np.linspace(0.0, span, points)))
+        return self._lattices[key]
 
 
 def unclear_steps(tracked: np.ndarray, j: int) -> np.ndarray:
@@ -94,22 +120,79 @@ def unclear_steps(tracked: np.ndarray, j: int) -> np.ndarray:
     return np.flatnonzero(~(move < CLEAR_RATIO * np.minimum(ahead, behind)))
 
 
+def nearest_chain(values: np.ndarray, dist: np.ndarray, omega: float) -> tuple[complex, np.ndarray]:
+    """The chain of nearest roots from the root nearest ``j omega`` (rad/s) at the last
+    point of ``values`` back to the first: its root there, and its unclear steps.
+
+    Parameters
+    ----------
+    values : ndarray, shape (k, n), complex
+        Roots (1/s) at the path's points, in any order at each point (LAPACK's).
+    dist : ndarray, shape (k - 1, n, n)
+        ``|values[s, a] - values[s + 1, b]|`` (1/s) for each step ``s``.
+    omega : float
+        The crossing frequency, rad/s.
+
+    Returns
+    -------
+    start : complex
+        The chain's root at the first point.
+    unclear : ndarray of int
+        The steps of the chain that are not clear (:func:`unclear_steps`, on the chain).
+
+    Notes
+    -----
+    Where a branch's every step is clear, it is this chain: a clear step moves the root by
+    less than a quarter of its distance to every other root, at either end, so its two
+    roots are each other's nearest; the tracker's branch that ends at the root is therefore
+    this chain wherever the tracker's branch is clear, and a clear chain is the branch the
+    tracker should follow. The chain needs no tracking of the other roots (one distance
+    array per pass, shared by a path's rows), and its unclear steps are refined as the
+    tracker's were.
+    """
+    k, n = values.shape
+    index = np.empty(k, dtype=np.intp)
+    index[-1] = int(np.argmin(np.abs(values[-1] - 1j * omega)))
+    if k == 1:
+        return complex(values[0, index[0]]), np.zeros(0, dtype=np.intp)
+    nearest_old = np.argmin(dist, axis=1)  # (k - 1, n): each root's nearest at the point before
+    for s in range(k - 2, -1, -1):
+        index[s] = nearest_old[s, index[s + 1]]
+    # the chain in column 0 (the other roots in any order): the tracker's test on it
+    order = np.tile(np.arange(n), (k, 1))
+    rows = np.arange(k)
+    order[rows, index] = order[rows, 0]
+    order[rows, 0] = index
+    chain = np.take_along_axis(values, order, axis=1)
+    return complex(values[0, index[0]]), unclear_steps(chain, 0)
+
+
+def fine_points(span: float, step: float) -> int:
+    """Points of the lattice of a row at ``span``: equal steps of at most ``step``, at
+    least two."""
+    return max(int(np.ceil(abs(span) / step)), 2) + 1
+
+
 def continued_root(
-    loop: OpenLoop, factor_of: Factors, span: float, step: float, omega: float
+    loop: OpenLoop,
+    factor_of: Factors,
+    span: float,
+    step: float,
+    omega: float,
+    solved: SolvedRoots | None = None,
 ) -> complex:
     """The root of ``A + factor_of(0) gain B C`` that the tracker follows, through the loops
     ``A + factor_of(t) gain B C`` for ``t`` from 0 to ``span`` in steps of at most ``step``,
     to the root nearest ``j omega`` (rad/s) at ``factor_of(span)``.
 
-    Tried first on steps :data:`COARSE` times longer: where every step of the followed
-    branch is unambiguous (:func:`unclear_steps`) the start is kept; the unclear steps
-    longer than the fine ones are split in :data:`SPLIT` and the branch is tracked again,
-    until it is clear. Where an unclear step is already a fine one the continuation is redone
-    on the fine steps throughout, the definition (the cost of a continuation is its
-    eigenproblems, and most of a long path is clear on long steps). One row of
-    :func:`continued_roots`.
+    Tried first on every :data:`COARSE`-th point of the row's lattice: where every step of
+    the followed branch is unambiguous (:func:`unclear_steps`) the start is kept; the
+    unclear steps longer than a lattice step are split in :data:`SPLIT` at lattice points
+    and the branch is tracked again, until it is clear. Where an unclear step is already a
+    lattice step the continuation is redone on the whole lattice, the definition
+    (:func:`_fine_root`). One row of :func:`continued_roots`.
     """
-    return continued_roots(loop, factor_of, [span], step, [omega])[0]
+    return continued_roots(loop, factor_of, [span], step, [omega], solved)[0]
 
 
 def continued_roots(
@@ -118,86 +201,130 @@ def continued_roots(
     spans: Sequence[float],
     step: float,
     omegas: Sequence[float],
+    solved: SolvedRoots | None = None,
 ) -> list[complex]:
     """:func:`continued_root` of every row ``(spans[i], omegas[i])`` of one loop, on one
     shared path per direction of ``t``.
 
-    The path runs from 0 to the farthest row's ``t`` (rows with ``t < 0`` on a second one)
-    and holds every row's end. Each row is checked on its own part of the path, from 0 to its
-    end: its start is kept where its followed root is clear there; the unclear steps of the
-    rows not yet clear are split (the unclear steps of one row, for a single row). A row
-    whose unclear step is already a fine one takes its own path, alone; alone, the fine
-    path throughout.
+    The path lies on the lattice of the farthest row's ``t`` (rows with ``t < 0`` on a
+    second one) and holds every row's end. Each row is checked on its own part of the path,
+    from 0 to its end: its start is kept where its followed root is clear there; the unclear
+    steps of the rows not yet clear are split (the unclear steps of one row, for a single
+    row). A row whose unclear step is already a lattice step takes its own path, alone;
+    alone, its whole lattice. ``solved``: the roots already solved of this loop (shared by
+    every path of a loop's rows, and with their lattices).
     """
+    solved = SolvedRoots(loop) if solved is None else solved
     out: list[complex | None] = [None] * len(spans)
     for sign in (1.0, -1.0):
         rows = [i for i, t in enumerate(spans) if (t >= 0.0) == (sign > 0.0)]
-        if not rows:
-            continue
-        far = max(abs(float(spans[i])) for i in rows)
-        ends = {i: abs(float(spans[i])) / far if far > 0.0 else 1.0 for i in rows}
-        fine = max(int(np.ceil(far / step)), 2) + 1
-        h = 1.0 / (fine - 1)
-        u = np.linspace(0.0, 1.0, max(int(np.ceil(far / (COARSE * step))), 2) + 1)
-        u = np.unique(np.concatenate([u, list(ends.values())]))
-        pending = list(rows)
-        solved = _Solved(loop)
-        while pending and u.size < fine:
-            tracked = solved.tracked(u, factor_of(sign * far * u))
-            split: list[int] = []
-            still = []
-            for i in pending:
-                k = int(np.searchsorted(u, ends[i]))
-                j = int(np.argmin(np.abs(tracked[k] - 1j * float(omegas[i]))))
-                unclear = unclear_steps(tracked[: k + 1], j)
-                if unclear.size == 0:
-                    out[i] = complex(tracked[0, j])
-                elif np.all(u[unclear + 1] - u[unclear] > h * (1.0 + 1e-9)):
-                    split.extend(unclear.tolist())
-                    still.append(i)
-            # rows with an unclear fine step leave the shared path (their own path below)
-            pending = still
-            if pending:
-                u = _split(u, np.unique(np.asarray(split, dtype=np.intp)), h)
-    # the rows left: alone on their own paths; a row alone, the fine path
+        if rows:
+            _shared_path(
+                solved, factor_of, [float(spans[i]) for i in rows], step, omegas, rows, out
+            )
+    # the rows left: alone on their own paths; a row alone, its whole lattice
     alone = _fine_root if len(spans) == 1 else continued_root
     return [
         value
         if value is not None
-        else alone(loop, factor_of, float(spans[i]), step, float(omegas[i]))
+        else alone(solved.loop, factor_of, float(spans[i]), step, float(omegas[i]), solved)
         for i, value in enumerate(out)
     ]
 
 
+def _shared_path(
+    solved: SolvedRoots,
+    factor_of: Factors,
+    spans: list[float],
+    step: float,
+    omegas: Sequence[float],
+    rows: list[int],
+    out: list[complex | None],
+) -> None:
+    """The rows ``rows`` (of one sign, ``spans``) on one path of the farthest one's lattice;
+    ``out[i]`` set for every row found clear."""
+    far = max(abs(t) for t in spans)
+    span = spans[int(np.argmax([abs(t) for t in spans]))]
+    fine = fine_points(far, step)
+    lattice = solved.lattice(factor_of, span, fine)
+    n = fine - 1
+    # path points by position in lattice steps: lattice points at the integers, each row's
+    # end at its own t (an integer position is that lattice point: the farthest row's end)
+    ends = {
+        i: abs(t) / far * n if far > 0.0 else float(n) for i, t in zip(rows, spans, strict=True)
+    }
+    end_factors = {
+        i: np.asarray(factor_of(np.array([t])))[0] for i, t in zip(rows, spans, strict=True)
+    }
+    coarse = max(int(np.ceil(far / (COARSE * step))), 2)
+    points = {int(k) for k in np.round(np.linspace(0.0, n, coarse + 1))}
+    pending = list(rows)
+    while pending:
+        x = np.array(sorted(points | {e for i, e in ends.items() if e != round(e)}))
+        factors = np.array(
+            [lattice[int(p)] if p == round(p) else end_factors[_end_at(ends, p)] for p in x]
+        )
+        values = solved.roots(factors)
+        # distances of every root to every root of the next point, for every row's chain
+        dist = np.abs(values[:-1, :, None] - values[1:, None, :])
+        split: set[int] = set()
+        still = []
+        for i in pending:
+            k = int(np.searchsorted(x, ends[i]))
+            start, unclear = nearest_chain(values[: k + 1], dist[:k], float(omegas[i]))
+            if unclear.size == 0:
+                out[i] = start
+                continue
+            inner = [_inner(x[s], x[s + 1]) for s in unclear]
+            if all(inner):
+                split.update(p for points_in in inner for p in points_in)
+                still.append(i)
+            # rows with an unclear lattice step leave the shared path (their own path below)
+        pending = still
+        points |= split
+
+
+def _end_at(ends: dict[int, float], position: float) -> int:
+    return next(i for i, e in ends.items() if e == position)
+
+
+def _inner(a: float, b: float) -> list[int]:
+    """The lattice points that split the step from position ``a`` to ``b`` in
+    :data:`SPLIT` (the integers nearest its ``SPLIT - 1`` inner divisions, strictly
+    inside); empty for a step with no lattice point inside, a lattice step."""
+    lo, hi = int(np.floor(a)) + 1, int(np.ceil(b)) - 1
+    if lo > hi:
+        return []
+    cuts = a + (b - a) * np.arange(1, SPLIT) / SPLIT
+    return sorted({min(max(int(np.round(c)), lo), hi) for c in cuts})
+
+
 def _fine_root(
-    loop: OpenLoop, factor_of: Factors, span: float, step: float, omega: float
+    loop: OpenLoop,
+    factor_of: Factors,
+    span: float,
+    step: float,
+    omega: float,
+    solved: SolvedRoots | None = None,
 ) -> complex:
-    """The tracked start of the root nearest ``j omega`` at ``span`` on the fine steps
-    throughout (at most ``step``), the definition :func:`continued_root` falls back to."""
-    fine = max(int(np.ceil(abs(span) / step)), 2) + 1
-    tracked = tracked_roots(loop, factor_of(np.linspace(0.0, span, fine)))
+    """The tracked start of the root nearest ``j omega`` at ``span`` on the row's whole
+    lattice (steps of at most ``step``), the definition :func:`continued_root` falls back
+    to."""
+    solved = SolvedRoots(loop) if solved is None else solved
+    tracked = solved.tracked(solved.lattice(factor_of, span, fine_points(span, step)))
     j = int(np.argmin(np.abs(tracked[-1] - 1j * omega)))
     return complex(tracked[0, j])
-
-
-def _split(u: np.ndarray, steps: np.ndarray, h: float) -> np.ndarray:
-    """``u`` with each of ``steps`` (intervals ``u[k], u[k+1]``) split in :data:`SPLIT`
-    pieces, or in as many as its length holds fine steps ``h``."""
-    lengths = u[steps + 1] - u[steps]
-    pieces = np.minimum(SPLIT, np.ceil(lengths / h * (1.0 - 1e-9)).astype(int))
-    inner = [
-        u[k] + length * np.arange(1, p) / p
-        for k, length, p in zip(steps, lengths, pieces, strict=True)
-    ]
-    return np.sort(np.concatenate([u, *inner]))
 
 
 __all__ = [
     "CLEAR_RATIO",
     "COARSE",
     "SPLIT",
+    "SolvedRoots",
     "continued_root",
     "continued_roots",
+    "fine_points",
+    "nearest_chain",
     "tracked_roots",
     "unclear_steps",
 ]

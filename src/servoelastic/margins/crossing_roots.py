@@ -41,7 +41,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from servoelastic.margins.continuation import continued_root, continued_roots
+from servoelastic.margins.continuation import SolvedRoots, continued_root, continued_roots
 from servoelastic.margins.frequency_response import OpenLoop
 from servoelastic.model.channel import ChannelModel
 from servoelastic.model.poles import participation_factors
@@ -294,6 +294,8 @@ def name_crossings(
     sweep = sweep_roots(model, path) if nominal is None else nominal.sweep_to(path)
     # every gain row's continuation on one shared path, and every phase row's on another
     gains = margins.gain_margins
+    # the eigenvalues of the loop's gain and phase families solved once for every path
+    solved = SolvedRoots(loop)
     if _all_siblings(sweep.branch_labels):
         # every name is a numbered sibling (a spinning channel whose whirl senses are not
         # told): whatever root a row's continuation started from, the row takes its
@@ -303,7 +305,12 @@ def name_crossings(
         )
     else:
         starts = continued_roots(
-            loop, _gain_factors, [g.db for g in gains], GAIN_STEP_DB, [g.frequency for g in gains]
+            loop,
+            _gain_factors,
+            [g.db for g in gains],
+            GAIN_STEP_DB,
+            [g.frequency for g in gains],
+            solved,
         )
         gain_rows = tuple(
             replace(
@@ -313,7 +320,12 @@ def name_crossings(
         )
     phases = margins.phase_margins
     starts = continued_roots(
-        loop, _phase_factors, [p.deg for p in phases], PHASE_STEP_DEG, [p.frequency for p in phases]
+        loop,
+        _phase_factors,
+        [p.deg for p in phases],
+        PHASE_STEP_DEG,
+        [p.frequency for p in phases],
+        solved,
     )
     phase_rows = tuple(
         replace(p, branch=_name_at(sweep, index, r)) for p, r in zip(phases, starts, strict=True)

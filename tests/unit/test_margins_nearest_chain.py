@@ -1,0 +1,49 @@
+"""The chain of nearest roots a continuation checks instead of tracking every root
+(``continuation.nearest_chain``), by hand: the roots at each point in any column order,
+the chain from the root nearest ``j omega`` at the last point back to the first, and the
+steps of it that are not clear (``unclear_steps``' quarter-distance test on the chain)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from servoelastic.margins.continuation import nearest_chain
+
+
+def _dist(values: np.ndarray) -> np.ndarray:
+    return np.abs(values[:-1, :, None] - values[1:, None, :])
+
+
+def test_the_chain_follows_distance_not_columns() -> None:
+    # root "a" walks 1j -> 1.2j -> 1.4j, root "b" sits at -5; the columns swap at point 1
+    values = np.array([[1j, -5.0], [-5.0, 1.2j], [1.4j, -5.0]], dtype=complex)
+    start, unclear = nearest_chain(values, _dist(values), omega=1.4)
+    assert start == 1j  # not -5 (what column 0, or column 1, would give)
+    assert unclear.size == 0
+    start, unclear = nearest_chain(values, _dist(values), omega=-100.0)  # nearest: -5
+    assert start == -5.0 and unclear.size == 0
+
+
+def test_a_step_near_another_root_is_unclear() -> None:
+    # the chain ends at 0.4 (the root nearest 0 at the last point) and comes back through
+    # 0.25 to 0; each of its steps (0.25, 0.15) is at least a quarter of the distance to the
+    # other root (0.2 from 0 to 0.2 ahead; 0.2 from 0.2 to 0.4 behind): both unclear
+    values = np.array([[0.0, 1.0], [0.2, 0.25], [1.0, 0.4]], dtype=complex)
+    _, unclear = nearest_chain(values, _dist(values), omega=0.0)
+    assert unclear.tolist() == [0, 1]
+    # the same walk with the other root far away: clear
+    far = np.array([[0.0, 9.0], [0.2, 9.0], [0.4, 9.0]], dtype=complex)
+    start, unclear = nearest_chain(far, _dist(far), omega=0.0)
+    assert start == 0.0 and unclear.size == 0
+
+
+def test_coincident_roots_are_never_clear() -> None:
+    values = np.array([[0.0, 0.0, 3.0], [0.0, 0.0, 3.1]], dtype=complex)
+    _, unclear = nearest_chain(values, _dist(values), omega=0.0)
+    assert unclear.tolist() == [0]
+
+
+def test_one_point_is_its_own_start() -> None:
+    values = np.array([[2.0j, -1.0]], dtype=complex)
+    start, unclear = nearest_chain(values, _dist(values), omega=2.0)
+    assert start == 2.0j and unclear.size == 0
