@@ -47,3 +47,14 @@ def test_one_point_is_its_own_start() -> None:
     values = np.array([[2.0j, -1.0]], dtype=complex)
     start, unclear = nearest_chain(values, _dist(values), omega=2.0)
     assert start == 2.0j and unclear.size == 0
+
+
+def test_each_root_goes_back_to_its_own_nearest() -> None:
+    """The chain goes back from a root to the root nearest *it* at the point before, which
+    is not the root whose nearest it is: at the last point 0.5 is nearest 0.9 (0.4 away),
+    while 0's nearest is 0.5 too (0.5 away). Both steps are unclear (0.4 is not below a
+    quarter of 0.5)."""
+    values = np.array([[0.0, 0.9, 10.0], [0.5, 10.0, 20.0]], dtype=complex)
+    start, unclear = nearest_chain(values, _dist(values), omega=0.0)
+    assert start == 0.9
+    assert unclear.tolist() == [0]
