@@ -58,3 +58,17 @@ def test_each_root_goes_back_to_its_own_nearest() -> None:
     start, unclear = nearest_chain(values, _dist(values), omega=0.0)
     assert start == 0.9
     assert unclear.tolist() == [0]
+
+
+def test_a_mirrored_start_is_the_conjugate_of_its_mirrors() -> None:
+    """A phase lead is continued as the conjugate of a lag (``continuation._mirrored_start``):
+    its start is the nominal root nearest the conjugate of the lag's start, not that start
+    itself; where two nominal roots are about as near (coincident roots) it is not
+    decided."""
+    from servoelastic.margins.continuation import _mirrored_start
+
+    nominal = np.array([-1.0 + 5.0j, -1.0 - 5.0j + 1e-15, -3.0], dtype=complex)
+    assert _mirrored_start(nominal, -1.0 + 5.0j) == nominal[1]
+    assert _mirrored_start(nominal, -3.0) == -3.0
+    twins = np.array([1e-14 + 1e-15j, 1e-14 - 1e-15j, -3.0], dtype=complex)
+    assert _mirrored_start(twins, 1e-14) is None  # 1e-15 from both

@@ -8,8 +8,9 @@ tracker (``continuation._fine_root``; computed here from the tracker alone). The
 computes it the cheap way (``continuation.continued_roots``): one shared path per loop
 and direction on part of the farthest row's lattice, checked by the chain of nearest
 roots (``nearest_chain``), refined at its unclear steps, a row left unclear falling back
-to its lattice. Independent model: the definition itself, row by row, without cache. Both
-starts are eigenvalues of the same nominal matrix (``t = 0``), so they are compared
+to its lattice, a phase lead continued as the conjugate of a lag (``mirrored``).
+Independent model: the definition itself, row by row, without cache. Both starts are
+eigenvalues of the same nominal matrix (``t = 0``), so they are compared
 exactly (no tolerance), and so are the names the rows get (``name_crossings`` against the
 same with every continuation replaced by the definition). The case is the bundled example
 spinning at 20 rad/s (the coupled ``pitch_yaw`` channel, 32 states, whose whirls lie
@@ -41,8 +42,9 @@ def spinning():
     return model, naming, NominalRoots.on_grid(model, naming)
 
 
-def _definition(loop, factor_of, spans, step, omegas, solved=None):
-    """Each row's start on its own fine path, every root tracked (``solved`` unused)."""
+def _definition(loop, factor_of, spans, step, omegas, solved=None, mirrored=False):
+    """Each row's start on its own fine path, every root tracked (``solved`` and
+    ``mirrored`` unused: a lead's lattice is solved at its own, negative, ``t``)."""
     from servoelastic.margins.continuation import tracked_roots
 
     out = []
@@ -63,7 +65,7 @@ def test_every_row_starts_from_its_definitions_root(spinning, q):
     model, _, _ = spinning
     loop = open_loop(model, q)
     margins = loop_margins(loop, label=False)
-    rows = 0
+    rows = leads = 0
     for factor_of, step, pairs in (
         (cr._gain_factors, cr.GAIN_STEP_DB, [(g.db, g.frequency) for g in margins.gain_margins]),
         (
@@ -73,10 +75,13 @@ def test_every_row_starts_from_its_definitions_root(spinning, q):
         ),
     ):
         spans, omegas = [s for s, _ in pairs], [w for _, w in pairs]
-        cheap = continuation.continued_roots(loop, factor_of, spans, step, omegas)
+        # the phase rows as the study continues them: a lead (t < 0) as the mirror of a lag
+        mirrored = factor_of is cr._phase_factors
+        cheap = continuation.continued_roots(loop, factor_of, spans, step, omegas, None, mirrored)
         assert cheap == _definition(loop, factor_of, spans, step, omegas), (q, pairs)
         rows += len(pairs)
-    assert rows >= 4
+        leads += sum(mirrored and s < 0.0 for s in spans)
+    assert rows >= 4 and leads >= 1
 
 
 def test_the_rows_names_are_the_definitions(spinning, monkeypatch):

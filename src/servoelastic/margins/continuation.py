@@ -180,6 +180,7 @@ def continued_root(
     step: float,
     omega: float,
     solved: SolvedRoots | None = None,
+    mirrored: bool = False,
 ) -> complex:
     """The root of ``A + factor_of(0) gain B C`` that the tracker follows, through the loops
     ``A + factor_of(t) gain B C`` for ``t`` from 0 to ``span`` in steps of at most ``step``,
@@ -192,7 +193,7 @@ def continued_root(
     lattice step the continuation is redone on the whole lattice, the definition
     (:func:`_fine_root`). One row of :func:`continued_roots`.
     """
-    return continued_roots(loop, factor_of, [span], step, [omega], solved)[0]
+    return continued_roots(loop, factor_of, [span], step, [omega], solved, mirrored)[0]
 
 
 def continued_roots(
@@ -202,6 +203,7 @@ def continued_roots(
     step: float,
     omegas: Sequence[float],
     solved: SolvedRoots | None = None,
+    mirrored: bool = False,
 ) -> list[complex]:
     """:func:`continued_root` of every row ``(spans[i], omegas[i])`` of one loop, on one
     shared path per direction of ``t``.
@@ -213,36 +215,67 @@ def continued_roots(
     row). A row whose unclear step is already a lattice step takes its own path, alone;
     alone, its whole lattice. ``solved``: the roots already solved of this loop (shared by
     every path of a loop's rows, and with their lattices).
+
+    ``mirrored``: the family is its own mirror, ``factor_of(-t) = conj(factor_of(t))`` on a
+    real loop (a phase rotation), so the roots at ``-t`` are the conjugates of those at
+    ``t``: a row at ``t < 0`` is the conjugate of the row at ``|t|`` and ``-omega``, and
+    joins the positive path (:func:`_mirrored_start`); not on its fallbacks.
     """
     solved = SolvedRoots(loop) if solved is None else solved
     out: list[complex | None] = [None] * len(spans)
+    flip = [mirrored and float(t) < 0.0 for t in spans]
+    run = [
+        (abs(float(t)), -float(w)) if f else (float(t), float(w))
+        for t, w, f in zip(spans, omegas, flip, strict=True)
+    ]
     for sign in (1.0, -1.0):
-        rows = [i for i, t in enumerate(spans) if (t >= 0.0) == (sign > 0.0)]
+        rows = [i for i, (t, _) in enumerate(run) if (t >= 0.0) == (sign > 0.0)]
         if rows:
-            _shared_path(
-                solved, factor_of, [float(spans[i]) for i in rows], step, omegas, rows, out
-            )
+            _shared_path(solved, factor_of, run, step, rows, out, {i for i in rows if flip[i]})
     # the rows left: alone on their own paths; a row alone, its whole lattice
-    alone = _fine_root if len(spans) == 1 else continued_root
+    if len(spans) == 1:
+        return [
+            out[0]
+            if out[0] is not None
+            else _fine_root(solved.loop, factor_of, float(spans[0]), step, float(omegas[0]), solved)
+        ]
     return [
         value
         if value is not None
-        else alone(solved.loop, factor_of, float(spans[i]), step, float(omegas[i]), solved)
+        else continued_root(
+            solved.loop, factor_of, float(spans[i]), step, float(omegas[i]), solved, mirrored
+        )
         for i, value in enumerate(out)
     ]
+
+
+def _mirrored_start(nominal: np.ndarray, start: complex) -> complex | None:
+    """The nominal root (1/s) a mirrored row starts from: the conjugate of its mirror's
+    start, which is a root of the same real nominal loop, matched to the nearest of
+    ``nominal`` (the roots at ``t = 0`` as solved); ``None`` where that is not clear (a
+    second root within 1 / :data:`CLEAR_RATIO` times the distance: coincident roots), and
+    the row is continued on its own path."""
+    gaps = np.abs(nominal - np.conj(start))
+    first, second = np.argsort(gaps)[:2] if gaps.size > 1 else (int(np.argmin(gaps)), None)
+    if second is not None and not gaps[first] < CLEAR_RATIO * gaps[second]:
+        return None
+    return complex(nominal[first])
 
 
 def _shared_path(
     solved: SolvedRoots,
     factor_of: Factors,
-    spans: list[float],
+    run: list[tuple[float, float]],
     step: float,
-    omegas: Sequence[float],
     rows: list[int],
     out: list[complex | None],
+    flipped: set[int],
 ) -> None:
-    """The rows ``rows`` (of one sign, ``spans``) on one path of the farthest one's lattice;
-    ``out[i]`` set for every row found clear."""
+    """The rows ``rows`` (of one sign; ``run[i]`` their ``(t, omega)``) on one path of the
+    farthest one's lattice; ``out[i]`` set for every row found clear (for a row of
+    ``flipped``, a mirrored one, its own start: :func:`_mirrored_start`)."""
+    spans = [run[i][0] for i in rows]
+    omegas = {i: run[i][1] for i in rows}
     far = max(abs(t) for t in spans)
     span = spans[int(np.argmax([abs(t) for t in spans]))]
     fine = fine_points(far, step)
@@ -271,9 +304,9 @@ def _shared_path(
         still = []
         for i in pending:
             k = int(np.searchsorted(x, ends[i]))
-            start, unclear = nearest_chain(values[: k + 1], dist[:k], float(omegas[i]))
+            start, unclear = nearest_chain(values[: k + 1], dist[:k], omegas[i])
             if unclear.size == 0:
-                out[i] = start
+                out[i] = _mirrored_start(values[0], start) if i in flipped else start
                 continue
             inner = [_inner(x[s], x[s + 1]) for s in unclear]
             if all(inner):

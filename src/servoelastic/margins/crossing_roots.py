@@ -326,6 +326,7 @@ def name_crossings(
         PHASE_STEP_DEG,
         [p.frequency for p in phases],
         solved,
+        mirrored=True,
     )
     phase_rows = tuple(
         replace(p, branch=_name_at(sweep, index, r)) for p, r in zip(phases, starts, strict=True)
