@@ -21,8 +21,9 @@ path did not hold.
 
 :func:`continued_roots` follows the rows of one loop on one shared path: the rows of a
 margin study's point all continue the same family (``A + f gain B C`` for the gain rows,
-``A + e^(-j phi) gain B C`` for the phase rows), so one tracked path on the farthest row's
-lattice, with every row's end on it, replaces one path per row.
+``A + e^(-j phi) gain B C`` for the phase rows), so one path on the farthest row's lattice,
+with every row's end on it, replaces one path per row; a phase lead (``phi < 0``) is the
+conjugate of a lag on a real loop, and joins the lags' path (``mirrored``).
 """
 
 from __future__ import annotations
