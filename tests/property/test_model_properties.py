@@ -7,7 +7,7 @@ from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 sys.path.insert(0, str(Path(__file__).parents[1] / "unit"))
@@ -36,8 +36,18 @@ def transfer_functions(draw: st.DrawFn) -> TransferFunction:
     return TransferFunction(tuple(num), tuple(float(c) for c in den))
 
 
+#: A biproper block's response is ``D + C (sI - A)^-1 B``: where it is much smaller than the
+#: feedthrough ``D`` the sum cancels, and its round-off is a few ulps of ``|D|``, not of the
+#: response. The absolute tolerance is therefore 100 ulps of ``|D|`` on top of 1e-12.
+ULPS = 100.0 * np.finfo(float).eps
+
+
 @settings(max_examples=40, deadline=None)
 @given(transfer_functions(), transfer_functions())
+@example(  # (s+50)^4 below, feedthrough 64 against a response of 7e-6 at 0.7 rad/s
+    a=TransferFunction((2.0, 1.0, 1.0, 2.0, 1.0), (0.03125, 6.25, 468.75, 15625.0, 195312.5)),
+    b=TransferFunction((2.0, 1.0, 1.0, 1.0, 1.0), (0.03125, 1.65625, 4.78125, 4.71875, 1.5625)),
+)
 def test_realisation_and_series_reproduce_the_response(
     a: TransferFunction, b: TransferFunction
 ) -> None:
@@ -47,9 +57,12 @@ def test_realisation_and_series_reproduce_the_response(
     def value(tf: TransferFunction) -> np.ndarray:
         return np.polyval(tf.numerator, s) / np.polyval(tf.denominator, s)
 
-    assert np.allclose(realise(a).frequency_response(s), value(a), rtol=1e-8, atol=1e-12)
+    block = realise(a)
+    atol = 1e-12 + ULPS * abs(block.D)
+    assert np.allclose(block.frequency_response(s), value(a), rtol=1e-8, atol=atol)
     chain = series(realise(a), realise(b))
-    assert np.allclose(chain.frequency_response(s), value(a) * value(b), rtol=1e-7, atol=1e-12)
+    atol = 1e-12 + ULPS * abs(chain.D)
+    assert np.allclose(chain.frequency_response(s), value(a) * value(b), rtol=1e-7, atol=atol)
 
 
 @settings(max_examples=25, deadline=None)
