@@ -25,6 +25,7 @@ from __future__ import annotations
 
 from collections import defaultdict
 from collections.abc import Callable
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -34,7 +35,7 @@ from servoelastic.margins.frequency_response import (
     FrequencyResponse,
     OpenLoop,
     SchurLoop,
-    frequency_response,
+    response_and_evaluator,
 )
 from servoelastic.margins.results import (
     AIRFRAME_PREFIXES,
@@ -46,24 +47,59 @@ from servoelastic.margins.results import (
 )
 
 
+@dataclass(frozen=True)
+class LoopEigen:
+    """The eigendecomposition of an open loop's ``A`` (1/s), shared by its pole labels and
+    its dominant branches: one ``eig``, one condition number, one inverse.
+
+    Attributes
+    ----------
+    poles : ndarray of complex, shape (n,)
+        Eigenvalues of ``A`` (1/s), in LAPACK's order.
+    V : ndarray, shape (n, n)
+        Right eigenvectors (columns).
+    cond : float
+        ``cond(V)``: below 1e10 the participation factors use the left eigenvectors; above
+        it the residues are not computed.
+    W : ndarray, shape (n, n), or None
+        ``inv(V)`` (the left eigenvectors, rows) unless ``cond > 1e10``.
+    """
+
+    poles: np.ndarray
+    V: np.ndarray
+    cond: float
+    W: np.ndarray | None
+
+    @classmethod
+    def of(cls, A: np.ndarray) -> LoopEigen:
+        poles, V = np.linalg.eig(A)
+        cond = float(np.linalg.cond(V))
+        return cls(poles, V, cond, None if cond > 1e10 else np.linalg.inv(V))
+
+    def participation(self) -> np.ndarray:
+        """Participation factors ``|v_ik w_ki|`` (rows: states), as :func:`participation`."""
+        if self.cond < 1e10 and self.W is not None:
+            P = np.abs(self.V * self.W.T)
+        else:
+            P = np.abs(self.V) ** 2
+        return np.asarray(P / np.maximum(P.sum(axis=0, keepdims=True), np.finfo(float).tiny))
+
+
 def participation(A: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Eigenvalues of ``A`` and participation factors ``|v_ik w_ki|`` (rows: states).
 
     Each column sums to 1 for a diagonalisable ``A``; for a (numerically) defective ``A``
     the left eigenvectors are meaningless and ``|v_ik|^2`` normalised is used instead.
     """
-    poles, V = np.linalg.eig(A)
-    if np.linalg.cond(V) < 1e10:
-        P = np.abs(V * np.linalg.inv(V).T)
-    else:
-        P = np.abs(V) ** 2
-    P = P / np.maximum(P.sum(axis=0, keepdims=True), np.finfo(float).tiny)
-    return poles, P
+    eigen = LoopEigen.of(A)
+    return eigen.poles, eigen.participation()
 
 
-def pole_labels(loop: OpenLoop) -> tuple[np.ndarray, list[str]]:
-    """Every open-loop pole and the state label it participates in most ("" unlabelled)."""
-    poles, P = participation(loop.A)
+def pole_labels(loop: OpenLoop, eigen: LoopEigen | None = None) -> tuple[np.ndarray, list[str]]:
+    """Every open-loop pole and the state label it participates in most ("" unlabelled);
+    ``eigen``: ``LoopEigen.of(loop.A)`` if already computed."""
+    eigen = LoopEigen.of(loop.A) if eigen is None else eigen
+    poles, P = eigen.poles, eigen.participation()
     labels = loop.state_labels if len(loop.state_labels) == loop.n_states else None
     if labels is None:
         return poles, [""] * poles.size
@@ -76,7 +112,11 @@ def pole_labels(loop: OpenLoop) -> tuple[np.ndarray, list[str]]:
     return poles, out
 
 
-def dominant_branches(loop: OpenLoop) -> Callable[[float], str]:
+def dominant_branches(
+    loop: OpenLoop,
+    eigen: LoopEigen | None = None,
+    labelled: tuple[np.ndarray, list[str]] | None = None,
+) -> Callable[[float], str]:
     """A function ``omega -> label`` of the airframe branch whose modal term
     ``|r_k / (j omega - p_k)|`` (residue ``r_k = -gain (C v_k)(w_k B)``) contributes most to
     ``L(j omega)``; it returns "" when the eigenvectors are too ill-conditioned for residues.
@@ -84,13 +124,14 @@ def dominant_branches(loop: OpenLoop) -> Callable[[float], str]:
     A second reading of "which branch is this crossing", beside the nearest-in-frequency
     label: a rigid-body loop's high-frequency phase crossover, shaped by actuator and gyro
     lag, is nearest a bending pole in frequency but dominated by the rigid-body term.
+    ``eigen`` and ``labelled`` (:func:`pole_labels` of it): already computed, if given.
     """
-    poles, V = np.linalg.eig(loop.A)
-    _, labels = pole_labels(loop)
+    eigen = LoopEigen.of(loop.A) if eigen is None else eigen
+    poles, V, W = eigen.poles, eigen.V, eigen.W
+    _, labels = pole_labels(loop, eigen) if labelled is None else labelled
     airframe = np.array([lab.startswith(AIRFRAME_PREFIXES) for lab in labels], dtype=bool)
-    if np.linalg.cond(V) > 1e10 or not airframe.any():
+    if W is None or not airframe.any():
         return lambda _omega: ""
-    W = np.linalg.inv(V)
     residues = -loop.gain * (loop.C @ V) * (W @ loop.B)
     names = sorted({lab for lab, keep in zip(labels, airframe, strict=True) if keep})
 
@@ -103,12 +144,15 @@ def dominant_branches(loop: OpenLoop) -> Callable[[float], str]:
     return dominant
 
 
-def loop_branches(loop: OpenLoop) -> tuple[LoopBranch, ...]:
+def loop_branches(
+    loop: OpenLoop, labelled: tuple[np.ndarray, list[str]] | None = None
+) -> tuple[LoopBranch, ...]:
     """The open-loop poles (``Im >= 0``), each labelled by the label it participates most in.
 
     Without ``state_labels`` every pole is labelled ``pole-k`` (ascending frequency).
+    ``labelled``: :func:`pole_labels` of ``loop``, if already computed.
     """
-    poles, pole_label = pole_labels(loop)
+    poles, pole_label = pole_labels(loop) if labelled is None else labelled
     labels = loop.state_labels if len(loop.state_labels) == loop.n_states else None
     branches = []
     for k, p in enumerate(poles):
@@ -146,6 +190,7 @@ def loop_margins(
     response: FrequencyResponse | None = None,
     *,
     label: bool = True,
+    evaluate: SchurLoop | None = None,
 ) -> LoopMargins:
     """Every gain and phase crossover of ``loop`` in ``omega_min .. omega_max`` (rad/s).
 
@@ -157,16 +202,24 @@ def loop_margins(
     :func:`~servoelastic.margins.crossing_roots.name_crossings`): the local reading costs a
     participation analysis of the changed closed loop per row.
 
+    ``evaluate``: ``SchurLoop.from_loop(loop)`` if already computed (with ``response``, as
+    :func:`~servoelastic.margins.frequency_response.response_and_evaluator` gives both);
+    without ``response`` the grid's own Schur form serves the crossings.
+
     Returns
     -------
     LoopMargins
         Crossings in increasing frequency; see the module docstring for signs.
     """
     if response is None:
-        response = frequency_response(loop, omega_min, omega_max)
-    evaluate = SchurLoop.from_loop(loop)
-    branches = loop_branches(loop)
-    dominant = dominant_branches(loop)
+        response, evaluate = response_and_evaluator(loop, omega_min, omega_max)
+    elif evaluate is None:
+        evaluate = SchurLoop.from_loop(loop)
+    # one eigendecomposition of A for the pole labels and the dominant branches
+    eigen = LoopEigen.of(loop.A)
+    labelled = pole_labels(loop, eigen)
+    branches = loop_branches(loop, labelled)
+    dominant = dominant_branches(loop, eigen, labelled)
     omega, L = response.omega, response.response
     phase_margins = []
     for w in gain_crossovers(evaluate, omega, L):
@@ -247,6 +300,7 @@ def _mode_stabilisation(
 __all__ = [
     "GainMargin",
     "LoopBranch",
+    "LoopEigen",
     "LoopMargins",
     "ModeStabilisation",
     "PhaseMargin",

@@ -122,7 +122,11 @@ def axis_poles(poles: ComplexArray, scale: float) -> ComplexArray:
 def eigen_counts(loop: OpenLoop, gain_factor: float = 1.0) -> tuple[int, int]:
     """(closed-loop roots with ``Re > 0``, axis roots that are not fixed open-loop poles)."""
     closed = np.linalg.eigvals(loop.closed_loop_matrix(gain_factor))
-    open_poles = np.linalg.eigvals(loop.A)
+    return _counts(closed, np.linalg.eigvals(loop.A))
+
+
+def _counts(closed: ComplexArray, open_poles: ComplexArray) -> tuple[int, int]:
+    """:func:`eigen_counts` of the closed-loop roots and open-loop poles (1/s) solved."""
     scale = root_scale(open_poles, closed)
     axis = on_axis(closed, scale)
     unstable = int(np.sum((closed.real > 0.0) & ~axis))
@@ -140,8 +144,19 @@ def eigen_counts(loop: OpenLoop, gain_factor: float = 1.0) -> tuple[int, int]:
     return unstable, free_axis
 
 
-def nyquist(loop: OpenLoop, gain_factor: float = 1.0) -> NyquistResult:
+def nyquist(
+    loop: OpenLoop, gain_factor: float = 1.0, *, evaluate: SchurLoop | None = None
+) -> NyquistResult:
     """Encirclement count and closed-loop verdict of ``loop`` at ``gain_factor * gain``.
+
+    Parameters
+    ----------
+    loop : OpenLoop
+    gain_factor : float
+        Factor on the loop gain (1: the loop as it is).
+    evaluate : SchurLoop, optional
+        ``SchurLoop.from_loop(loop)`` already computed (the margins' own, reused at
+        ``gain_factor = 1``; another factor forms its own).
 
     Returns
     -------
@@ -149,7 +164,8 @@ def nyquist(loop: OpenLoop, gain_factor: float = 1.0) -> NyquistResult:
         Both the Nyquist and the eigenvalue verdicts (they must agree; tests check it).
     """
     scaled = loop.with_gain(loop.gain * gain_factor)
-    evaluate = SchurLoop.from_loop(scaled)
+    if evaluate is None or scaled.gain != loop.gain:
+        evaluate = SchurLoop.from_loop(scaled)
     poles = np.linalg.eigvals(loop.A)
     closed = np.linalg.eigvals(scaled.closed_loop_matrix())
     scale = root_scale(poles, closed)
@@ -199,7 +215,8 @@ def nyquist(loop: OpenLoop, gain_factor: float = 1.0) -> NyquistResult:
     total, closest = total + turn, min(closest, near)
     winding = -total / np.pi  # twice the upper half, over 2 pi, clockwise positive
     N = round(winding)
-    unstable, free_axis = eigen_counts(scaled)
+    # eigen_counts(scaled): the same two solves as above
+    unstable, free_axis = _counts(closed, poles)
     # a closed-loop root inside an indentation is a root (of 1 + L) on the contour unless it
     # is a fixed mode the loop cannot move; the count is then undefined, as at -1 itself
     inside = sum(

@@ -17,7 +17,7 @@ import numpy as np
 
 from servoelastic.margins.clearance import ClearanceRow, clear_condition, stability_row
 from servoelastic.margins.crossing_roots import name_crossings
-from servoelastic.margins.frequency_response import open_loop
+from servoelastic.margins.frequency_response import open_loop, response_and_evaluator
 from servoelastic.margins.margins import LoopMargins, loop_margins
 from servoelastic.margins.nyquist import NyquistResult, nyquist
 from servoelastic.model.channel import ChannelModel
@@ -83,14 +83,16 @@ def analyse_loop(
     """
     check_dynamic_pressure(dynamic_pressure)
     loop = open_loop(model, dynamic_pressure)
+    # one Schur form of the loop for its grid, its crossings and its Nyquist count
+    response, evaluate = response_and_evaluator(loop, omega_min, omega_max)
     # every row is named here: the local label of each (loop_margins) is not computed
-    found = loop_margins(loop, omega_min, omega_max, label=False)
+    found = loop_margins(loop, response=response, label=False, evaluate=evaluate)
     margins = name_crossings(model, loop, found, naming_grid, nominal)
     return LoopAnalysis(
         channel=model.channel,
         dynamic_pressure=float(dynamic_pressure),
         margins=margins,
-        nyquist=nyquist(loop),
+        nyquist=nyquist(loop, evaluate=evaluate),
     )
 
 
