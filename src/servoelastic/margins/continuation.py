@@ -28,6 +28,7 @@ conjugate of a lag on a real loop, and joins the lags' path (``mirrored``).
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Sequence
 
 import numpy as np
@@ -121,7 +122,9 @@ def unclear_steps(tracked: np.ndarray, j: int) -> np.ndarray:
     return np.flatnonzero(~(move < CLEAR_RATIO * np.minimum(ahead, behind)))
 
 
-def nearest_chain(values: np.ndarray, dist: np.ndarray, omega: float) -> tuple[complex, np.ndarray]:
+def nearest_chain(
+    values: np.ndarray, dist: np.ndarray, omega: float, nearest_old: np.ndarray | None = None
+) -> tuple[complex, np.ndarray]:
     """The chain of nearest roots from the root nearest ``j omega`` (rad/s) at the last
     point of ``values`` back to the first: its root there, and its unclear steps.
 
@@ -133,6 +136,9 @@ def nearest_chain(values: np.ndarray, dist: np.ndarray, omega: float) -> tuple[c
         ``|values[s, a] - values[s + 1, b]|`` (1/s) for each step ``s``.
     omega : float
         The crossing frequency, rad/s.
+    nearest_old : ndarray of int, shape (k - 1, n), optional
+        ``argmin(dist, axis=1)``, each root's nearest at the point before (or that of a
+        longer path whose first ``k`` points these are: the rows of a shared path).
 
     Returns
     -------
@@ -149,23 +155,39 @@ def nearest_chain(values: np.ndarray, dist: np.ndarray, omega: float) -> tuple[c
     this chain wherever the tracker's branch is clear, and a clear chain is the branch the
     tracker should follow. The chain needs no tracking of the other roots (one distance
     array per pass, shared by a path's rows), and its unclear steps are refined as the
-    tracker's were.
+    tracker's were. The test of each step reads its distances from ``dist`` (the same
+    numbers :func:`unclear_steps` computes on the chain).
     """
-    k, n = values.shape
+    k = values.shape[0]
     index = np.empty(k, dtype=np.intp)
     index[-1] = int(np.argmin(np.abs(values[-1] - 1j * omega)))
     if k == 1:
         return complex(values[0, index[0]]), np.zeros(0, dtype=np.intp)
-    nearest_old = np.argmin(dist, axis=1)  # (k - 1, n): each root's nearest at the point before
+    if nearest_old is None:
+        nearest_old = np.argmin(dist, axis=1)  # (k - 1, n): each root's nearest before
+    chain = int(index[-1])
     for s in range(k - 2, -1, -1):
-        index[s] = nearest_old[s, index[s + 1]]
-    # the chain in column 0 (the other roots in any order): the tracker's test on it
-    order = np.tile(np.arange(n), (k, 1))
-    rows = np.arange(k)
-    order[rows, index] = order[rows, 0]
-    order[rows, 0] = index
-    chain = np.take_along_axis(values, order, axis=1)
-    return complex(values[0, index[0]]), unclear_steps(chain, 0)
+        chain = int(nearest_old[s, chain])
+        index[s] = chain
+    return complex(values[0, index[0]]), _chain_unclear(dist[: k - 1], index)
+
+
+def _chain_unclear(dist: np.ndarray, index: np.ndarray) -> np.ndarray:
+    """:func:`unclear_steps` of the chain of roots ``index[s]`` at each point ``s`` (its
+    distances ``dist``, shape (k - 1, n, n), as in :func:`nearest_chain`)."""
+    steps, n = dist.shape[0], dist.shape[1]
+    if n < 2:
+        return np.zeros(0, dtype=np.intp)
+    s = np.arange(steps)
+    old, new = index[:-1], index[1:]
+    from_old = dist[s, old, :].copy()  # |old root - every root of the next point|
+    to_new = dist[s, :, new].copy()  # |every root of the last point - new root|
+    move = from_old[s, new]
+    from_old[s, new] = np.inf  # the other roots only
+    to_new[s, old] = np.inf
+    ahead = np.min(from_old, axis=1)
+    behind = np.min(to_new, axis=1)
+    return np.flatnonzero(~(move < CLEAR_RATIO * np.minimum(ahead, behind)))
 
 
 def fine_points(span: float, step: float) -> int:
@@ -295,17 +317,21 @@ def _shared_path(
     pending = list(rows)
     while pending:
         x = np.array(sorted(points | {e for i, e in ends.items() if e != round(e)}))
-        factors = np.array(
-            [lattice[int(p)] if p == round(p) else end_factors[_end_at(ends, p)] for p in x]
-        )
+        # the lattice's own factors at its points, each row's end factor at its end
+        whole = x == np.round(x)
+        factors = np.empty(x.size, dtype=lattice.dtype)
+        factors[whole] = lattice[x[whole].astype(np.intp)]
+        for j in np.flatnonzero(~whole):
+            factors[j] = end_factors[_end_at(ends, x[j])]
         values = solved.roots(factors)
         # distances of every root to every root of the next point, for every row's chain
         dist = np.abs(values[:-1, :, None] - values[1:, None, :])
+        nearest_old = np.argmin(dist, axis=1)
         split: set[int] = set()
         still = []
         for i in pending:
             k = int(np.searchsorted(x, ends[i]))
-            start, unclear = nearest_chain(values[: k + 1], dist[:k], omegas[i])
+            start, unclear = nearest_chain(values[: k + 1], dist[:k], omegas[i], nearest_old)
             if unclear.size == 0:
                 out[i] = _mirrored_start(values[0], start) if i in flipped else start
                 continue
@@ -326,11 +352,12 @@ def _inner(a: float, b: float) -> list[int]:
     """The lattice points that split the step from position ``a`` to ``b`` in
     :data:`SPLIT` (the integers nearest its ``SPLIT - 1`` inner divisions, strictly
     inside); empty for a step with no lattice point inside, a lattice step."""
-    lo, hi = int(np.floor(a)) + 1, int(np.ceil(b)) - 1
+    lo, hi = math.floor(a) + 1, math.ceil(b) - 1
     if lo > hi:
         return []
-    cuts = a + (b - a) * np.arange(1, SPLIT) / SPLIT
-    return sorted({min(max(int(np.round(c)), lo), hi) for c in cuts})
+    # float arithmetic as numpy's on each division (IEEE, half to even in round)
+    cuts = [float(a) + (float(b) - float(a)) * j / SPLIT for j in range(1, SPLIT)]
+    return sorted({min(max(round(c), lo), hi) for c in cuts})
 
 
 def _fine_root(

@@ -238,6 +238,10 @@ def nyquist(
 
 Path = Callable[[np.ndarray], ComplexArray]
 
+#: The samples across a root's band, in units of its half-width (``sinh`` of 71 points
+#: from -7 to 7: dense at the root, reaching 548 half-widths), the same for every root.
+_BAND = np.sinh(np.linspace(-7.0, 7.0, 71))
+
 
 def _axis_winding(
     lo: float,
@@ -259,7 +263,7 @@ def _axis_winding(
     for r in roots:
         centre, width = abs(r.imag), max(abs(r.real), 1e-9 * scale)
         if lo < centre < hi:
-            cluster = centre + width * np.sinh(np.linspace(-7.0, 7.0, 71))
+            cluster = centre + width * _BAND
             omega.append(cluster[(cluster > lo) & (cluster < hi)])
     w = np.unique(np.concatenate([np.array([lo, hi]), *omega]))
     values = f(1j * w)
