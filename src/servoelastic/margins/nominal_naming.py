@@ -22,7 +22,7 @@ and a row costs one eigenproblem and one step instead of a tracked sweep of its 
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -67,6 +67,11 @@ class NominalRoots:
     values: np.ndarray
     vectors: np.ndarray
     order: np.ndarray
+    #: the names of :meth:`sweep_to`'s paths, by what they are read from (see
+    #: :meth:`_labels`): the paths of a study's rows share their first two points
+    _names: dict[tuple[bytes, ...], tuple[str, ...]] = field(
+        default_factory=dict, init=False, repr=False, compare=False
+    )
 
     @classmethod
     def on_grid(cls, model: ChannelModel, grid: FloatArray) -> NominalRoots:
@@ -150,10 +155,26 @@ class NominalRoots:
         moving = np.concatenate(
             [np.take_along_axis(self.values[:k], self.order[:k], -1), values[-1:, step]]
         )
-        first = self.vectors[0][:, self.order[0]]
         roots, structural, tol = with_structural(moving, self.deflation.n_structural)
-        labels = _labels(self.deflation, path, roots, first, structural, self.model)
-        return self._sweep(path, roots, labels, structural, tol)
+        return self._sweep(path, roots, self._labels(path, roots, structural), structural, tol)
+
+    def _labels(
+        self, path: FloatArray, roots: np.ndarray, structural: np.ndarray
+    ) -> tuple[str, ...]:
+        """``sweep._labels`` of a path of this model: its names are read from the path's
+        first point (Pa), the roots (1/s) at its first two points, the structural flags and
+        the first point's eigenvectors (the grid's, the same for every path here); a path
+        whose four are the same bits as an earlier one's has its names."""
+        key = (
+            np.float64(path[0]).tobytes(),
+            roots[0].tobytes(),
+            roots[1].tobytes(),
+            np.asarray(structural, dtype=bool).tobytes(),
+        )
+        if key not in self._names:
+            first = self.vectors[0][:, self.order[0]]
+            self._names[key] = _labels(self.deflation, path, roots, first, structural, self.model)
+        return self._names[key]
 
 
 def _eig(deflation: Deflation, q: FloatArray) -> tuple[np.ndarray, np.ndarray]:
