@@ -155,3 +155,42 @@ def test_dominant_branch_follows_the_residues_of_a_non_normal_loop() -> None:
         seen.add(names[int(np.argmax(totals))])
         assert shared(omega) == names[int(np.argmax(totals))]
     assert len(seen) > 1  # the test tells the branches apart
+
+
+def _labels_one_by_one(loop: OpenLoop) -> list[str]:
+    # the participation summed state by state, the first largest label in order of
+    # first appearance (dict order, max keeps the first)
+    _, P = participation(loop.A)
+    out = []
+    for k in range(P.shape[1]):
+        share: dict[str, float] = {}
+        for i, lab in enumerate(loop.state_labels):
+            share[lab] = share.get(lab, 0.0) + float(P[i, k])
+        out.append(max(share, key=lambda name: share[name]))
+    return out
+
+
+def test_pole_labels_are_the_state_by_state_sums(loop: OpenLoop) -> None:
+    assert pole_labels(loop)[1] == _labels_one_by_one(loop)
+    rng = np.random.default_rng(11)
+    for _ in range(30):
+        n = int(rng.integers(2, 9))
+        A = rng.normal(size=(n, n))
+        labels = tuple(rng.choice(["rigid", "bending-1", "sensor", "actuator"], size=n))
+        other = OpenLoop(A, np.ones(n), np.ones(n), 1.0, labels, 0.0, "pitch")
+        assert pole_labels(other)[1] == _labels_one_by_one(other)
+
+
+def test_a_tie_goes_to_the_label_met_first() -> None:
+    # eigenvectors (1, 1) and (1, -1): every pole shares 1/2 with each state
+    A = np.array([[0.0, 1.0], [1.0, 0.0]])
+    first = OpenLoop(A, np.ones(2), np.ones(2), 1.0, ("sensor", "bending-1"), 0.0, "pitch")
+    assert pole_labels(first)[1] == ["sensor", "sensor"]
+    swapped = OpenLoop(A, np.ones(2), np.ones(2), 1.0, ("bending-1", "sensor"), 0.0, "pitch")
+    assert pole_labels(swapped)[1] == ["bending-1", "bending-1"]
+
+
+def test_a_loop_without_states_has_no_labels() -> None:
+    empty = OpenLoop(np.zeros((0, 0)), np.zeros(0), np.zeros(0), 1.0, (), 0.0, "pitch")
+    poles, labels = pole_labels(empty, LoopEigen(np.zeros(0, complex), np.zeros((0, 0)), 1.0, None))
+    assert poles.size == 0 and labels == []

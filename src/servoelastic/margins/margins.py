@@ -103,13 +103,22 @@ def pole_labels(loop: OpenLoop, eigen: LoopEigen | None = None) -> tuple[np.ndar
     labels = loop.state_labels if len(loop.state_labels) == loop.n_states else None
     if labels is None:
         return poles, [""] * poles.size
-    out = []
-    for k in range(poles.size):
-        share: dict[str, float] = defaultdict(float)
-        for i, lab in enumerate(labels):
-            share[lab] += float(P[i, k])
-        out.append(max(share, key=lambda name: share[name]))
-    return poles, out
+    groups = list(dict.fromkeys(labels))  # in order of first appearance
+    if poles.size == 0:
+        return poles, []
+    if not np.all(np.isfinite(P)):
+        out = []
+        for k in range(poles.size):
+            share: dict[str, float] = defaultdict(float)
+            for i, lab in enumerate(labels):
+                share[lab] += float(P[i, k])
+            out.append(max(share, key=lambda name: share[name]))
+        return poles, out
+    # each label's share of each pole, summed state by state in order (cumsum adds in
+    # sequence, as the sum over the states one at a time); the first largest label wins
+    member = np.array(labels)
+    shares = np.array([np.cumsum(P[member == g], axis=0)[-1] for g in groups])
+    return poles, [groups[int(j)] for j in np.argmax(shares, axis=0)]
 
 
 def dominant_branches(
@@ -134,11 +143,13 @@ def dominant_branches(
         return lambda _omega: ""
     residues = -loop.gain * (loop.C @ V) * (W @ loop.B)
     names = sorted({lab for lab, keep in zip(labels, airframe, strict=True) if keep})
+    member = np.array(labels)
+    masks = [member == name for name in names]
 
     def dominant(omega: float) -> str:
         with np.errstate(divide="ignore", invalid="ignore"):
             term = np.abs(residues / (1j * omega - poles))
-        totals = [float(np.nansum(term[[lab == name for lab in labels]])) for name in names]
+        totals = [float(np.nansum(term[mask])) for mask in masks]
         return names[int(np.argmax(totals))]
 
     return dominant
