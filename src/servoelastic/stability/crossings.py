@@ -108,12 +108,18 @@ def refine(
     a, b = change.start, change.stop
     qa, qb = float(q[a]), float(q[b])
     la, lb = complex(roots[a, change.branch]), complex(roots[b, change.branch])
+    # brentq evaluates both ends again, and its root is one of its evaluations: each
+    # dynamic pressure's eigenproblem is solved once (the same numbers, to the bit)
+    solved: dict[float, complex] = {}
 
     def continued(qq: float) -> complex:
+        if qq in solved:
+            return solved[qq]
         t = (qq - qa) / (qb - qa)
         guess = la + t * (lb - la)
         values = np.linalg.eigvals(deflation.A0 + qq * deflation.A1)
-        return complex(values[np.argmin(np.abs(values - guess))])
+        solved[qq] = complex(values[np.argmin(np.abs(values - guess))])
+        return solved[qq]
 
     fa, fb = continued(qa).real, continued(qb).real
     if fa == 0.0:
