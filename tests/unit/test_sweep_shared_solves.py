@@ -4,6 +4,10 @@
   eigenproblem once (``brentq`` evaluates both bracket ends again, and its root is one of
   its evaluations): counted, and its crossing compared to the bit with the plain
   (unshared) refinement written out here.
+- :func:`servoelastic.stability.tracking.track`'s corrector passes take the eigenvector
+  correlations of the tracked vectors from the first pass's (the same vectors, rows in
+  branch order): compared with the corrector that recomputes them, on synthetic grids
+  where the eigenvector term decides some assignments.
 """
 
 from __future__ import annotations
@@ -13,6 +17,7 @@ import pytest
 from scipy.optimize import brentq
 
 from servoelastic.stability import crossings as crossings_module
+from servoelastic.stability import tracking
 from servoelastic.stability.crossings import QBAR_RTOL, Crossing, refine
 from servoelastic.stability.sign_changes import sign_changes
 from servoelastic.stability.structural import deflate_structural
@@ -78,3 +83,73 @@ def test_refine_solves_each_dynamic_pressure_once_with_the_same_crossing(
         monkeypatch.setattr(crossings_module.np.linalg, "eigvals", original)
         assert found == expected  # to the bit
         assert len(solved) == len(set(solved)) >= 2  # each matrix once, both ends included
+
+
+def _recomputing_track(roots, vectors, passes=2):
+    """:func:`tracking.track` whose corrector recomputes the tracked vectors'
+    correlations (no sharing with the first pass), for one grid."""
+    flat, vflat = roots[None], vectors[None]
+    rho = np.max(np.abs(flat), axis=-1)[:, 1:, None, None]
+    cost = tracking._relative_distance(flat[:, :-1, :, None], flat[:, 1:, None, :], rho)
+    cost = cost + tracking._correlation_cost(vflat[:, :-1], vflat[:, 1:])
+    first_step = cost[:, :1].copy()
+    order = tracking._compose(tracking._assign(cost), None)
+    for _ in range(passes):
+        tracked = np.take_along_axis(flat, order, axis=-1)
+        step = np.concatenate([np.zeros_like(tracked[:, :1]), np.diff(tracked, axis=1)[:, :-1]], 1)
+        predicted = tracked[:, :-1] + step
+        scale = (
+            np.abs(step)
+            + tracking.STEP_FLOOR * np.abs(predicted)
+            + tracking.DISTANCE_FLOOR * rho[..., 0]
+        )
+        cost = np.abs(predicted[..., :, None] - flat[:, 1:, None, :]) / scale[..., :, None]
+        moved = np.take_along_axis(vflat[:, :-1], order[:, :-1, None, :], axis=-1)
+        cost = cost + tracking.CORRELATION_WEIGHT * tracking._correlation_cost(moved, vflat[:, 1:])
+        cost[:, :1] = first_step
+        new = tracking._compose(tracking._assign(cost), order)
+        if np.array_equal(new, order):
+            break
+        order = new
+    return order[0]
+
+
+def _contested_grid(seed: int, nq: int = 40, n: int = 6):
+    """Branches that move a few times their spacing over the grid, with noise near their
+    spacing, shuffled at every point, each with its own slowly turning eigenvector: the
+    assignments are contested, and the corrector's eigenvector term decides some."""
+    rng = np.random.default_rng(seed)
+    t = np.linspace(0.0, 1.0, nq)
+
+    def normal(*shape):
+        return rng.standard_normal(shape) + 1j * rng.standard_normal(shape)
+
+    true = normal(n)[None] + 3.0 * t[:, None] * normal(n)[None] + 0.15 * normal(nq, n)
+    vectors = normal(n, n)[None] + 0.05 * normal(nq, n, n)
+    vectors /= np.linalg.norm(vectors, axis=1, keepdims=True)
+    shuffle = np.argsort(rng.random((nq, n)), axis=-1)
+    return (
+        np.take_along_axis(true, shuffle, axis=-1),
+        np.take_along_axis(vectors, shuffle[:, None, :], axis=-1),
+    )
+
+
+SEEDS = range(20)
+
+
+@pytest.mark.parametrize("seed", SEEDS)
+def test_corrector_shares_the_first_pass_correlations(seed: int) -> None:
+    roots, vectors = _contested_grid(seed)
+    assert np.array_equal(tracking.track(roots, vectors), _recomputing_track(roots, vectors))
+
+
+def test_the_contested_grids_depend_on_the_corrector_correlations(monkeypatch) -> None:
+    """Without the corrector's eigenvector term some of the grids track otherwise: the
+    comparison above tests that term."""
+    orders = [tracking.track(*_contested_grid(seed)) for seed in SEEDS]
+    monkeypatch.setattr(tracking, "CORRELATION_WEIGHT", 0.0)
+    changed = [
+        not np.array_equal(order, tracking.track(*_contested_grid(seed)))
+        for seed, order in zip(SEEDS, orders, strict=True)
+    ]
+    assert sum(changed) >= 3

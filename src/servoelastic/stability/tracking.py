@@ -139,9 +139,11 @@ def track(
         # miss distance in units of the branch's own last step: O(1) discriminations
         scale = np.abs(step) + STEP_FLOOR * np.abs(predicted) + DISTANCE_FLOOR * rho[..., 0]
         cost = np.abs(predicted[..., :, None] - flat[:, 1:, None, :]) / scale[..., :, None]
-        if vflat is not None:
-            tracked_vectors = np.take_along_axis(vflat[:, :-1], order[:, :-1, None, :], axis=-1)
-            cost = cost + CORRELATION_WEIGHT * _correlation_cost(tracked_vectors, vflat[:, 1:])
+        if corr is not None:
+            # the tracked vectors at k are the solved ones in branch order: their
+            # correlation with the roots at k + 1 is the first pass's, rows in that order
+            tracked_corr = np.take_along_axis(corr, order[:, :-1, :, None], axis=-2)
+            cost = cost + CORRELATION_WEIGHT * tracked_corr
         # the first step has no previous one to predict from (its "prediction" is the root
         # itself, a distance-only match): keep the first pass's cost there
         cost[:, :1] = first_step
