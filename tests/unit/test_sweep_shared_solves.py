@@ -8,21 +8,29 @@
   correlations of the tracked vectors from the first pass's (the same vectors, rows in
   branch order): compared with the corrector that recomputes them, on synthetic grids
   where the eigenvector term decides some assignments.
+- :class:`servoelastic.stability.refinement.RefineCache` shares the refined brackets of one
+  pencil between the prefixes of one grid (the gain study's prefix onsets): the same
+  crossings as without it, each bracket's eigenproblems solved once.
 """
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
+import scipy.linalg
 from scipy.optimize import brentq
 
+from servoelastic.model.channel import ChannelModel
 from servoelastic.stability import crossings as crossings_module
 from servoelastic.stability import tracking
-from servoelastic.stability.crossings import QBAR_RTOL, Crossing, refine
+from servoelastic.stability.crossings import QBAR_RTOL, Crossing, refine, resolved_crossings
+from servoelastic.stability.gain_study import _block_solver
+from servoelastic.stability.prefix_onsets import lowest_onsets, prefix_onsets
+from servoelastic.stability.refinement import RefineCache
 from servoelastic.stability.sign_changes import sign_changes
 from servoelastic.stability.structural import deflate_structural
 from servoelastic.stability.sweep import sweep_roots
-from servoelastic.stability.synthetic import hump_model, vehicle_like_model
+from servoelastic.stability.synthetic import hump_model, section_model, vehicle_like_model
 
 
 def _plain_refine(deflation, q, roots, tol, change) -> Crossing:
@@ -153,3 +161,124 @@ def test_the_contested_grids_depend_on_the_corrector_correlations(monkeypatch) -
         for seed, order in zip(SEEDS, orders, strict=True)
     ]
     assert sum(changed) >= 3
+
+
+def _found(deflation, q, sweep, stop, cache=None):
+    groups = resolved_crossings(
+        deflation,
+        q[:stop],
+        sweep.roots[:stop],
+        sweep.zero_tolerance[:stop],
+        sweep.structural,
+        cache=cache,
+    )
+    return [f for group in groups for f in group]
+
+
+@pytest.mark.parametrize(
+    ("model", "grid", "stops"),
+    [
+        (vehicle_like_model(), np.linspace(0.0, 2.0e5, 81), (30, 60, 81)),
+        (hump_model(), np.linspace(0.0, 800.0, 41), (18, 41)),
+        (section_model(), np.linspace(0.0, 3000.0, 31), (15, 22, 31)),
+    ],
+)
+def test_refine_cache_shares_brackets_between_prefixes(model, grid, stops, monkeypatch) -> None:
+    """The crossings of growing prefixes of one grid with one :class:`RefineCache` are the
+    uncached ones (every field, to the bit), and a longer prefix solves no eigenproblem
+    for a bracket a shorter one refined, nor the pencil's generalised eigenvalues again."""
+    sweep = sweep_roots(model, grid)
+    deflation = deflate_structural(model.A0, model.A1)
+    expected = [_found(deflation, grid, sweep, stop) for stop in stops]
+    solves: list[int] = []
+    original = np.linalg.eigvals
+
+    def counting(matrix):
+        solves[-1] += 1
+        return original(matrix)
+
+    pencils: list[int] = [0]
+    plain_pencil = crossings_module.pencil_roots
+
+    def counting_pencil(A0, A1):
+        pencils[0] += 1
+        return plain_pencil(A0, A1)
+
+    resolves = [0]
+    plain_resolve = crossings_module._resolve
+
+    def counting_resolve(*args):
+        resolves[0] += 1
+        return plain_resolve(*args)
+
+    monkeypatch.setattr(crossings_module.np.linalg, "eigvals", counting)
+    monkeypatch.setattr(crossings_module, "pencil_roots", counting_pencil)
+    monkeypatch.setattr(crossings_module, "_resolve", counting_resolve)
+    plain = []
+    for stop in (stops[0], stops[-1]):  # uncached: the first prefix and the whole grid
+        solves.append(0)
+        _found(deflation, grid, sweep, stop)
+        plain.append(solves.pop())
+    plain_resolves, pencils[0], resolves[0] = resolves[0], 0, 0
+    cache = RefineCache()
+    for stop, want in zip(stops, expected, strict=True):
+        solves.append(0)
+        assert _found(deflation, grid, sweep, stop, cache) == want
+    monkeypatch.setattr(crossings_module.np.linalg, "eigvals", original)
+    assert pencils[0] == 1
+    assert resolves[0] == plain_resolves // 2  # a swept interval of the first prefix: once
+    assert cache.refined or cache.resolved
+    # every bracket once: the prefixes together solve what the whole grid alone does, and
+    # the whole grid after the first prefix only what the first prefix did not
+    assert sum(solves) == plain[1]
+    assert 0 < plain[0] and sum(solves[1:]) == plain[1] - plain[0]
+
+
+def _two_sections(first: float, second: float) -> ChannelModel:
+    """Two uncoupled sections (:func:`section_model`) diverging at ``first`` and
+    ``second`` Pa (``wp^2 / moment_slope``, moment slope 0.5): two intervals in which a
+    pair meets on the real axis and one of its roots diverges."""
+    parts = [section_model(pitch_frequency=float(np.sqrt(0.5 * q))) for q in (first, second)]
+    A0 = scipy.linalg.block_diag(*(p.A0 for p in parts))
+    A1 = scipy.linalg.block_diag(*(p.A1 for p in parts))
+    names = tuple(f"{n}-{k}" for k, p in enumerate(parts) for n in p.state_names)
+    labels = tuple(label for p in parts for label in p.state_labels)
+    return ChannelModel("pitch", 1.0, A0, A1, names, labels)
+
+
+def test_refine_cache_keeps_each_swept_interval_apart() -> None:
+    model = _two_sections(1250.0, 2000.0)
+    grid = np.linspace(0.0, 3000.0, 31)
+    sweep = sweep_roots(model, grid)
+    deflation = deflate_structural(model.A0, model.A1)
+    cache = RefineCache()
+    found = _found(deflation, grid, sweep, grid.size, cache)
+    assert found == _found(deflation, grid, sweep, grid.size)
+    assert [round(f.crossing.dynamic_pressure, 6) for f in found] == [1250.0, 2000.0]
+    assert len(cache.resolved) == 2
+
+
+def test_prefix_onsets_keeps_each_pencils_refinements_apart(monkeypatch) -> None:
+    """A block of pencils that diverge at different dynamic pressures: the early-stopped
+    onsets of each are its own uncached whole-grid onsets, each pencil's generalised
+    eigenvalues solved once for it."""
+    grid = np.linspace(0.0, 3000.0, 61)
+    models = [_two_sections(q, 2600.0) for q in (900.0, 1500.0, 2100.0)]
+    block = [deflate_structural(m.A0, m.A1) for m in models]
+    solve, _, _ = _block_solver(block, grid)
+    pencils: list[bytes] = []
+    plain_pencil = crossings_module.pencil_roots
+
+    def counting_pencil(A0, A1):
+        pencils.append(A0.tobytes())
+        return plain_pencil(A0, A1)
+
+    monkeypatch.setattr(crossings_module, "pencil_roots", counting_pencil)
+    onsets = prefix_onsets(block, grid, solve, 5)
+    monkeypatch.setattr(crossings_module, "pencil_roots", plain_pencil)
+    assert sorted(pencils) == sorted(d.A0.tobytes() for d in block)
+    for deflation, model, (flutter, divergence) in zip(block, models, onsets, strict=True):
+        sweep = sweep_roots(model, grid)
+        want = lowest_onsets(deflation, grid, sweep.roots, sweep.zero_tolerance, sweep.structural)
+        assert (flutter, divergence) == want
+        assert divergence is not None

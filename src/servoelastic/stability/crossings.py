@@ -31,18 +31,24 @@ from typing import Literal
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.optimize import brentq, linear_sum_assignment
+from scipy.optimize import linear_sum_assignment
 
 from servoelastic.model.channel import ChannelModel
 from servoelastic.stability import blas
-from servoelastic.stability.real_crossings import pencil_roots, roots_in
+from servoelastic.stability.real_crossings import pencil_roots
+from servoelastic.stability.refinement import (
+    QBAR_RTOL,
+    Crossing,
+    Found,
+    RefineCache,
+    _real,
+    refine,
+    refine_interval,
+)
 from servoelastic.stability.sign_changes import SignChange, sign_changes
 from servoelastic.stability.structural import Deflation, deflate_structural, zero_tolerance
 from servoelastic.stability.sweep import RootSweep, mode_name
 from servoelastic.vehicle import FloatArray
-
-#: Refinement tolerance on the critical dynamic pressure, relative (the issue asks 1e-6).
-QBAR_RTOL = 1e-10
 
 
 @dataclass(frozen=True)
@@ -84,152 +90,9 @@ class Instability:
         }
 
 
-@dataclass(frozen=True)
-class Crossing:
-    """A refined crossing: kind, dynamic pressure (Pa), the critical root (1/s)."""
-
-    kind: Literal["divergence", "flutter"]
-    dynamic_pressure: float
-    root: complex
-
-
-def refine(
-    deflation: Deflation,
-    q: FloatArray,
-    roots: NDArray[np.complex128],
-    zero_tolerance: FloatArray,
-    change: SignChange,
-) -> Crossing:
-    """Refine one sign change by ``brentq`` on the continued root (see the module notes).
-
-    Used for flutter, and as a fallback for a real-ended change with no exact divergence
-    in its bracket (a real root that turned complex and back between the grid points).
-    """
-    a, b = change.start, change.stop
-    qa, qb = float(q[a]), float(q[b])
-    la, lb = complex(roots[a, change.branch]), complex(roots[b, change.branch])
-    # brentq evaluates both ends again, and its root is one of its evaluations: each
-    # dynamic pressure's eigenproblem is solved once (the same numbers, to the bit)
-    solved: dict[float, complex] = {}
-
-    def continued(qq: float) -> complex:
-        if qq in solved:
-            return solved[qq]
-        t = (qq - qa) / (qb - qa)
-        guess = la + t * (lb - la)
-        values = np.linalg.eigvals(deflation.A0 + qq * deflation.A1)
-        solved[qq] = complex(values[np.argmin(np.abs(values - guess))])
-        return solved[qq]
-
-    fa, fb = continued(qa).real, continued(qb).real
-    if fa == 0.0:
-        qc = qa
-    elif fb == 0.0:
-        qc = qb
-    elif np.sign(fa) == np.sign(fb):
-        # the branch left the neutral band at q_a without crossing strictly inside
-        qc = qa
-    else:
-        qc = float(brentq(lambda x: continued(x).real, qa, qb, xtol=1e-300, rtol=QBAR_RTOL))
-    root = continued(qc)
-    tol = float(np.interp(qc, q, zero_tolerance))
-    if abs(root.imag) <= tol:
-        return Crossing("divergence", qc, complex(root.real, 0.0))
-    return Crossing("flutter", qc, root)
-
-
-def _secant_zero(la: float, lb: float, qa: float, qb: float) -> float:
-    """Where the straight line through ``(qa, la)``, ``(qb, lb)`` is zero (Pa)."""
-    span = lb - la
-    return qa - la * (qb - qa) / span if span != 0.0 else 0.5 * (qa + qb)
-
-
-def refine_interval(
-    deflation: Deflation,
-    q: FloatArray,
-    roots: NDArray[np.complex128],
-    zero_tolerance: FloatArray,
-    skip: NDArray[np.bool_],
-    changes: list[SignChange],
-    exact: tuple[np.ndarray, np.ndarray],
-) -> list[Found]:
-    """Every crossing in one grid interval (all ``changes`` share its ``start, stop``).
-
-    Divergence (branches real at both ends): every exact root of ``det(A0 + qbar A1) = 0``
-    in the interval (:func:`.real_crossings.roots_in`, from ``exact`` =
-    :func:`.real_crossings.pencil_roots` of the deflated pencil), each once, classified
-    onset/recovery by the slope of its root through zero. Each is named after the
-    sign-changing branch of the same direction whose secant zero is nearest (Hungarian
-    assignment, so two divergences in one interval get two branches); a root with no such
-    branch left (a real root out and back inside the interval) after the nearest real
-    branch. A defective root (direction undefined) is kept only where it matches a sign
-    change, with that change's direction. Flutter: :func:`refine` per branch.
-    """
-    a, b = changes[0].start, changes[0].stop
-    qa, qb = float(q[a]), float(q[b])
-    real = _real(roots[[a, b]], zero_tolerance[[a, b]])
-    real_ended = real[0] & real[1] & ~skip
-    divergent = [c for c in changes if real_ended[c.branch]]
-    out = [
-        Found(c.branch, qa, qb, c.onset, refine(deflation, q, roots, zero_tolerance, c))
-        for c in changes
-        if not real_ended[c.branch]
-    ]
-    scale = float(np.max(np.abs(roots[a]), initial=0.0))
-    found = roots_in(*exact, qa, qb, scale) if divergent else []
-    if not found:
-        out += [
-            Found(c.branch, qa, qb, c.onset, refine(deflation, q, roots, zero_tolerance, c))
-            for c in divergent
-        ]
-        return out
-
-    def estimate(j: int) -> float:
-        return _secant_zero(float(roots[a, j].real), float(roots[b, j].real), qa, qb)
-
-    width = qb - qa
-    cost = np.array(
-        [
-            [
-                abs(estimate(c.branch) - r.dynamic_pressure) / width
-                + (0.0 if r.onset is None or r.onset == c.onset else 1e3)
-                for c in divergent
-            ]
-            for r in found
-        ]
-    )
-    rows, cols = linear_sum_assignment(cost)
-    matched = dict(zip(rows.tolist(), cols.tolist(), strict=True))
-    others = [int(k) for k in np.flatnonzero(real_ended)]
-    for i, r in enumerate(found):
-        crossing = Crossing("divergence", r.dynamic_pressure, 0j)
-        if i in matched and cost[i, matched[i]] < 1e3:
-            c = divergent[matched[i]]
-            out.append(Found(c.branch, qa, qb, c.onset if r.onset is None else r.onset, crossing))
-        elif r.onset is not None:
-            j = int(others[np.argmin([abs(estimate(k) - r.dynamic_pressure) for k in others])])
-            out.append(Found(j, qa, qb, r.onset, crossing))
-    return out
-
-
 #: Points of the local sweep that resolves an interval where roots turn between real and
 #: complex (see :func:`resolved_crossings`).
 SUB_POINTS = 33
-
-
-@dataclass(frozen=True)
-class Found:
-    """A refined crossing of one branch, with the bracket it was found in (Pa)."""
-
-    branch: int
-    lower: float
-    upper: float
-    onset: bool
-    crossing: Crossing
-
-
-def _real(roots: np.ndarray, tol: np.ndarray) -> np.ndarray:
-    return np.asarray(np.abs(roots.imag) <= tol[..., None])
 
 
 def resolved_crossings(
@@ -239,6 +102,7 @@ def resolved_crossings(
     zero_tolerance: FloatArray,
     skip: NDArray[np.bool_],
     onsets_only: bool = False,
+    cache: RefineCache | None = None,
 ) -> Iterator[list[Found]]:
     """Refined crossings, one list per bracketing interval, by ascending interval start.
 
@@ -251,24 +115,35 @@ def resolved_crossings(
     start) and every sign change found there is refined instead. A divergence already
     reported from an earlier, overlapping interval (brackets widen across neutral points)
     is not reported again. ``onsets_only`` drops recoveries outside such intervals (gain
-    studies).
+    studies). ``cache``: the refinements of this pencil on this grid's prefixes so far,
+    reused and added to (:class:`.refinement.RefineCache`).
     """
     changes = sign_changes(roots, zero_tolerance, skip)
     intervals: dict[tuple[int, int], list[SignChange]] = {}
     for change in changes:
         intervals.setdefault((change.start, change.stop), []).append(change)
     real = _real(roots, zero_tolerance)
-    exact = pencil_roots(deflation.A0, deflation.A1)
+    if cache is None:
+        exact = pencil_roots(deflation.A0, deflation.A1)
+    else:
+        if cache.exact is None:
+            cache.exact = pencil_roots(deflation.A0, deflation.A1)
+        exact = cache.exact
     reported: list[tuple[float, bool]] = []
     for (a, b), group in sorted(intervals.items()):
         mixed = bool(np.any((real[a] != real[b]) & ~skip))
-        if mixed:
+        if mixed and cache is not None:
+            key = (a, b, roots[a].tobytes(), skip.tobytes())
+            if key not in cache.resolved:
+                cache.resolved[key] = _resolve(deflation, q, roots, skip, a, b, exact)
+            found = cache.resolved[key]
+        elif mixed:
             found = _resolve(deflation, q, roots, skip, a, b, exact)
         else:
             kept = [c for c in group if c.onset or not onsets_only]
             if not kept:
                 continue
-            found = refine_interval(deflation, q, roots, zero_tolerance, skip, kept, exact)
+            found = refine_interval(deflation, q, roots, zero_tolerance, skip, kept, exact, cache)
             if onsets_only:
                 found = [f for f in found if f.onset]
         new = [f for f in found if not _seen(f, reported, float(q[b] - q[a]))]

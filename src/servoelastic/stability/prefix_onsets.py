@@ -32,6 +32,7 @@ import scipy.linalg
 from numpy.typing import NDArray
 
 from servoelastic.stability.crossings import Crossing, resolved_crossings
+from servoelastic.stability.refinement import RefineCache
 from servoelastic.stability.sign_changes import _sides
 from servoelastic.stability.structural import Deflation
 from servoelastic.stability.sweep import with_structural
@@ -55,12 +56,15 @@ def lowest_onsets(
     roots: NDArray[np.complex128],
     tol: FloatArray,
     structural: NDArray[np.bool_],
+    cache: RefineCache | None = None,
 ) -> Onsets:
     """The lowest flutter onset and lowest divergence onset, refining as few brackets as
     possible: candidates in order of their bracket start, stopping once a refined value of
-    each kind lies below every remaining bracket."""
+    each kind lies below every remaining bracket. ``cache``: the brackets of this pencil
+    already refined on a prefix of ``q`` (:class:`.refinement.RefineCache`), reused."""
     best: dict[str, Crossing] = {}
-    for group in resolved_crossings(deflation, q, roots, tol, structural, onsets_only=True):
+    groups = resolved_crossings(deflation, q, roots, tol, structural, onsets_only=True, cache=cache)
+    for group in groups:
         if not group:
             continue
         if all(k in best and best[k].dynamic_pressure <= group[0].lower for k in _KINDS):
@@ -147,6 +151,8 @@ def prefix_onsets(
     found: list[Onsets | None] = [None] * len(block)
     last: list[tuple[float, bool] | None] = [None] * len(block)
     candidates = [divergence_candidates(d, float(q[-1])) for d in block]
+    # each pencil's prefixes share their refined brackets (the same numbers, once each)
+    caches = [RefineCache() for _ in block]
     pieces: list[NDArray[np.complex128]] = []
     for piece, _, _ in tracked_pieces(solve, q.size, step):
         pieces.append(piece)
@@ -157,14 +163,14 @@ def prefix_onsets(
                 continue
             roots, structural, tol = with_structural(moving[i], deflation.n_structural)
             if stop == q.size:
-                found[i] = lowest_onsets(deflation, q, roots, tol, structural)
+                found[i] = lowest_onsets(deflation, q, roots, tol, structural, caches[i])
                 continue
             if np.any(structural[: roots.shape[1] - deflation.n_structural]):
                 continue  # a moving branch neutral throughout: its flag may change
             bound = unseen_start(roots, tol, structural)
             if not worth_refining(q, bound, candidates[i], last[i]):
                 continue
-            onsets = lowest_onsets(deflation, q[:stop], roots, tol, structural)
+            onsets = lowest_onsets(deflation, q[:stop], roots, tol, structural, caches[i])
             if settled(onsets, q, bound, candidates[i], True):
                 found[i] = onsets
             divergence = onsets[1]
