@@ -40,13 +40,12 @@ from __future__ import annotations
 import argparse
 import os
 import time
-from collections.abc import Callable
 from dataclasses import replace
 
 import numpy as np
 from threadpoolctl import threadpool_limits
 
-from bench_result import emit
+from bench_result import cpu, emit
 from servoelastic.analysis.fins import fin_channel_model, isolated_fin_flutter
 from servoelastic.fins.aero import fin_aero
 from servoelastic.fins.flutter import fin_flutter_model
@@ -61,16 +60,6 @@ TAIL = FinGeometry(0.42, 0.19, 0.36, 0.23)
 GRID = np.linspace(0.0, 6.0e5, 401)
 MACH, SPEED = 4.7, 1400.0
 SUB_MACH, SUB_SPEED = 0.5, 170.0
-
-
-def cpu(fn: Callable[[], object], repeats: int) -> float:
-    """Best CPU time (s) of one call of ``fn`` over ``repeats``."""
-    best = float("inf")
-    for _ in range(repeats):
-        start = time.process_time()
-        fn()
-        best = min(best, time.process_time() - start)
-    return best
 
 
 def main() -> None:

@@ -28,23 +28,11 @@ from __future__ import annotations
 
 import argparse
 import os
-import time
-from collections.abc import Callable
 
 import numpy as np
 from threadpoolctl import threadpool_limits
 
-from bench_result import emit
-
-
-def cpu(fn: Callable[[], object], repeats: int) -> float:
-    """Best CPU time (s) of ``repeats`` calls of ``fn``."""
-    best = float("inf")
-    for _ in range(repeats):
-        start = time.process_time()
-        fn()
-        best = min(best, time.process_time() - start)
-    return best
+from bench_result import cpu, emit
 
 
 def spinning_case(roll_rate: float = 20.0):  # type: ignore[no-untyped-def]
