@@ -114,12 +114,10 @@ def unclear_steps(tracked: np.ndarray, j: int) -> np.ndarray:
     root of the next point, or from its new root to some other root of the last point."""
     if tracked.shape[1] < 2:
         return np.zeros(0, dtype=np.intp)
-    old, new = tracked[:-1], tracked[1:]
-    move = np.abs(new[:, j] - old[:, j])
-    others = np.delete(np.arange(tracked.shape[1]), j)
-    ahead = np.min(np.abs(new[:, others] - old[:, j, None]), axis=1)
-    behind = np.min(np.abs(old[:, others] - new[:, j, None]), axis=1)
-    return np.flatnonzero(~(move < CLEAR_RATIO * np.minimum(ahead, behind)))
+    # the rule is :func:`_chain_unclear`'s, on the chain that stays in column j (|x - y|
+    # and |y - x| are the same floats, so these are the distances it measured itself)
+    dist = np.abs(tracked[:-1, :, None] - tracked[1:, None, :])
+    return _chain_unclear(dist, np.full(tracked.shape[0], j, dtype=np.intp))
 
 
 def nearest_chain(
