@@ -57,20 +57,32 @@ STAGES = (
 def wrap(module: str, name: str, totals: dict[str, float]) -> None:
     """Replace ``module.name`` (and every servoelastic module's reference to it) by a
     wrapper adding its CPU time to ``totals[name]``."""
+
+    def timing(original: Callable[..., Any]) -> Callable[..., Any]:
+        @functools.wraps(original)
+        def timed(*args: Any, **kwargs: Any) -> Any:
+            start = time.process_time()
+            try:
+                return original(*args, **kwargs)
+            finally:
+                totals[name] = totals.get(name, 0.0) + time.process_time() - start
+
+        return timed
+
+    replace_everywhere(module, name, timing)
+
+
+def replace_everywhere(
+    module: str, name: str, make: Callable[[Callable[..., Any]], Callable[..., Any]]
+) -> None:
+    """Replace ``module.name`` and every ``servoelastic`` module's reference to it by
+    ``make(original)``."""
     original: Callable[..., Any] = getattr(importlib.import_module(module), name)
-
-    @functools.wraps(original)
-    def timed(*args: Any, **kwargs: Any) -> Any:
-        start = time.process_time()
-        try:
-            return original(*args, **kwargs)
-        finally:
-            totals[name] = totals.get(name, 0.0) + time.process_time() - start
-
+    wrapper = make(original)
     for loaded in list(sys.modules.values()):
         name_of = getattr(loaded, "__name__", "")
         if name_of.startswith("servoelastic") and getattr(loaded, name, None) is original:
-            setattr(loaded, name, timed)
+            setattr(loaded, name, wrapper)
 
 
 def main() -> None:

@@ -1,0 +1,120 @@
+"""Benchmark: how many matrices each stage of one analysis hands to the eigenvalue solvers.
+
+Prints (no assertions, not a test) the number of matrices solved by ``np.linalg.eig``
+(with eigenvectors) and by ``np.linalg.eigvals`` (without) in one ``run_pipeline`` of the
+bundled example, or with ``--fin-plate`` of ``benchmarks/bench_fins.py``'s case (the
+8-mode G10 plate coupled), after one warm-up run; a stacked call of shape (..., n, n)
+counts every matrix of the stack. Each solve is put down to the innermost of the stages
+below that is running (``run_channel``'s own sweep is "analyse_channel"; a call outside
+them all is "other"), so the fin set's own envelope is counted apart from the body
+channels' envelope around it. With ``--set K=V`` a case override (``flight.roll_rate=20``:
+the spinning case). With ``--distinct`` each stage's count of distinct matrices too (by
+their bytes: a matrix solved again is a repeat). Then the CPU time of one solve with and
+without eigenvectors of a real 31 x 31 matrix (the coupled fin case's deflated pitch
+channel size; a seeded random stack of 401, one BLAS thread, best of three).
+docs/performance.md quotes it ("Envelope and sweeps, third pass"; "Item 2: the margins,
+third pass").
+
+Run: ``python benchmarks/bench_eig_counts.py [--fin-plate] [--distinct] [--set K=V ...]``
+"""
+
+from __future__ import annotations
+
+import argparse
+import functools
+import time
+from collections import Counter
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+from threadpoolctl import threadpool_limits
+
+from bench_stages import _fin_plate, replace_everywhere
+
+STAGES = (
+    ("servoelastic.flight.envelope_fins", "fin_envelope_crossings"),
+    ("servoelastic.flight.envelope", "envelope_analysis"),
+    ("servoelastic.stability.gain_study", "gain_study"),
+    ("servoelastic.stability.convergence", "mode_convergence"),
+    ("servoelastic.margins.study", "margin_study"),
+    ("servoelastic.stability.analysis", "analyse_channel"),
+)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--fin-plate", action="store_true")
+    parser.add_argument("--distinct", action="store_true")
+    parser.add_argument("--set", dest="sets", action="append", default=[])
+    args = parser.parse_args()
+
+    from servoelastic.case.load import load_case
+    from servoelastic.job.pipeline import run_pipeline
+
+    vehicle = _fin_plate(-1) if args.fin_plate else load_case(None, args.sets)
+    run_pipeline(vehicle)  # warm-up: imports, caches
+    active: list[str] = []
+    counts: Counter[tuple[str, str]] = Counter()
+    seen: dict[str, set[bytes]] = {}
+
+    def staged(name: str) -> Callable[[Callable[..., Any]], Callable[..., Any]]:
+        def make(original: Callable[..., Any]) -> Callable[..., Any]:
+            @functools.wraps(original)
+            def inside(*a: Any, **k: Any) -> Any:
+                active.append(name)
+                try:
+                    return original(*a, **k)
+                finally:
+                    active.pop()
+
+            return inside
+
+        return make
+
+    def counted(kind: str, original: Callable[..., Any]) -> Callable[..., Any]:
+        @functools.wraps(original)
+        def solve(matrix: Any, *a: Any, **k: Any) -> Any:
+            shape = np.shape(matrix)
+            stage = active[-1] if active else "other"
+            counts[(stage, kind)] += int(np.prod(shape[:-2]))
+            if args.distinct:
+                stack = np.asarray(matrix).reshape(-1, *shape[-2:])
+                seen.setdefault(stage, set()).update(m.tobytes() for m in stack)
+            return original(matrix, *a, **k)
+
+        return solve
+
+    for module, name in STAGES:
+        replace_everywhere(module, name, staged(name))
+    eig, eigvals = np.linalg.eig, np.linalg.eigvals
+    np.linalg.eig = counted("eig", eig)  # type: ignore[assignment]
+    np.linalg.eigvals = counted("eigvals", eigvals)  # type: ignore[assignment]
+    try:
+        with threadpool_limits(1):
+            run_pipeline(vehicle)
+    finally:
+        np.linalg.eig, np.linalg.eigvals = eig, eigvals  # type: ignore[assignment]
+    case = "coupled fin plate" if args.fin_plate else "bundled example"
+    print(f"matrices solved in one run_pipeline ({case}{''.join(' ' + s for s in args.sets)})")
+    print(f"  {'stage':<24} {'eig':>8} {'eigvals':>8}" + (f" {'distinct':>8}" * args.distinct))
+    for stage in [*(name for _, name in STAGES), "other"]:
+        line = f"  {stage:<24} {counts[(stage, 'eig')]:>8,} {counts[(stage, 'eigvals')]:>8,}"
+        print(line + (f" {len(seen.get(stage, ())):>8,}" if args.distinct else ""))
+    total = {
+        kind: sum(v for (_, k), v in counts.items() if k == kind) for kind in ("eig", "eigvals")
+    }
+    print(f"  {'whole run':<24} {total['eig']:>8,} {total['eigvals']:>8,}")
+    stack = np.random.default_rng(0).standard_normal((401, 31, 31))
+    with threadpool_limits(1):
+        for label, solve in (("eig", eig), ("eigvals", eigvals)):
+            best = float("inf")
+            for _ in range(3):
+                start = time.process_time()
+                solve(stack)
+                best = min(best, time.process_time() - start)
+            print(f"{label} of a 31 x 31 real matrix: {1e3 * best / 401:.2f} ms CPU")
+
+
+if __name__ == "__main__":
+    main()
