@@ -185,3 +185,37 @@ def test_hinged_generalised_masses_include_the_rotor() -> None:
     assert np.diag(mass) == pytest.approx(modes.generalized_mass, rel=1e-9)
     off = mass - np.diag(np.diag(mass))
     assert np.max(np.abs(off)) < 1e-9 * np.max(modes.generalized_mass)
+
+
+def test_coupling_mass_moments_weigh_the_tapered_thickness() -> None:
+    # fins.coupling.coupling_integrals against an independent tensor Gauss rule over the
+    # trapezoid (tests/fin_fixtures.py), the plate's thickness linear from 4 mm at the root
+    # to 2 mm at the tip: mass_moments[:, j] = int rho t(y) w_i (1, x, y)_j dA. A thickness
+    # taken at y * b instead of y / b (b = 0.15 m) is 3.4 to 17 % off.
+    from fin_fixtures import Trapezoid, trapezoid_rule
+    from servoelastic.fins.coupling import coupling_integrals
+
+    modes = fin_modes(GEOMETRY, TAPERED, 4)
+    got = coupling_integrals(modes, TAPERED)
+    x, y, weight = trapezoid_rule(
+        Trapezoid(GEOMETRY.root_chord, GEOMETRY.tip_chord, GEOMETRY.span, GEOMETRY.sweep), 24
+    )
+    w, dwdx, _ = modes.shapes(x, y)
+    t = 0.004 + (0.002 - 0.004) * y / GEOMETRY.span
+    fields = np.vstack([np.ones_like(x), x, y])
+    np.testing.assert_allclose(got.mass_moments, (w * 1850.0 * t * weight) @ fields.T, rtol=1e-9)
+    np.testing.assert_allclose(got.area_moments, (w * weight) @ fields.T, rtol=1e-9)
+    np.testing.assert_allclose(got.slope_moments, (dwdx * weight) @ fields.T, rtol=1e-9, atol=1e-15)
+    area = 0.5 * (GEOMETRY.root_chord + GEOMETRY.tip_chord) * GEOMETRY.span
+    assert got.planform_moments[0] == pytest.approx(area, rel=1e-12)
+
+
+def test_the_span_count_reads_both_chordwise_edges() -> None:
+    # a first bending shape whose sign changes across the span only along the trailing edge
+    # row (xi = 1): the count takes the larger of the two edges, so it is bending-2, not -1
+    points = 9
+    eta = np.linspace(0.0, 1.0, points)
+    grid = np.tile(eta**2, (points, 1))
+    grid[-1] = np.where(eta < 0.5, -eta, eta)  # the trailing edge row changes sign
+    assert mode_kinds(grid.reshape(1, -1), points) == ("bending-2",)
+    assert mode_kinds(np.tile(eta**2, (points, 1)).reshape(1, -1), points) == ("bending-1",)

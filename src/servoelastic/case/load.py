@@ -6,7 +6,6 @@ the field path and the bad value, so the CLI can print it and exit without a tra
 
 from __future__ import annotations
 
-import copy
 import tomllib
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import replace
@@ -81,8 +80,15 @@ def parse_override(text: str) -> tuple[list[str | int], Any]:
 
 
 def apply_overrides(document: dict[str, Any], overrides: Iterable[str]) -> dict[str, Any]:
-    """A copy of ``document`` with each ``dotted.key=value`` override applied."""
-    doc = copy.deepcopy(document)
+    """A copy of ``document`` with each ``dotted.key=value`` override applied.
+
+    ``document`` itself is never changed: the tables and arrays on an override's path are
+    copied (one shallow copy each), the rest is shared with ``document`` (the schema only
+    reads it). A study applies its sample's overrides to the same document once per
+    sample, and a deep copy of the whole case was most of that cost.
+    """
+    doc = dict(document)
+    copied = {id(doc)}  # the containers this call made: written in place
     for text in overrides:
         parts, value = parse_override(text)
         node: Any = doc
@@ -91,11 +97,16 @@ def apply_overrides(document: dict[str, Any], overrides: Iterable[str]) -> dict[
             if isinstance(part, int):
                 if not isinstance(node, list) or part >= len(node):
                     raise CaseError(f"--set {text!r}: {where} does not exist in the case")
-                node = node[part]
-            else:
-                if not isinstance(node, dict):
-                    raise CaseError(f"--set {text!r}: {where} is not a table")
-                node = node.setdefault(part, {})
+            elif not isinstance(node, dict):
+                raise CaseError(f"--set {text!r}: {where} is not a table")
+            elif part not in node:
+                node[part] = {}
+            child = node[part]
+            if isinstance(child, dict | list) and id(child) not in copied:
+                child = dict(child) if isinstance(child, dict) else list(child)
+                copied.add(id(child))
+                node[part] = child
+            node = child
         last = parts[-1]
         if isinstance(last, int):
             if not isinstance(node, list) or last >= len(node):
