@@ -150,3 +150,31 @@ def test_the_caches_are_bounded(monkeypatch: pytest.MonkeyPatch) -> None:
     for k in range(7):
         _draw(CachedTextCanvas, f"label {k}")
     assert 0 < len(agg_text.BITMAPS) <= 3
+
+
+@pytest.mark.parametrize("text", ["Dynamic pressure (kPa)", "two\nlines", "a\nb\nc"])
+@pytest.mark.parametrize("size", [8.0, 10.0, 14.0])
+def test_the_cached_font_heights_are_matplotlibs_own(text: str, size: float) -> None:
+    """``Text._get_layout`` on a renderer with ``_get_font_height_metrics`` (the cache)
+    against matplotlib's own lookup on a plain ``RendererAgg`` (which has none): the same
+    boxes, to the bit, one line or several (where the line gap counts)."""
+    from matplotlib.backends.backend_agg import RendererAgg
+    from matplotlib.font_manager import FontProperties
+
+    assert not hasattr(RendererAgg, "_get_font_height_metrics")
+    figure = Figure(figsize=(3.0, 1.5), dpi=DPI)
+    label = figure.text(0.2, 0.3, text, fontsize=size)
+    plain_renderer = RendererAgg(360, 180, DPI)
+    cached = CachedTextRenderer(360, 180, DPI)
+    ours, theirs = label._get_layout(cached), label._get_layout(plain_renderer)
+    assert ours[0].bounds == theirs[0].bounds
+    assert [(line, wad) for line, wad, _ in ours[1]] == [(line, wad) for line, wad, _ in theirs[1]]
+    np.testing.assert_array_equal(np.asarray(ours[2]), np.asarray(theirs[2]))
+    ascent, descent, gap = agg_text.font_heights(FontProperties(size=size), DPI)
+    assert ascent is not None and descent is not None and gap is not None
+    assert ascent > 0.0 and descent > 0.0 and gap >= 0.0
+    # the cache is keyed by the properties and the resolution: another size, another entry
+    assert cached._get_font_height_metrics(FontProperties(size=size)) == (ascent, descent, gap)
+    assert cached._get_font_height_metrics(FontProperties(size=2 * size))[0] == pytest.approx(
+        2 * ascent
+    )

@@ -37,6 +37,10 @@ BITMAPS: dict[tuple[Any, ...], tuple[np.ndarray, float, float, float]] = {}
 #: ``(string, font properties, dpi, ismath)`` -> ``(width, height, descent)`` in pixels.
 EXTENTS: dict[tuple[Any, ...], tuple[float, float, float]] = {}
 
+#: ``(font properties, dpi)`` -> ``(ascent, descent, line gap)`` in pixels, the font's own
+#: vertical metrics (:meth:`CachedTextRenderer._get_font_height_metrics`).
+FONT_HEIGHTS: dict[tuple[Any, ...], tuple[float | None, float | None, float | None]] = {}
+
 
 def plain(s: str, ismath: bool | str, mtext: Any) -> bool:
     """Whether ``s`` takes the fast path: no mathtext or TeX, and no font features or
@@ -59,9 +63,45 @@ def _remember(cache: dict[tuple[Any, ...], Any], key: tuple[Any, ...], value: An
     return value
 
 
+def font_heights(prop: Any, dpi: float) -> tuple[float | None, float | None, float | None]:
+    """``(ascent, descent, line gap)`` (pixels) of the font of ``prop`` at ``dpi``: the
+    OS/2 table's typographic metrics, else the hhea table's, scaled by the font's units per
+    em, exactly as matplotlib 3.11's ``Text._get_layout`` reads them when its renderer has no
+    ``_get_font_height_metrics``; ``(None, None, None)`` when the font has neither table
+    (``Text`` then measures ``"lp"`` itself)."""
+    from matplotlib.font_manager import fontManager, get_font
+
+    font: Any = get_font(fontManager._find_fonts_by_props(prop))  # the tables: plain dicts
+    for table_name, gap_key, ascent_key, descent_key in (
+        ("OS/2", "sTypoLineGap", "sTypoAscender", "sTypoDescender"),
+        ("hhea", "lineGap", "ascent", "descent"),
+    ):
+        table = font.get_sfnt_table(table_name)
+        if table is None:
+            continue
+        scale = 1 / font.get_sfnt_table("head")["unitsPerEm"] * prop.get_size_in_points() * dpi / 72
+        return table[ascent_key] * scale, -table[descent_key] * scale, table[gap_key] * scale
+    return None, None, None
+
+
 class CachedTextRenderer(RendererAgg):
     """:class:`~matplotlib.backends.backend_agg.RendererAgg` with plain text drawn from
-    :data:`BITMAPS` and measured from :data:`EXTENTS` (see the module's docstring)."""
+    :data:`BITMAPS` and measured from :data:`EXTENTS`, and the fonts' vertical metrics
+    from :data:`FONT_HEIGHTS` (see the module's docstring)."""
+
+    def _get_font_height_metrics(
+        self, prop: Any
+    ) -> tuple[float | None, float | None, float | None]:
+        """The font's ``(ascent, descent, line gap)`` (pixels) that ``Text._get_layout``
+        asks a renderer for where the renderer has this method (matplotlib 3.11; an older
+        one never calls it), cached: matplotlib otherwise finds the font file and reads
+        three of its tables for every text it lays out (about 0.15 ms each, over a
+        thousand layouts a run). The same numbers (:func:`font_heights`)."""
+        found = FONT_HEIGHTS.get((prop, self.dpi))
+        if found is None:
+            # the key must not change with the caller's FontProperties
+            found = _remember(FONT_HEIGHTS, (prop.copy(), self.dpi), font_heights(prop, self.dpi))
+        return found
 
     def lay_out(self, s: str, prop: Any, antialiased: bool) -> tuple[Any, ...]:
         """Lay ``s`` out once (``FT2Font.set_text``, the costly part: about 0.1 ms a
@@ -148,7 +188,9 @@ __all__ = [
     "BITMAPS",
     "CACHE_LIMIT",
     "EXTENTS",
+    "FONT_HEIGHTS",
     "CachedTextCanvas",
     "CachedTextRenderer",
+    "font_heights",
     "plain",
 ]
