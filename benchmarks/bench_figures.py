@@ -278,7 +278,63 @@ def main() -> None:
                 render(job, tmp)
             best_total = min(best_total, time.process_time() - start)
         print(f"\nall {len(jobs)} figures through plot.render.render: {best_total:.3f} s CPU")
+        font_heights(jobs, tmp, render)
         parts(jobs, tmp, render)
+
+
+def font_heights(jobs: list[Any], directory: str, render: Callable[..., str]) -> None:
+    """On trees whose renderer caches the fonts' vertical metrics
+    (``plot.agg_text.CachedTextRenderer._get_font_height_metrics``): its calls in one
+    more pass of every figure, and the CPU of one call from the cache against one of
+    ``agg_text.font_heights`` (matplotlib's own lookup, what each call cost before), so
+    the CPU it saves a pass is their difference times the calls."""
+    try:
+        from servoelastic.plot import agg_text
+    except ImportError:
+        return
+    method = getattr(agg_text.CachedTextRenderer, "_get_font_height_metrics", None)
+    if method is None:
+        return
+    calls = [0]
+
+    def counted(self: Any, prop: Any) -> Any:
+        calls[0] += 1
+        return method(self, prop)
+
+    agg_text.CachedTextRenderer._get_font_height_metrics = counted  # type: ignore[method-assign]
+    try:
+        for job in jobs:
+            render(job, directory)
+    finally:
+        agg_text.CachedTextRenderer._get_font_height_metrics = method  # type: ignore[method-assign]
+    props = [key[0] for key in agg_text.FONT_HEIGHTS]
+    if not props:
+        return
+    renderer = agg_text.CachedTextRenderer(10, 10, render_module_dpi())
+    start = time.process_time()
+    for _ in range(20):
+        for prop in props:
+            agg_text.font_heights(prop, renderer.dpi)
+    lookup = (time.process_time() - start) / (20 * len(props))
+    for prop in props:
+        method(renderer, prop)
+    start = time.process_time()
+    for _ in range(2000):
+        for prop in props:
+            method(renderer, prop)
+    cached = (time.process_time() - start) / (2000 * len(props))
+    print(
+        f"font heights: {calls[0]} lookups a pass ({len(props)} fonts); matplotlib's own "
+        f"{lookup * 1e6:.1f} us each, from the cache {cached * 1e6:.2f} us: "
+        f"{calls[0] * (lookup - cached):.3f} s CPU saved a pass"
+    )
+
+
+def render_module_dpi() -> float:
+    """The figures' resolution (dpi)."""
+    from servoelastic.plot import render as render_module
+
+    return float(render_module.DPI)
 
 
 #: matplotlib functions whose CPU :func:`parts` reports (module, class, method, what).
