@@ -11,11 +11,13 @@ channels' envelope around it. With ``--set K=V`` a case override (``flight.roll_
 the spinning case). With ``--distinct`` each stage's count of distinct matrices too (by
 their bytes: a matrix solved again is a repeat). Then the CPU time of one solve with and
 without eigenvectors of a real 31 x 31 matrix (the coupled fin case's deflated pitch
-channel size; a seeded random stack of 401, one BLAS thread, best of three).
+channel size; a seeded random stack of 401, one BLAS thread, best of three), or of each
+size of ``--sizes N ...`` with its ratio to the first (``--sizes-only``: those alone).
 docs/performance.md quotes it ("Envelope and sweeps, third pass"; "Item 2: the margins,
 third pass").
 
-Run: ``python benchmarks/bench_eig_counts.py [--fin-plate] [--distinct] [--set K=V ...]``
+Run: ``python benchmarks/bench_eig_counts.py [--fin-plate] [--distinct] [--set K=V ...]
+[--sizes N ...] [--sizes-only]``
 """
 
 from __future__ import annotations
@@ -47,7 +49,12 @@ def main() -> None:
     parser.add_argument("--fin-plate", action="store_true")
     parser.add_argument("--distinct", action="store_true")
     parser.add_argument("--set", dest="sets", action="append", default=[])
+    parser.add_argument("--sizes", type=int, nargs="+", default=[31])
+    parser.add_argument("--sizes-only", action="store_true", help="only the solve times of --sizes")
     args = parser.parse_args()
+    if args.sizes_only:
+        solve_times(args.sizes)
+        return
 
     from servoelastic.case.load import load_case
     from servoelastic.job.pipeline import run_pipeline
@@ -105,15 +112,30 @@ def main() -> None:
         kind: sum(v for (_, k), v in counts.items() if k == kind) for kind in ("eig", "eigvals")
     }
     print(f"  {'whole run':<24} {total['eig']:>8,} {total['eigvals']:>8,}")
-    stack = np.random.default_rng(0).standard_normal((401, 31, 31))
+    solve_times(args.sizes)
+
+
+def solve_times(sizes: list[int]) -> None:
+    """CPU of one solve with and without eigenvectors of a real ``n x n`` matrix for each
+    ``n`` of ``sizes`` (a seeded random stack of 401, one BLAS thread, best of three), and
+    each size's ratio to the first."""
+    first: dict[str, float] = {}
     with threadpool_limits(1):
-        for label, solve in (("eig", eig), ("eigvals", eigvals)):
-            best = float("inf")
-            for _ in range(3):
-                start = time.process_time()
-                solve(stack)
-                best = min(best, time.process_time() - start)
-            print(f"{label} of a 31 x 31 real matrix: {1e3 * best / 401:.2f} ms CPU")
+        for n in sizes:
+            stack = np.random.default_rng(0).standard_normal((401, n, n))
+            for label, solve in (("eig", np.linalg.eig), ("eigvals", np.linalg.eigvals)):
+                solve(stack[:8])  # warm: the first call of a solver in the process costs more
+                best = float("inf")
+                for _ in range(3):
+                    start = time.process_time()
+                    solve(stack)
+                    best = min(best, time.process_time() - start)
+                per = best / 401
+                first.setdefault(label, per)
+                print(
+                    f"{label} of a {n} x {n} real matrix: {1e3 * per:.3f} ms CPU "
+                    f"({per / first[label]:.2f} x the {sizes[0]} x {sizes[0]})"
+                )
 
 
 if __name__ == "__main__":

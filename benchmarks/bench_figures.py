@@ -145,6 +145,12 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--example", default=None, help="bundled example name (default: main)")
+    parser.add_argument(
+        "--bounds",
+        action="store_true",
+        help="only the warm pass of every figure as drawn, without ticks, without ticks and "
+        "legends, and with the axes off (what a lighter tick or legend path could save at most)",
+    )
     args = parser.parse_args()
     env = dict(os.environ)
     src = str(Path(__file__).resolve().parents[1] / "src")
@@ -200,6 +206,9 @@ def main() -> None:
 
         vehicle = load_case(bundled_case_path(f"{args.example}.toml"), overrides)
     jobs = figure_jobs(run_pipeline(vehicle))
+    if args.bounds:
+        bounds(jobs, args.repeats)
+        return
 
     with tempfile.TemporaryDirectory() as tmp:
         cold: dict[str, float] = {}
@@ -280,6 +289,66 @@ def main() -> None:
         print(f"\nall {len(jobs)} figures through plot.render.render: {best_total:.3f} s CPU")
         font_heights(jobs, tmp, render)
         parts(jobs, tmp, render)
+
+
+def bounds(jobs: list[Any], repeats: int) -> None:
+    """The CPU (s) of a warm pass of every figure (``plot.render._render_here``, best of
+    ``repeats``) as drawn, then with every axis's ticks removed before the save (major and
+    minor locators ``NullLocator``: no tick marks, labels or grid lines), then without the
+    legends too, then with the axes off as well: what drawing the ticks, and the legends, by
+    a lighter path could save at most (the figures then lack that content)."""
+    import matplotlib.ticker as ticker
+
+    from servoelastic.plot import render as render_module
+    from servoelastic.plot.mpl_import import import_for_drawing
+
+    import_for_drawing()
+    save = render_module.save
+
+    def no_ticks(figure: Any) -> None:
+        for ax in figure.axes:
+            for axis in (ax.xaxis, ax.yaxis):
+                axis.set_major_locator(ticker.NullLocator())
+                axis.set_minor_locator(ticker.NullLocator())
+
+    def no_legends(figure: Any) -> None:
+        for ax in figure.axes:
+            if ax.get_legend() is not None:
+                ax.get_legend().remove()
+        for legend in list(figure.legends):
+            legend.remove()
+
+    def axes_off(figure: Any) -> None:
+        for ax in figure.axes:
+            ax.set_axis_off()
+
+    variants = (
+        ("as drawn", ()),
+        ("without ticks", (no_ticks,)),
+        ("without ticks and legends", (no_ticks, no_legends)),
+        ("and the axes off", (no_ticks, no_legends, axes_off)),
+    )
+    with tempfile.TemporaryDirectory() as tmp:
+        render_module._render_here(jobs, tmp)  # warm: fonts, caches, imports
+        first = None
+        for label, edits in variants:
+
+            def edited(figure: Any, path: Any, edits: Any = edits) -> None:
+                for edit in edits:
+                    edit(figure)
+                save(figure, path)
+
+            render_module.save = edited
+            try:
+                best = float("inf")
+                for _ in range(repeats):
+                    start = time.process_time()
+                    render_module._render_here(jobs, tmp)
+                    best = min(best, time.process_time() - start)
+            finally:
+                render_module.save = save
+            first = best if first is None else first
+            print(f"{len(jobs)} figures {label:28s} {best:6.3f} s CPU ({best / first:.2f})")
 
 
 def font_heights(jobs: list[Any], directory: str, render: Callable[..., str]) -> None:

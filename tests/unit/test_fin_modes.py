@@ -219,3 +219,21 @@ def test_the_span_count_reads_both_chordwise_edges() -> None:
     grid[-1] = np.where(eta < 0.5, -eta, eta)  # the trailing edge row changes sign
     assert mode_kinds(grid.reshape(1, -1), points) == ("bending-2",)
     assert mode_kinds(np.tile(eta**2, (points, 1)).reshape(1, -1), points) == ("bending-1",)
+
+
+def test_the_planform_area_is_the_trapezoids() -> None:
+    assert GEOMETRY.area == pytest.approx(0.5 * (0.25 + 0.1) * 0.15, rel=1e-15)
+
+
+def test_a_hinged_fins_modes_peak_at_plus_one_with_the_rotation() -> None:
+    # fins/modes.py normalises each mode to a largest deflection of +1 over the planform,
+    # the hinge rotation's rigid turn (x_h - x) theta included, as FinModes.shapes gives it
+    modes = fin_modes(GEOMETRY, _hinged(50.0), 4)
+    assert modes.hinge_x is not None and np.max(np.abs(modes.rotation)) > 0.0
+    x, y, _ = modes.quadrature(24)
+    w, _, _ = modes.shapes(x, y)
+    for row in w:
+        k = int(np.argmax(np.abs(row)))
+        assert row[k] > 0.0
+        # the peak lies on an edge: 0.97 to 0.99 at the interior quadrature points
+        assert row[k] == pytest.approx(1.0, abs=0.05)
