@@ -95,7 +95,7 @@ class CachedTextRenderer(RendererAgg):
         """The font's ``(ascent, descent, line gap)`` (pixels) that ``Text._get_layout``
         asks a renderer for where the renderer has this method (matplotlib 3.11; an older
         one never calls it), cached: matplotlib otherwise finds the font file and reads
-        three of its tables for every text it lays out (about 0.15 ms each, over a
+        three of its tables for every text it lays out (about 0.1 ms each, over a
         thousand layouts a run). The same numbers (:func:`font_heights`)."""
         found = FONT_HEIGHTS.get((prop, self.dpi))
         if found is None:
