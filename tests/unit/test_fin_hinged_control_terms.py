@@ -29,7 +29,7 @@ from servoelastic.model.fin_channels import flexible_fins, pitch_fin_terms
 from servoelastic.structure.modes import free_free_modes
 from servoelastic.vehicle.fins import FinPlate
 
-STIFFNESS, ROTOR = 400.0, 3e-3  # N m/rad, kg m^2: the rotation mode among the first four
+STIFFNESS, ROTOR = 400.0, 3e-3  # N m/rad, kg m^2: the rotation mode is the lowest of the six
 
 
 @pytest.fixture(scope="module")

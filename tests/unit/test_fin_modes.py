@@ -191,7 +191,8 @@ def test_coupling_mass_moments_weigh_the_tapered_thickness() -> None:
     # fins.coupling.coupling_integrals against an independent tensor Gauss rule over the
     # trapezoid (tests/fin_fixtures.py), the plate's thickness linear from 4 mm at the root
     # to 2 mm at the tip: mass_moments[:, j] = int rho t(y) w_i (1, x, y)_j dA. A thickness
-    # taken at y * b instead of y / b (b = 0.15 m) is 3.4 to 17 % off.
+    # taken at y * b instead of y / b (b = 0.15 m) moves the entries by 3 to 70 % (54 % of the
+    # largest).
     from fin_fixtures import Trapezoid, trapezoid_rule
     from servoelastic.fins.coupling import coupling_integrals
 
