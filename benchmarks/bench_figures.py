@@ -379,7 +379,9 @@ def font_heights(jobs: list[Any], directory: str, render: Callable[..., str]) ->
     props = [key[0] for key in agg_text.FONT_HEIGHTS]
     if not props:
         return
-    renderer = agg_text.CachedTextRenderer(10, 10, render_module_dpi())
+    from servoelastic.plot.render import DPI
+
+    renderer = agg_text.CachedTextRenderer(10, 10, DPI)
     start = time.process_time()
     for _ in range(20):
         for prop in props:
@@ -397,13 +399,6 @@ def font_heights(jobs: list[Any], directory: str, render: Callable[..., str]) ->
         f"{lookup * 1e6:.1f} us each, from the cache {cached * 1e6:.2f} us: "
         f"{calls[0] * (lookup - cached):.3f} s CPU saved a pass"
     )
-
-
-def render_module_dpi() -> float:
-    """The figures' resolution (dpi)."""
-    from servoelastic.plot import render as render_module
-
-    return float(render_module.DPI)
 
 
 #: matplotlib functions whose CPU :func:`parts` reports (module, class, method, what).

@@ -101,6 +101,7 @@ def apply_overrides(document: dict[str, Any], overrides: Iterable[str]) -> dict[
                 raise CaseError(f"--set {text!r}: {where} is not a table")
             elif part not in node:
                 node[part] = {}
+                copied.add(id(node[part]))  # a new table: this call's own
             child = node[part]
             if isinstance(child, dict | list) and id(child) not in copied:
                 child = dict(child) if isinstance(child, dict) else list(child)
