@@ -13,11 +13,22 @@ their bytes: a matrix solved again is a repeat). Then the CPU time of one solve 
 without eigenvectors of a real 31 x 31 matrix (the coupled fin case's deflated pitch
 channel size; a seeded random stack of 401, one BLAS thread, best of three), or of each
 size of ``--sizes N ...`` with its ratio to the first (``--sizes-only``: those alone).
+
+``--grow N``: what the same run's solves would cost if every channel matrix had ``N`` more
+states (16 for the 8 coupled fin modes of ``--fin-plate``, two states a mode, in pitch and in
+roll alike): each solve of ``np.linalg.eig``/``eigvals`` is recorded by its size, kind and
+dtype; per matrix, the CPU of a seeded random stack of that size and dtype is timed at ``n``
+and at ``n + N`` (one BLAS thread, best of three), and the sum of ``count x (t(n + N) -
+t(n))`` is printed beside the run's own CPU. It is a floor for the coupled run under the
+same algorithms: the rigid run's own eigenproblems at the coupled sizes, before the fin's
+isolated analysis and before any crossing, sweep or fallback the coupled channels add
+(scipy's generalised solves of the exact crossings are not counted, their growth taken as
+nothing). docs/fins.md quotes it ("Cost of the coupled run").
 docs/performance.md quotes it ("Envelope and sweeps, third pass"; "Item 2: the margins,
 third pass").
 
 Run: ``python benchmarks/bench_eig_counts.py [--fin-plate] [--distinct] [--set K=V ...]
-[--sizes N ...] [--sizes-only]``
+[--sizes N ...] [--sizes-only] [--grow N]``
 """
 
 from __future__ import annotations
@@ -51,6 +62,7 @@ def main() -> None:
     parser.add_argument("--set", dest="sets", action="append", default=[])
     parser.add_argument("--sizes", type=int, nargs="+", default=[31])
     parser.add_argument("--sizes-only", action="store_true", help="only the solve times of --sizes")
+    parser.add_argument("--grow", type=int, default=None, help="states added to every matrix")
     args = parser.parse_args()
     if args.sizes_only:
         solve_times(args.sizes)
@@ -64,6 +76,7 @@ def main() -> None:
     active: list[str] = []
     counts: Counter[tuple[str, str]] = Counter()
     seen: dict[str, set[bytes]] = {}
+    sizes: Counter[tuple[str, int, bool]] = Counter()
 
     def staged(name: str) -> Callable[[Callable[..., Any]], Callable[..., Any]]:
         def make(original: Callable[..., Any]) -> Callable[..., Any]:
@@ -85,6 +98,7 @@ def main() -> None:
             shape = np.shape(matrix)
             stage = active[-1] if active else "other"
             counts[(stage, kind)] += int(np.prod(shape[:-2]))
+            sizes[(kind, int(shape[-1]), bool(np.iscomplexobj(matrix)))] += int(np.prod(shape[:-2]))
             if args.distinct:
                 stack = np.asarray(matrix).reshape(-1, *shape[-2:])
                 seen.setdefault(stage, set()).update(m.tobytes() for m in stack)
@@ -99,7 +113,9 @@ def main() -> None:
     np.linalg.eigvals = counted("eigvals", eigvals)  # type: ignore[assignment]
     try:
         with threadpool_limits(1):
+            start = time.process_time()
             run_pipeline(vehicle)
+            run_cpu = time.process_time() - start
     finally:
         np.linalg.eig, np.linalg.eigvals = eig, eigvals  # type: ignore[assignment]
     case = "coupled fin plate" if args.fin_plate else "bundled example"
@@ -112,7 +128,47 @@ def main() -> None:
         kind: sum(v for (_, k), v in counts.items() if k == kind) for kind in ("eig", "eigvals")
     }
     print(f"  {'whole run':<24} {total['eig']:>8,} {total['eigvals']:>8,}")
+    if args.grow is not None:
+        grown(sizes, args.grow, run_cpu)
+        return
     solve_times(args.sizes)
+
+
+def _per_matrix(kind: str, n: int, complex_: bool) -> float:
+    """CPU s of one ``kind`` solve of an ``n x n`` matrix (real or complex), from a seeded
+    random stack of 201, one BLAS thread (the caller's), best of three."""
+    solve = np.linalg.eig if kind == "eig" else np.linalg.eigvals
+    rng = np.random.default_rng(0)
+    stack = rng.standard_normal((201, n, n))
+    if complex_:
+        stack = stack + 1j * rng.standard_normal((201, n, n))
+    solve(stack[:4])  # warm
+    best = float("inf")
+    for _ in range(3):
+        start = time.process_time()
+        solve(stack)
+        best = min(best, time.process_time() - start)
+    return best / 201
+
+
+def grown(sizes: Counter[tuple[str, int, bool]], grow: int, run_cpu: float) -> None:
+    """Print the run's solves by size and what they would cost with ``grow`` more states."""
+    print(f"the run's solves by size, and with {grow} more states each (CPU s, one BLAS thread)")
+    print(f"  {'kind':<8} {'n':>4} {'dtype':<8} {'count':>7} {'at n':>8} {'at n+' + str(grow):>8}")
+    at_n = at_grown = 0.0
+    with threadpool_limits(1):
+        for (kind, n, complex_), count in sorted(sizes.items()):
+            here = count * _per_matrix(kind, n, complex_)
+            there = count * _per_matrix(kind, n + grow, complex_)
+            at_n, at_grown = at_n + here, at_grown + there
+            dtype = "complex" if complex_ else "real"
+            print(f"  {kind:<8} {n:>4} {dtype:<8} {count:>7,} {here:>8.3f} {there:>8.3f}")
+    extra = at_grown - at_n
+    print(
+        f"run CPU {run_cpu:.3f} s; its solves {at_n:.3f} s at their sizes, {at_grown:.3f} s "
+        f"with {grow} more states: the same run's floor {run_cpu + extra:.3f} s CPU, "
+        f"{(run_cpu + extra) / run_cpu:.2f} x the run"
+    )
 
 
 def solve_times(sizes: list[int]) -> None:

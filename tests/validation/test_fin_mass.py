@@ -97,20 +97,33 @@ def test_the_refusal_gives_the_point_mass_to_add_and_it_is_enough() -> None:
     assert any(name.startswith("fin-tail-") for name in models["roll"].state_names)
 
 
-def test_a_spinning_vehicle_with_a_coupled_plate_is_refused_with_the_way_out() -> None:
-    """A spinning vehicle (``flight.roll_rate != 0``) with a coupled plate, now the default:
-    not modelled, refused in one line naming ``plate.coupled = false``; with it the isolated
-    analysis judges the fins and the channels (``pitch_yaw``) build with rigid fins."""
+def test_a_spinning_vehicle_couples_its_plates_after_the_same_mass_check() -> None:
+    """A spinning vehicle (``flight.roll_rate != 0``) with a coupled plate: its channels
+    (``pitch_yaw`` and roll) go through the same mass check, so the 6 mm plates the tables
+    lack are refused in one line with the way out; with the point mass the refusal names,
+    ``pitch_yaw`` carries the fin patterns of both planes (docs/theory.md, "Flexible fins
+    on a spinning vehicle"); with ``coupled = false`` its fins stay rigid."""
     vehicle = with_plate(load_case(None), six_mm())
     assert vehicle.flight is not None
     spinning = replace(vehicle, flight=replace(vehicle.flight, roll_rate=20.0))
     with pytest.raises(CaseError) as caught:
         build_channel_models(spinning, "test")
-    assert "aerodynamics.fin_set[0].plate.coupled = false" in str(caught.value)
+    message = str(caught.value)
+    assert "\n" not in message and "plate.coupled = true: in the " in message
+    assert message.endswith("or set aerodynamics.fin_set[0].plate.coupled = false")
+    radius = 0.075 - 0.009 * 0.02 / 0.26
+    own = plate_inertia(vehicle.aerodynamics.fin_sets[0], radius)  # type: ignore[union-attr]
+    lump = PointMass(own.station, own.mass, own.pitch_inertia, own.roll_inertia)
+    structure = spinning.structure
+    carried = replace(
+        spinning, structure=replace(structure, point_masses=(*structure.point_masses, lump))
+    )
+    names = build_channel_models(carried, "test")["pitch_yaw"].state_names
+    assert "pitch_fin-tail-bending-1" in names and "yaw_fin-tail-bending-1" in names
     loose = with_plate(spinning, six_mm(coupled=False))
     models = build_channel_models(loose, "test")
     assert "pitch_yaw" in models
-    assert not any(n.startswith("fin-") for m in models.values() for n in m.state_names)
+    assert not any("fin-" in n for m in models.values() for n in m.state_names)
 
 
 def test_a_coupled_plate_below_mach_1_2_warns_that_it_joins_by_inertia_only() -> None:

@@ -18,6 +18,7 @@ import numpy as np
 from servoelastic.aero.ranges import SUPERSONIC_MIN_MACH
 
 if TYPE_CHECKING:
+    from servoelastic.analysis.fins import FinSetAnalysis
     from servoelastic.flight.envelope import Envelope
     from servoelastic.flight.trajectory_result import TrajectoryResult
     from servoelastic.vehicle import Vehicle
@@ -76,6 +77,41 @@ def coupled_fin_range_warnings(
     )
 
 
+#: ``(p / omega_1)^2`` above which a coupled plate on a spinning vehicle is warned about: the
+#: centrifugal effects on the plate itself, of that relative order on its ``omega^2``, are not
+#: modelled (docs/theory.md, "Flexible fins on a spinning vehicle").
+SPIN_RATIO_WARNING = 0.01
+
+
+def coupled_fin_spin_warnings(
+    vehicle: Vehicle, fins: tuple[FinSetAnalysis, ...], trajectory: TrajectoryResult | None
+) -> tuple[str, ...]:
+    """One warning per coupled fin set whose first mode is slow against the spin:
+    ``(p / omega_1)^2`` above :data:`SPIN_RATIO_WARNING`, ``p`` the largest roll rate of
+    ``[flight]`` and of the trajectory's analysed points (rad/s), ``omega_1`` the plate's
+    first in-vacuo mode (rad/s)."""
+    rates = [0.0 if vehicle.flight is None else abs(vehicle.flight.roll_rate)]
+    if trajectory is not None and trajectory.points and trajectory.history.roll_rate is not None:
+        rates.append(float(np.max(np.abs(trajectory.column("roll_rate")))))
+    p = max(rates)
+    out = []
+    for item in fins:
+        plate = item.fin_set.plate
+        if p == 0.0 or plate is None or not plate.coupled or not item.modes.frequencies.size:
+            continue
+        first = float(item.modes.frequencies[0])
+        ratio = (p / first) ** 2
+        if ratio > SPIN_RATIO_WARNING:
+            out.append(
+                f"coupled fin set {item.fin_set.name!r} spinning at up to {p:.4g} rad/s: the "
+                "centrifugal effects on the plates themselves (the softening of their "
+                "tangential motion, the stiffening by their radial tension) are not modelled; "
+                f"they are of order (p/omega_1)^2 = {100 * ratio:.3g} % of the first fin "
+                f"mode's omega^2 ({first / (2 * np.pi):.4g} Hz)"
+            )
+    return tuple(out)
+
+
 def _span(low: float, high: float, unit: str) -> str:
     """``"0.9 to 1.1"`` (with ``unit``), or one value when both ends are the same."""
     if f"{low:.4g}" == f"{high:.4g}":
@@ -83,4 +119,4 @@ def _span(low: float, high: float, unit: str) -> str:
     return f"{low:.4g}{unit} to {high:.4g}{unit}"
 
 
-__all__ = ["coupled_fin_range_warnings"]
+__all__ = ["SPIN_RATIO_WARNING", "coupled_fin_range_warnings", "coupled_fin_spin_warnings"]

@@ -194,9 +194,10 @@ def run_pipeline(vehicle: Vehicle, progress: Progress | None = None) -> RunResul
     wind = run_wind(vehicle)
     if wind is not None:
         notes.extend(f"wind loads: {w}" for w in wind.warnings)
-    from servoelastic.job.fin_range import coupled_fin_range_warnings
+    from servoelastic.job.fin_range import coupled_fin_range_warnings, coupled_fin_spin_warnings
 
     fin_range = coupled_fin_range_warnings(vehicle, envelope, trajectory)
+    fin_range += coupled_fin_spin_warnings(vehicle, fins, trajectory)
     notes.extend(fin_range)
     return RunResult(
         vehicle=vehicle,

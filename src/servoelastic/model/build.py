@@ -94,10 +94,11 @@ def _build_pitch_yaw(
     flight: Flight,
     loops: dict[str, ControlLoop],
     broken: str,
+    fins: tuple[FlexibleFin, ...] = (),
 ) -> ChannelModel:
     from servoelastic.model.pitch_yaw import build_pitch_yaw_model
 
-    return build_pitch_yaw_model(modes, aero, flight, loops, broken)
+    return build_pitch_yaw_model(modes, aero, flight, loops, broken, fins=fins)
 
 
 def channel_model(
@@ -144,14 +145,6 @@ def _channel_model(
 
     fins = flexible_fins(vehicle)
     if channel == "pitch_yaw":
-        if fins:
-            raise ValueError(
-                f"flight.roll_rate = {vehicle.flight.roll_rate!r}: flexible fins (fin set "
-                f"{fins[0].name!r} has a coupled plate) on a spinning vehicle are not "
-                "modelled yet: give either the plate or a roll rate, or set "
-                f"aerodynamics.fin_set[{fins[0].index}].plate.coupled = false (the isolated "
-                "fin analysis only)"
-            )
         if vehicle.propulsion is not None:
             raise ValueError(
                 "propulsion: thrust on a spinning vehicle (flight.roll_rate != 0) is not "
@@ -159,7 +152,9 @@ def _channel_model(
             )
         sweep = vehicle.analysis.gain_sweep
         broken = sweep.channel if sweep is not None and sweep.channel == "yaw" else "pitch"
-        return _build_pitch_yaw(modes, aero, vehicle.flight, dict(vehicle.control), broken)
+        return _build_pitch_yaw(
+            modes, aero, vehicle.flight, dict(vehicle.control), broken, fins=fins
+        )
     loop = vehicle.control.get(channel)
     if channel == "roll":
         return build_roll_model(modes, aero, vehicle.flight, loop, fins=fins)

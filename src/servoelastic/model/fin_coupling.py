@@ -160,6 +160,56 @@ def couple_fins(airframe: Airframe, body: BodyRows, fins: tuple[FinTerms, ...]) 
     """
     if not fins:
         return airframe
+    rows = fin_rows(airframe, body, fins)
+    solved = np.asarray(np.linalg.solve(rows.E, np.column_stack(rows.columns())), dtype=float)
+    nx = rows.E.shape[0]
+    return Airframe(
+        channel=airframe.channel,
+        speed=airframe.speed,
+        A0=solved[:, :nx],
+        A1=solved[:, nx : 2 * nx],
+        control=solved[:, 2 * nx],
+        state_names=rows.names,
+        state_labels=rows.labels,
+        sensor_row=None if airframe.sensor_row is None else _pad(airframe.sensor_row, nx),
+        elastic_stiffness=rows.elastic_stiffness,
+        elastic_aero_stiffness=rows.elastic_aero_stiffness,
+        static_control=None if rows.static is None else solved[:, 2 * nx + 1],
+    )
+
+
+@dataclass(frozen=True)
+class FinRows:
+    """A channel's equations with its fins' states, before the mass coupling is solved:
+    ``E x' = (A0 + qbar A1) x + control delta (+ static delta)`` (module notes), each body
+    row divided by its ``D_k mult_k`` and each fin row by its generalised mass, so that a
+    row's terms are accelerations of its own state. :func:`couple_fins` solves it; the
+    spinning channel (:mod:`servoelastic.model.pitch_yaw`) adds its terms to the rows of two
+    planes first. ``offsets[f]`` is the first state of fin ``f`` (its ``eta``; its ``eta'``
+    follow after ``terms[f].count``), ``terms`` the fins' terms as states (their leading
+    modes)."""
+
+    E: FloatArray
+    A0: FloatArray
+    A1: FloatArray
+    control: FloatArray
+    static: FloatArray | None
+    names: tuple[str, ...]
+    labels: tuple[str, ...]
+    terms: tuple[FinTerms, ...]
+    offsets: tuple[int, ...]
+    elastic_stiffness: FloatArray | None
+    elastic_aero_stiffness: FloatArray | None
+
+    def columns(self) -> list[FloatArray]:
+        """``[A0, A1, control]`` and ``static`` when there is one: the right-hand sides
+        :func:`couple_fins` solves ``E`` for."""
+        return [self.A0, self.A1, self.control, *([] if self.static is None else [self.static])]
+
+
+def fin_rows(airframe: Airframe, body: BodyRows, fins: tuple[FinTerms, ...]) -> FinRows:
+    """The channel's rows with the fins' states (:class:`FinRows`), not yet solved; the
+    coupled mass matrix is checked first (:func:`check_mass_coupling`, every mode)."""
     check_mass_coupling(airframe.channel, body, fins)  # every mode: the reduced basis' too
     restrained = fins
     fins = tuple(f.leading() for f in fins)
@@ -173,9 +223,11 @@ def couple_fins(airframe: Airframe, body: BodyRows, fins: tuple[FinTerms, ...]) 
     cols = np.asarray(body.cols)
     row_scale = 1.0 / (body.scale * body.mult)  # body row k: D_k mult_k x'_col = ...
     names, labels = list(airframe.state_names), list(airframe.state_labels)
+    offsets = []
     offset = nb
     for f in fins:
         n = f.count
+        offsets.append(offset)
         ie, ir = slice(offset, offset + n), slice(offset + n, offset + 2 * n)
         A0[ie, ir] = np.eye(n)
         A0[ir, ie] = -np.diag(f.omega**2)
@@ -201,23 +253,19 @@ def couple_fins(airframe: Airframe, body: BodyRows, fins: tuple[FinTerms, ...]) 
         names += fin_names
         labels += fin_labels
         offset += 2 * n
-    solved = np.linalg.solve(
-        E, np.column_stack([A0, A1, control, *([] if static is None else [static])])
-    )
-    sensor = None if airframe.sensor_row is None else _pad(airframe.sensor_row, nx)
     stiffness, aero_stiffness = _restrained(airframe, body, restrained)
-    return Airframe(
-        channel=airframe.channel,
-        speed=airframe.speed,
-        A0=solved[:, :nx],
-        A1=solved[:, nx : 2 * nx],
-        control=solved[:, 2 * nx],
-        state_names=tuple(names),
-        state_labels=tuple(labels),
-        sensor_row=sensor,
+    return FinRows(
+        E=E,
+        A0=A0,
+        A1=A1,
+        control=control,
+        static=static,
+        names=tuple(names),
+        labels=tuple(labels),
+        terms=fins,
+        offsets=tuple(offsets),
         elastic_stiffness=stiffness,
         elastic_aero_stiffness=aero_stiffness,
-        static_control=None if static is None else solved[:, 2 * nx + 1],
     )
 
 
@@ -327,9 +375,11 @@ def _restrained(
 __all__ = [
     "SCHUR_TOLERANCE",
     "BodyRows",
+    "FinRows",
     "FinTerms",
     "IndefiniteFinMass",
     "check_mass_coupling",
     "couple_fins",
+    "fin_rows",
     "fin_state_names",
 ]

@@ -17,11 +17,20 @@ body with three or more fin panels are the same in both planes; Magnus forces an
 are left out. The pitch and yaw loops act in non-rolling axes (a de-spun autopilot: gyro
 rates resolved and fin commands mixed through the measured roll angle), each closed around
 its own plane.
+
+Flexible fins (docs/theory.md, "Flexible fins on a spinning vehicle") join each plane with
+their pitch and yaw patterns, which in these axes are the panels' deflections resolved along
+the non-rolling pitch and yaw directions. A panel's modal coordinate lives in the spinning
+body, so the pattern pair ``c = a + i b`` is seen there as ``c e^(i p t)``: its inertia
+reads ``c'' + 2 i p c' - p^2 c`` and its material and aerodynamic damping, and its own lift
+on the body, act on the rate seen in the spinning body, ``c' + i p c``, as the body modes'
+damping does.
 """
 
 from __future__ import annotations
 
 from dataclasses import replace
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -31,6 +40,10 @@ from servoelastic.model.loop import Airframe, close_loop, open_airframe
 from servoelastic.model.pitch import pitch_airframe
 from servoelastic.structure.modes import ModalResult
 from servoelastic.vehicle import ControlLoop, Flight, FloatArray
+
+if TYPE_CHECKING:
+    from servoelastic.model.fin_channels import FlexibleFin
+    from servoelastic.model.fin_coupling import BodyRows, FinRows
 
 CHANNEL = "pitch_yaw"
 
@@ -73,6 +86,8 @@ def pitch_yaw_airframe(
     aero: AeroResult | None,
     flight: Flight,
     sensor_stations: tuple[float | None, float | None] = (None, None),
+    fins: tuple[FlexibleFin, ...] = (),
+    commanded: tuple[bool, bool] = (False, False),
 ) -> tuple[Airframe, Airframe]:
     """The coupled open airframe, once driven by the pitch inputs and once by the yaw inputs.
 
@@ -84,6 +99,10 @@ def pitch_yaw_airframe(
         Speed (m/s) and ``roll_rate`` (rad/s).
     sensor_stations : (float or None, float or None)
         Pitch and yaw rate-gyro stations, m.
+    fins : tuple of FlexibleFin
+        Flexible fin sets: their pitch and yaw patterns join the planes (module notes).
+    commanded : (bool, bool)
+        Whether the pitch and the yaw loop are closed (a control fin is then commanded).
 
     Returns
     -------
@@ -92,6 +111,8 @@ def pitch_yaw_airframe(
     """
     pitch = pitch_airframe(modes, aero, flight.speed, sensor_stations[0], "pitch")
     yaw = pitch_airframe(modes, aero, flight.speed, sensor_stations[1], "yaw")
+    if fins:
+        return _with_fins(modes, flight, (pitch, yaw), fins, commanded)
     half = pitch.A0.shape[0]
     zero = np.zeros((half, half))
     A0 = np.block([[pitch.A0, zero], [zero, yaw.A0]]) + spin_coupling(modes, flight.roll_rate)
@@ -118,6 +139,140 @@ def pitch_yaw_airframe(
         )
 
     return plane(pitch, 0), plane(yaw, 1)
+
+
+def _with_fins(
+    modes: ModalResult,
+    flight: Flight,
+    planes: tuple[Airframe, Airframe],
+    fins: tuple[FlexibleFin, ...],
+    commanded: tuple[bool, bool],
+) -> tuple[Airframe, Airframe]:
+    """:func:`pitch_yaw_airframe` with flexible fins: each plane's rows with its fin
+    patterns (:func:`~servoelastic.model.fin_coupling.fin_rows`), the spin's terms of the
+    body and of the fins added to them, then the mass coupling of both planes solved."""
+    from servoelastic.model.fin_channels import pitch_body_rows, pitch_fin_terms
+    from servoelastic.model.fin_coupling import fin_rows
+
+    body = pitch_body_rows(modes, flight.speed)
+    rows = [
+        fin_rows(
+            plane,
+            body,
+            tuple(pitch_fin_terms(f, modes, flight.speed, flight.mach, name, closed) for f in fins),
+        )
+        for plane, name, closed in zip(planes, ("pitch", "yaw"), commanded, strict=True)
+    ]
+    half, nb = rows[0].E.shape[0], planes[0].A0.shape[0]
+    E = _block_diag(rows[0].E, rows[1].E)
+    A0 = _block_diag(rows[0].A0, rows[1].A0)
+    A1 = _block_diag(rows[0].A1, rows[1].A1)
+    assert E is not None and A0 is not None and A1 is not None
+    body_states = np.r_[0:nb, half : half + nb]
+    A0[np.ix_(body_states, body_states)] += spin_coupling(modes, flight.roll_rate)
+    _add_fin_spin(A0, A1, rows[0], body, half, flight.roll_rate)
+    n = 2 * half
+    if np.array_equal(rows[0].E, rows[1].E) and _mirrored(A0, half) and _mirrored(A1, half):
+        # solve the pitch plane's rows and mirror them, so that the channel keeps the form
+        # [[X, Y], [-Y, X]] to the bit (its half-size complex solve, docs/spin.md)
+        top = np.asarray(np.linalg.solve(rows[0].E, np.hstack([A0[:half], A1[:half]])), dtype=float)
+        A0s, A1s = _mirror(top[:, :n], half), _mirror(top[:, n:], half)
+    else:  # the planes' rows are built mirrored: only a lost mirror comes here
+        both = np.asarray(np.linalg.solve(E, np.hstack([A0, A1])), dtype=float)
+        A0s, A1s = both[:, :n], both[:, n:]
+
+    def solved_vector(vector: FloatArray | None, index: int) -> FloatArray | None:
+        if vector is None:
+            return None
+        out = np.zeros(n)
+        out[index * half : (index + 1) * half] = np.linalg.solve(rows[index].E, vector)
+        return out
+
+    controls = [solved_vector(r.control, i) for i, r in enumerate(rows)]
+    solved_statics = [solved_vector(r.static, i) for i, r in enumerate(rows)]
+    names = (
+        *rows[0].names[:nb],
+        *(f"pitch_{name}" for name in rows[0].names[nb:]),
+        *(yaw_state_name(name) for name in rows[1].names[:nb]),
+        *(f"yaw_{name}" for name in rows[1].names[nb:]),
+    )
+    labels = (*rows[0].labels, *rows[1].labels)
+    stiffness = _block_diag(rows[0].elastic_stiffness, rows[1].elastic_stiffness)
+    aero_stiffness = _block_diag(rows[0].elastic_aero_stiffness, rows[1].elastic_aero_stiffness)
+    out = []
+    for index, source in enumerate(planes):
+        control = controls[index]
+        assert control is not None
+        sensor = None
+        if source.sensor_row is not None:
+            sensor = _embed(np.concatenate([source.sensor_row, np.zeros(half - nb)]), half, index)
+        out.append(
+            Airframe(
+                channel=CHANNEL,
+                speed=flight.speed,
+                A0=A0s,
+                A1=A1s,
+                control=control,
+                state_names=names,
+                state_labels=labels,
+                sensor_row=sensor,
+                elastic_stiffness=stiffness,
+                elastic_aero_stiffness=aero_stiffness,
+                static_control=solved_statics[index],
+            )
+        )
+    return out[0], out[1]
+
+
+def _mirrored(M: FloatArray, half: int) -> bool:
+    """Whether ``M`` is ``[[X, Y], [-Y, X]]`` in blocks of ``half``, exactly."""
+    return bool(
+        np.array_equal(M[half:, half:], M[:half, :half])
+        and np.array_equal(M[half:, :half], -M[:half, half:])
+    )
+
+
+def _mirror(top: FloatArray, half: int) -> FloatArray:
+    """``[[X, Y], [-Y, X]]`` from its top rows ``[X, Y]``."""
+    out = np.empty((2 * half, 2 * half))
+    out[:half] = top
+    out[half:, :half] = -top[:, half:]
+    out[half:, half:] = top[:, :half]
+    return out
+
+
+def _add_fin_spin(
+    A0: FloatArray, A1: FloatArray, rows: FinRows, body: BodyRows, half: int, roll_rate: float
+) -> None:
+    """Add to the unsolved rows of both planes (pitch states from 0, yaw from ``half``) the
+    spin's terms of each fin pattern pair ``c = a + i b`` (module notes): the inertia
+    ``c'' + 2 i p c' - p^2 c``, the material damping ``2 zeta w (c' + i p c)``, the fin's
+    aerodynamic damping ``Q_c (c' + i p c) / u`` and its lift on the body ``L_c (c' + i p c)``.
+    Rows are accelerations of their own state (:class:`~servoelastic.model.fin_coupling.
+    FinRows`)."""
+    p = float(roll_rate)
+    cols = np.asarray(body.cols)
+    row_scale = 1.0 / (body.scale * body.mult)
+    for f, offset in zip(rows.terms, rows.offsets, strict=True):
+        n = f.count
+        ea, ra = slice(offset, offset + n), slice(offset + n, offset + 2 * n)
+        eb, rb = slice(half + ea.start, half + ea.stop), slice(half + ra.start, half + ra.stop)
+        # a'' = ... + 2 p b' + p^2 a;  b'' = ... - 2 p a' + p^2 b
+        A0[ra, rb] += 2.0 * p * np.eye(n)
+        A0[rb, ra] -= 2.0 * p * np.eye(n)
+        A0[ra, ea] += p**2 * np.eye(n)
+        A0[rb, eb] += p**2 * np.eye(n)
+        # damping on (a' - p b, b' + p a): material, then the fin's own aerodynamics
+        cross = np.diag(2.0 * f.damping_ratio * f.omega * p)
+        A0[ra, eb] += cross
+        A0[rb, ea] -= cross
+        aero = p * f.damping / f.mass[:, None]
+        A1[ra, eb] -= aero
+        A1[rb, ea] += aero
+        # the fin's lift on the body from its own rate
+        lift = p * (f.weight * row_scale)[:, None] * f.lift_rate
+        A1[np.ix_(cols, np.arange(eb.start, eb.stop))] -= lift
+        A1[np.ix_(cols + half, np.arange(ea.start, ea.stop))] += lift
 
 
 def _block_diag(a: FloatArray | None, b: FloatArray | None) -> FloatArray | None:
@@ -152,6 +307,9 @@ def _as_airframe(model: ChannelModel, plane: Airframe) -> Airframe:
         sensor_row=sensor,
         elastic_stiffness=plane.elastic_stiffness,
         elastic_aero_stiffness=plane.elastic_aero_stiffness,
+        static_control=None
+        if plane.static_control is None
+        else np.concatenate([plane.static_control, pad]),
     )
 
 
@@ -161,6 +319,7 @@ def build_pitch_yaw_model(
     flight: Flight,
     loops: dict[str, ControlLoop] | None = None,
     broken: str = "pitch",
+    fins: tuple[FlexibleFin, ...] = (),
 ) -> ChannelModel:
     """The coupled ``pitch_yaw`` channel ``A0 + qbar*A1`` of a spinning vehicle.
 
@@ -177,6 +336,9 @@ def build_pitch_yaw_model(
     broken : str
         The loop whose break the model carries (``model.loop``: margins, gain study); the
         other loop is closed at its own gain inside ``A0``. Falls back to the loop present.
+    fins : tuple of FlexibleFin
+        Flexible fin sets (module notes): their patterns' states follow each plane's body
+        states, named ``pitch_fin-<set>-<kind>`` and ``yaw_fin-<set>-<kind>``.
 
     Returns
     -------
@@ -195,7 +357,8 @@ def build_pitch_yaw_model(
         None if "pitch" not in loops else loops["pitch"].sensor_station,
         None if "yaw" not in loops else loops["yaw"].sensor_station,
     )
-    pitch_plane, yaw_plane = pitch_yaw_airframe(modes, aero, flight, stations)
+    commanded = ("pitch" in loops, "yaw" in loops)
+    pitch_plane, yaw_plane = pitch_yaw_airframe(modes, aero, flight, stations, fins, commanded)
     planes = {"pitch": pitch_plane, "yaw": yaw_plane}
     if not loops:
         return replace(open_airframe(planes["pitch"]), roll_rate=float(flight.roll_rate))
