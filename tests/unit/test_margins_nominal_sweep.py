@@ -106,8 +106,9 @@ SMALL = (
 
 def test_run_channel_solves_the_grid_once_with_the_same_results(monkeypatch):
     """``run_channel`` sweeps the channel from the margin study's eigenpairs: the broken
-    loop's grid is solved once (the other loop's study, a rebuilt model, solves its own),
-    and the run's sweep, crossings and margins are those of the separate solves."""
+    loop's grid is solved once (the other loop, the same loop in the other plane, takes the
+    broken loop's study: tests/validation/test_spin_loop_mirror.py), and the run's sweep,
+    crossings and margins are those of the separate solves."""
     from servoelastic.aero.model import aerodynamics
     from servoelastic.analysis import channel as channel_module
     from servoelastic.case.load import load_case
@@ -148,7 +149,7 @@ def test_run_channel_solves_the_grid_once_with_the_same_results(monkeypatch):
         patch.setattr(nominal_naming.NominalRoots, "on_grid", classmethod(counting))
         patch.setattr(analysis, "sweep_roots", no_sweep)
         shared = run()
-    assert sum(m is model for m in solved) == 1 and len(solved) == 2
+    assert sum(m is model for m in solved) == 1 and len(solved) == 1
     # the separate solves: the sweep by sweep_roots, the eigenpairs by the margin study
     with monkeypatch.context() as patch:
         patch.setattr(channel_module, "_nominal_sweep", lambda *a: (None, None))

@@ -6,9 +6,14 @@ with the nominal eigenpairs solved once (``margins.nominal_naming``); the other 
 now does the same (before, each of its rows swept a 201-point path from 0 Pa of its own:
 docs/performance.md, "A spinning case"). The grid here starts at 10 kPa, so a path from 0 Pa
 is not the sweep's path: the rows must carry the names a study on the sweep grid gives.
+The yaw loop's gain is 1.2 times the pitch loop's here: with the same loop in both planes
+the second study is the first one's mirror image and is not computed
+(tests/validation/test_spin_loop_mirror.py).
 """
 
 from __future__ import annotations
+
+from dataclasses import replace
 
 import numpy as np
 
@@ -31,6 +36,9 @@ def test_both_loops_are_named_on_the_sweep_grid(monkeypatch) -> None:
     from servoelastic.structure.modes import free_free_modes
 
     vehicle = load_case(None, SMALL)
+    control = dict(vehicle.control)
+    control["yaw"] = replace(control["yaw"], gain=1.2 * control["yaw"].gain)
+    vehicle = replace(vehicle, control=control)
     assert vehicle.flight is not None and vehicle.aerodynamics is not None
     grid = vehicle.analysis.dynamic_pressure.values()
     modes = free_free_modes(vehicle.structure, 2, vehicle.analysis.torsion_modes)

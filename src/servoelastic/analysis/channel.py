@@ -150,6 +150,7 @@ def _each_loop_margins(
 ) -> dict[str, MarginStudy]:
     # pitch_yaw: the margins of each loop broken with the other closed (docs/spin.md)
     from servoelastic.margins.study import margin_study
+    from servoelastic.model.fin_channels import flexible_fins
     from servoelastic.model.pitch_yaw import build_pitch_yaw_model
     from servoelastic.stability.sweep import thinned_grid
 
@@ -158,8 +159,15 @@ def _each_loop_margins(
     broken = model.state_names[-1].split("_", 1)[0]  # the broken loop's states come last
     out = {broken: margins}
     for other in loops:
-        if other != broken:
-            rebuilt = build_pitch_yaw_model(modes, aero, vehicle.flight, loops, broken=other)
+        if other != broken and replace(loops[other], channel=broken) == loops[broken]:
+            # the same loop in the other plane: breaking it with the first one closed is
+            # the mirror image of breaking the first (a signed permutation of the states,
+            # docs/spin.md, "What you get"), so its margins are the same numbers
+            out[other] = margins
+        elif other != broken:
+            rebuilt = build_pitch_yaw_model(
+                modes, aero, vehicle.flight, loops, broken=other, fins=flexible_fins(vehicle)
+            )
             # named along the sweep grid as the broken loop's rows are (the nominal eigenpairs
             # solved once for the study, not one 201-point sweep from 0 Pa per row)
             out[other] = margin_study(
