@@ -178,3 +178,33 @@ def test_the_mirrored_solve_is_the_whole_solve(vehicle, monkeypatch) -> None:
     whole = build_pitch_yaw_model(modes, aero, flight, dict(vehicle.control), fins=fins)
     for a, b in ((mirrored.A0, whole.A0), (mirrored.A1, whole.A1)):
         assert np.allclose(a, b, rtol=1e-12, atol=1e-12 * np.abs(b).max())
+
+
+def test_the_other_loops_study_has_the_fin_modes_too(vehicle) -> None:
+    """Loops that differ (the yaw gain 1.2 times the pitch one): the yaw loop's study is
+    computed on its own rebuilt model, which carries the fin modes as the broken loop's
+    does (4 plate modes, 2 bending modes, no gain study, a short grid, to keep it small)."""
+    from servoelastic.analysis.channel import run_channel
+    from servoelastic.model.build import channel_model
+
+    small = with_plate(vehicle, plate(modes=4))
+    control = dict(small.control)
+    control["yaw"] = replace(control["yaw"], gain=1.2 * control["yaw"].gain)
+    small = replace(
+        small,
+        control=control,
+        flight=replace(small.flight, roll_rate=P),
+        analysis=replace(small.analysis, bending_modes=2, gain_sweep=None),
+    )
+    modes = free_free_modes(small.structure, 2, 2)
+    aero = aerodynamics(small.aerodynamics, small.flight, modes.cg_station)
+    model = channel_model(small, modes, aero, "pitch_yaw")
+    grid = np.linspace(1.0e4, 2.0e5, 21)
+    run = run_channel(small, modes, aero, model, grid, gains=None, progress=None)
+    assert run.loop_margins is not None
+    for loop in ("pitch", "yaw"):
+        labels = {
+            m["branch"] for point in run.loop_margins[loop].to_dict()["points"]
+            for m in point["modes"]
+        }  # fmt: skip
+        assert any(label.startswith("fin-tail-") for label in labels), (loop, labels)
