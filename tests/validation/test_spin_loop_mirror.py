@@ -5,10 +5,14 @@ a signed permutation under which the axisymmetric ``pitch_yaw`` channel is uncha
 ``run`` gives the yaw loop the pitch loop's study instead of computing it.
 
 Checked here against the two studies computed (the bundled example at 20 rad/s, the run's
-margin grid and naming grid): every number within 1e-7 relative (measured: 1.5e-8) and
-every row name equal, apart from the gain-margin rows below 1e-3 rad/s. Those (52 to 61 dB,
-at 1e-9 to 1e-7 rad/s) are ``|L(0)|`` at round-off level: round-off puts them in one study
-and not the other, one to five at a time, so they are no part of the symmetry.
+margin grid and naming grid): every number within 1e-6 relative (measured: 1.0e-7, a
+resonance's peak magnitude read off the frequency grid) and every row name equal.
+
+Neither study has a gain-margin row below 1e-3 rad/s. Before the frequency range left out
+the poles in the zero band (``margins.frequency_response.pole_frequencies``), the spinning
+channel's structural zero roots, at 1e-14 1/s, stretched it down to 1e-8 rad/s, where
+``|L|`` is round-off: one to five rows at 52 to 61 dB and 1e-9 to 1e-7 rad/s that
+round-off put in one study and not the other.
 """
 
 from __future__ import annotations
@@ -30,20 +34,6 @@ from servoelastic.structure.modes import free_free_modes
 DC = 1e-3  # rad/s
 
 
-def _comparable(node: object) -> object:
-    """``node`` without its gain-margin rows below :data:`DC`."""
-    if isinstance(node, dict):
-        out = {}
-        for key, value in node.items():
-            if key == "gain_margins":
-                value = [g for g in value if g["frequency_rad_s"] >= DC]
-            out[key] = _comparable(value)
-        return out
-    if isinstance(node, list):
-        return [_comparable(v) for v in node]
-    return node
-
-
 def _same(a: object, b: object, path: str = "") -> None:
     if isinstance(a, dict):
         assert isinstance(b, dict) and a.keys() == b.keys(), path
@@ -54,7 +44,7 @@ def _same(a: object, b: object, path: str = "") -> None:
         for i, (u, v) in enumerate(zip(a, b, strict=True)):
             _same(u, v, f"{path}[{i}]")
     elif isinstance(a, float) and isinstance(b, float):
-        assert a == pytest.approx(b, rel=1e-7, abs=1e-9, nan_ok=True), path
+        assert a == pytest.approx(b, rel=1e-6, abs=1e-9, nan_ok=True), path
     else:
         assert a == b, path
 
@@ -77,12 +67,10 @@ def test_the_yaw_loops_study_is_the_pitch_loops() -> None:
             vehicle.requirements,
             naming_grid=thinned_grid(grid, NAMING_POINTS),
         ).to_dict()
-    _same(_comparable(studies["pitch"]), _comparable(studies["yaw"]))
-    dc = [
-        g for point in studies["pitch"]["points"] for g in point["gain_margins"]
-        if g["frequency_rad_s"] < DC
-    ]  # fmt: skip
-    assert all(g["db"] > 50.0 for g in dc)  # the rows set aside are the round-off ones
+    _same(studies["pitch"], studies["yaw"])
+    for study in studies.values():
+        rows = [g for point in study["points"] for g in point["gain_margins"]]
+        assert rows and min(g["frequency_rad_s"] for g in rows) > DC
     assert build_channel_models(vehicle, "test")["pitch_yaw"].channel == "pitch_yaw"
 
 

@@ -40,6 +40,7 @@ import scipy.linalg
 from scipy.linalg import lapack
 
 from servoelastic.model.channel import ChannelModel
+from servoelastic.stability.structural import zero_tolerance
 from servoelastic.vehicle import FloatArray
 
 ComplexArray = np.ndarray
@@ -261,10 +262,13 @@ class FrequencyResponse:
 
 def pole_frequencies(A: FloatArray, poles: ComplexArray | None = None) -> FloatArray:
     """Frequencies (rad/s) a grid must resolve: ``|Im|`` of oscillatory poles, ``|p|`` of real
-    (``poles``: ``A``'s eigenvalues if already computed)."""
+    (``poles``: ``A``'s eigenvalues if already computed); none of a pole in the zero band
+    (:func:`~servoelastic.stability.structural.zero_tolerance`: a structural zero at
+    round-off, docs/margins.md)."""
     poles = np.linalg.eigvals(A) if poles is None else poles
     freq = np.where(np.abs(poles.imag) > 1e-9 * np.abs(poles), np.abs(poles.imag), np.abs(poles))
-    return np.asarray(freq[freq > 0.0], dtype=float)
+    zero = zero_tolerance(np.asarray(poles)[None, :])[0] if poles.size else 0.0
+    return np.asarray(freq[(freq > 0.0) & (np.abs(poles) > zero)], dtype=float)
 
 
 def default_frequency_range(
