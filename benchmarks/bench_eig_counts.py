@@ -134,21 +134,22 @@ def main() -> None:
     solve_times(args.sizes)
 
 
-def _per_matrix(kind: str, n: int, complex_: bool) -> float:
+def _per_matrix(kind: str, n: int, complex_: bool, count: int = 201, warm: int = 4) -> float:
     """CPU s of one ``kind`` solve of an ``n x n`` matrix (real or complex), from a seeded
-    random stack of 201, one BLAS thread (the caller's), best of three."""
+    random stack of ``count``, one BLAS thread (the caller's), best of three, after a solve
+    of its first ``warm`` (the first call of a solver in the process costs more)."""
     solve = np.linalg.eig if kind == "eig" else np.linalg.eigvals
     rng = np.random.default_rng(0)
-    stack = rng.standard_normal((201, n, n))
+    stack = rng.standard_normal((count, n, n))
     if complex_:
-        stack = stack + 1j * rng.standard_normal((201, n, n))
-    solve(stack[:4])  # warm
+        stack = stack + 1j * rng.standard_normal((count, n, n))
+    solve(stack[:warm])
     best = float("inf")
     for _ in range(3):
         start = time.process_time()
         solve(stack)
         best = min(best, time.process_time() - start)
-    return best / 201
+    return best / count
 
 
 def grown(sizes: Counter[tuple[str, int, bool]], grow: int, run_cpu: float) -> None:
@@ -178,15 +179,8 @@ def solve_times(sizes: list[int]) -> None:
     first: dict[str, float] = {}
     with threadpool_limits(1):
         for n in sizes:
-            stack = np.random.default_rng(0).standard_normal((401, n, n))
-            for label, solve in (("eig", np.linalg.eig), ("eigvals", np.linalg.eigvals)):
-                solve(stack[:8])  # warm: the first call of a solver in the process costs more
-                best = float("inf")
-                for _ in range(3):
-                    start = time.process_time()
-                    solve(stack)
-                    best = min(best, time.process_time() - start)
-                per = best / 401
+            for label in ("eig", "eigvals"):
+                per = _per_matrix(label, n, False, count=401, warm=8)
                 first.setdefault(label, per)
                 print(
                     f"{label} of a {n} x {n} real matrix: {1e3 * per:.3f} ms CPU "

@@ -98,6 +98,18 @@ def with_plate(vehicle: Vehicle, fin_plate: FinPlate | None) -> Vehicle:
     return replace(vehicle, aerodynamics=replace(aero, fin_sets=sets))
 
 
+def heavy_rigid_modes(vehicle: Vehicle):
+    """``vehicle``'s rigid body (no bending or torsion modes), its mass, pitch and roll
+    inertia times 1e6: the fin's reaction moves it by 1e-6 of the fin's own motion."""
+    modes = free_free_modes(vehicle.structure, 0, 0)
+    return replace(
+        modes,
+        mass=modes.mass * 1e6,
+        pitch_inertia=modes.pitch_inertia * 1e6,
+        roll_inertia=modes.roll_inertia * 1e6,
+    )
+
+
 @pytest.fixture(scope="module")
 def example() -> Vehicle:
     """The bundled example whose structure carries the 3.2 mm plates (no plate on it)."""
@@ -200,13 +212,7 @@ def test_a_heavy_rigid_body_without_aerodynamics_holds_the_fin_like_a_clamp(exam
     4) and the roll pattern's (4) scale both sides of the fin's equations alike."""
     vehicle = with_plate(example, plate())
     (fin,) = flexible_fins(vehicle)
-    modes = free_free_modes(example.structure, 0, 0)
-    heavy = replace(
-        modes,
-        mass=modes.mass * 1e6,
-        pitch_inertia=modes.pitch_inertia * 1e6,
-        roll_inertia=modes.roll_inertia * 1e6,
-    )
+    heavy = heavy_rigid_modes(example)
     flight = example.flight
     isolated = fin_channel_model(
         fin_flutter_model("tail", fin.integrals.modes, flight.mach, flight.speed)

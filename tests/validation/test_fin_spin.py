@@ -26,7 +26,7 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
-from test_fin_coupled import carrying, plate, with_plate
+from test_fin_coupled import carrying, heavy_rigid_modes, plate, with_plate
 
 from servoelastic.aero.model import aerodynamics
 from servoelastic.analysis.fins import fin_channel_model
@@ -47,16 +47,6 @@ def vehicle():
     return with_plate(carrying(load_case(None), plate()), plate())
 
 
-def _heavy(vehicle):
-    modes = free_free_modes(vehicle.structure, 0, 0)
-    return replace(
-        modes,
-        mass=modes.mass * 1e6,
-        pitch_inertia=modes.pitch_inertia * 1e6,
-        roll_inertia=modes.roll_inertia * 1e6,
-    )
-
-
 def test_on_a_heavy_body_the_fin_roots_are_the_isolated_fins_seen_from_non_rolling_axes(
     vehicle,
 ) -> None:
@@ -65,7 +55,7 @@ def test_on_a_heavy_body_the_fin_roots_are_the_isolated_fins_seen_from_non_rolli
     isolated = fin_channel_model(
         fin_flutter_model("tail", fin.integrals.modes, flight.mach, flight.speed)
     )
-    model = build_pitch_yaw_model(_heavy(vehicle), None, flight, fins=(fin,))
+    model = build_pitch_yaw_model(heavy_rigid_modes(vehicle), None, flight, fins=(fin,))
     for qbar in (0.0, 1.0e5):
         own = np.linalg.eigvals(isolated.state_matrix(qbar))
         expected = np.concatenate([own - 1j * P, own + 1j * P])
@@ -79,7 +69,7 @@ def test_on_a_heavy_body_the_fin_roots_are_the_isolated_fins_seen_from_non_rolli
 def test_the_fin_root_at_w1_plus_p_is_the_forward_whirl(vehicle) -> None:
     (fin,) = flexible_fins(vehicle)
     flight = replace(vehicle.flight, roll_rate=P)
-    model = build_pitch_yaw_model(_heavy(vehicle), None, flight, fins=(fin,))
+    model = build_pitch_yaw_model(heavy_rigid_modes(vehicle), None, flight, fins=(fin,))
     w1 = float(fin.integrals.modes.frequencies[0])
     values, vectors = np.linalg.eig(model.state_matrix(0.0))
     k = int(np.argmin(np.abs(values.imag - (w1 + P))))

@@ -119,26 +119,49 @@ def pitch_yaw_airframe(
     A1 = np.block([[pitch.A1, zero], [zero, yaw.A1]])
     names = (*pitch.state_names, *(yaw_state_name(n) for n in yaw.state_names))
     labels = (*pitch.state_labels, *yaw.state_labels)
-    stiffness = _block_diag(pitch.elastic_stiffness, yaw.elastic_stiffness)
-    aero_stiffness = _block_diag(pitch.elastic_aero_stiffness, yaw.elastic_aero_stiffness)
+    planes = (pitch, yaw)
+    return _plane_airframes(
+        flight.speed,
+        (A0, A1),
+        (names, labels),
+        (_block_diag(pitch.elastic_stiffness, yaw.elastic_stiffness),
+         _block_diag(pitch.elastic_aero_stiffness, yaw.elastic_aero_stiffness)),
+        [_embed(source.control, half, i) for i, source in enumerate(planes)],
+        [_embed(source.sensor_row, half, i) for i, source in enumerate(planes)],
+    )  # fmt: skip
 
-    def plane(source: Airframe, index: int) -> Airframe:
-        control = _embed(source.control, half, index)
+
+def _plane_airframes(
+    speed: float,
+    matrices: tuple[FloatArray, FloatArray],
+    names: tuple[tuple[str, ...], tuple[str, ...]],
+    restrained: tuple[FloatArray | None, FloatArray | None],
+    controls: list[FloatArray | None],
+    sensors: list[FloatArray | None],
+    statics: tuple[FloatArray | None, FloatArray | None] = (None, None),
+) -> tuple[Airframe, Airframe]:
+    """The coupled channel's airframe driven by the pitch inputs and by the yaw inputs: the
+    same ``matrices`` (``A0``, ``A1``), state ``names`` and labels and ``restrained``
+    problem, each plane's own control, sensor and static control vectors."""
+    out = []
+    for control, sensor, static in zip(controls, sensors, statics, strict=True):
         assert control is not None
-        return Airframe(
-            channel=CHANNEL,
-            speed=flight.speed,
-            A0=A0,
-            A1=A1,
-            control=control,
-            state_names=names,
-            state_labels=labels,
-            sensor_row=_embed(source.sensor_row, half, index),
-            elastic_stiffness=stiffness,
-            elastic_aero_stiffness=aero_stiffness,
+        out.append(
+            Airframe(
+                channel=CHANNEL,
+                speed=speed,
+                A0=matrices[0],
+                A1=matrices[1],
+                control=control,
+                state_names=names[0],
+                state_labels=names[1],
+                sensor_row=sensor,
+                elastic_stiffness=restrained[0],
+                elastic_aero_stiffness=restrained[1],
+                static_control=static,
+            )
         )
-
-    return plane(pitch, 0), plane(yaw, 1)
+    return out[0], out[1]
 
 
 def _with_fins(
@@ -164,10 +187,9 @@ def _with_fins(
         for plane, name, closed in zip(planes, ("pitch", "yaw"), commanded, strict=True)
     ]
     half, nb = rows[0].E.shape[0], planes[0].A0.shape[0]
-    E = _block_diag(rows[0].E, rows[1].E)
     A0 = _block_diag(rows[0].A0, rows[1].A0)
     A1 = _block_diag(rows[0].A1, rows[1].A1)
-    assert E is not None and A0 is not None and A1 is not None
+    assert A0 is not None and A1 is not None
     body_states = np.r_[0:nb, half : half + nb]
     A0[np.ix_(body_states, body_states)] += spin_coupling(modes, flight.roll_rate)
     _add_fin_spin(A0, A1, rows[0], body, half, flight.roll_rate)
@@ -178,6 +200,8 @@ def _with_fins(
         top = np.asarray(np.linalg.solve(rows[0].E, np.hstack([A0[:half], A1[:half]])), dtype=float)
         A0s, A1s = _mirror(top[:, :n], half), _mirror(top[:, n:], half)
     else:  # the planes' rows are built mirrored: only a lost mirror comes here
+        E = _block_diag(rows[0].E, rows[1].E)
+        assert E is not None
         both = np.asarray(np.linalg.solve(E, np.hstack([A0, A1])), dtype=float)
         A0s, A1s = both[:, :n], both[:, n:]
 
@@ -196,32 +220,22 @@ def _with_fins(
         *(yaw_state_name(name) for name in rows[1].names[:nb]),
         *(f"yaw_{name}" for name in rows[1].names[nb:]),
     )
-    labels = (*rows[0].labels, *rows[1].labels)
-    stiffness = _block_diag(rows[0].elastic_stiffness, rows[1].elastic_stiffness)
-    aero_stiffness = _block_diag(rows[0].elastic_aero_stiffness, rows[1].elastic_aero_stiffness)
-    out = []
-    for index, source in enumerate(planes):
-        control = controls[index]
-        assert control is not None
-        sensor = None
-        if source.sensor_row is not None:
-            sensor = _embed(np.concatenate([source.sensor_row, np.zeros(half - nb)]), half, index)
-        out.append(
-            Airframe(
-                channel=CHANNEL,
-                speed=flight.speed,
-                A0=A0s,
-                A1=A1s,
-                control=control,
-                state_names=names,
-                state_labels=labels,
-                sensor_row=sensor,
-                elastic_stiffness=stiffness,
-                elastic_aero_stiffness=aero_stiffness,
-                static_control=solved_statics[index],
-            )
-        )
-    return out[0], out[1]
+    sensors = [
+        None
+        if source.sensor_row is None
+        else _embed(np.concatenate([source.sensor_row, np.zeros(half - nb)]), half, index)
+        for index, source in enumerate(planes)
+    ]
+    return _plane_airframes(
+        flight.speed,
+        (A0s, A1s),
+        (names, (*rows[0].labels, *rows[1].labels)),
+        (_block_diag(rows[0].elastic_stiffness, rows[1].elastic_stiffness),
+         _block_diag(rows[0].elastic_aero_stiffness, rows[1].elastic_aero_stiffness)),
+        controls,
+        sensors,
+        (solved_statics[0], solved_statics[1]),
+    )  # fmt: skip
 
 
 def _mirrored(M: FloatArray, half: int) -> bool:
