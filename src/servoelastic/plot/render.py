@@ -107,12 +107,13 @@ def save(figure: Figure, path: str | Path) -> None:
 
     from servoelastic.plot.agg_text import CachedTextCanvas
     from servoelastic.plot.png import encode_png
-    from servoelastic.plot.ticks import ticks_in_view
+    from servoelastic.plot.ticks import copied_ticks, ticks_in_view
 
     canvas = figure.canvas
     if not isinstance(canvas, CachedTextCanvas):
         canvas = CachedTextCanvas(figure)
     ticks_in_view(figure)
+    copied_ticks(figure)
     figure.set_dpi(DPI)
     canvas.draw()
     software = f"Matplotlib version{__version__}, https://matplotlib.org/"

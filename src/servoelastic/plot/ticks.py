@@ -6,6 +6,7 @@ from __future__ import annotations
 from typing import Any
 
 import numpy as np
+from matplotlib import cbook
 from matplotlib.ticker import Locator, LogFormatter, NullLocator
 
 #: Relative slack of "inside the view" (of the view's span, in the axis's scale): the
@@ -98,4 +99,90 @@ def ticks_in_view(figure: Any) -> None:
             axis.stale = True
 
 
-__all__ = ["VIEW_RTOL", "InViewLocator", "PlainLogFormatter", "ticks_in_view"]
+#: The artists a matplotlib tick is made of (``Tick.get_children``).
+TICK_PARTS = ("gridline", "tick1line", "tick2line", "label1", "label2")
+
+
+def _copy_artist(artist: Any) -> Any:
+    """A shallow copy of ``artist`` with its own callback registry (and its own font
+    properties, which ``Text.set_fontsize`` and the like change in place)."""
+    copy = object.__new__(type(artist))
+    copy.__dict__.update(artist.__dict__)
+    copy._callbacks = cbook.CallbackRegistry(signals=["pchanged"])
+    if "_fontproperties" in copy.__dict__:
+        copy._fontproperties = copy._fontproperties.copy()
+    return copy
+
+
+def copy_tick(tick: Any) -> Any:
+    """A new tick made of shallow copies of ``tick``'s artists.
+
+    What matplotlib itself does for every tick after an axis's first
+    (``Axis.get_major_ticks``) is to make a tick from the axis's tick parameters and then
+    copy the first tick's properties onto it (``Axis._copy_tick_props``: each artist's
+    ``update_from``, a deep copy of each line's marker among them). The result is the
+    first tick's state with another position, which the axis sets before it draws
+    (``Axis._update_ticks``: ``update_position`` and the label texts). Copying the state
+    directly gives that tick at about a tenth of the cost; every value a setter replaces
+    (data, transforms, markers, texts) is shared until it is replaced, as matplotlib's
+    own copy shares transforms, and the two objects a setter changes in place (the
+    callback registry, the font properties) are the copy's own.
+    """
+    copy = _copy_artist(tick)
+    for name in TICK_PARTS:
+        setattr(copy, name, _copy_artist(getattr(tick, name)))
+    copy._copied_from = tick
+    return copy
+
+
+def _copyable(axis: Any) -> bool:
+    """Whether ``axis`` makes its ticks the way :func:`copied_ticks` replaces: a tick
+    class whose instances are made of :data:`TICK_PARTS`, and matplotlib's two methods."""
+    kind = type(axis)
+    return (
+        getattr(kind, "_tick_class", None) is not None
+        and callable(getattr(kind, "_get_tick", None))
+        and callable(getattr(kind, "_copy_tick_props", None))
+        and "_get_tick" not in vars(axis)
+    )
+
+
+def copied_ticks(figure: Any) -> None:
+    """Have every axis of ``figure`` make its ticks after the first as copies of its
+    first (:func:`copy_tick`); the first major and minor tick are made by matplotlib.
+
+    A tick made by ``Axis._get_tick`` costs about 1 ms (five artists, each set up from
+    the rcParams, two marker styles deep-copied by ``_copy_tick_props``); a run's
+    figures make about 350 of them (``benchmarks/bench_figures.py``). Only this
+    figure's axes are changed (instance attributes), and an axis of another kind
+    (:func:`_copyable`) is left as it is.
+    """
+    for axes in figure.axes:
+        for axis in (axes.xaxis, axes.yaxis):
+            if not _copyable(axis):
+                continue
+            kind = type(axis)
+
+            def get_tick(major: bool, axis: Any = axis, kind: Any = kind) -> Any:
+                ticks = vars(axis).get("majorTicks" if major else "minorTicks")
+                if not ticks:  # the first (matplotlib's lazy list is empty while it makes it)
+                    return kind._get_tick(axis, major)
+                return copy_tick(ticks[0])
+
+            def copy_props(source: Any, tick: Any, axis: Any = axis, kind: Any = kind) -> None:
+                if getattr(tick, "_copied_from", None) is not source:
+                    kind._copy_tick_props(axis, source, tick)
+
+            axis._get_tick = get_tick
+            axis._copy_tick_props = copy_props
+
+
+__all__ = [
+    "TICK_PARTS",
+    "VIEW_RTOL",
+    "InViewLocator",
+    "PlainLogFormatter",
+    "copied_ticks",
+    "copy_tick",
+    "ticks_in_view",
+]
