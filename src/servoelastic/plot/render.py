@@ -100,12 +100,16 @@ def save(figure: Figure, path: str | Path) -> None:
     """Write ``figure`` as a PNG at :data:`DPI`: drawn on an Agg canvas attached directly
     (no pyplot, no backend switch) whose plain text is drawn from cached bitmaps
     (:class:`servoelastic.plot.agg_text.CachedTextCanvas`), with no tick objects made for
-    the ticks outside the view (:func:`servoelastic.plot.ticks.ticks_in_view`), its pixels
-    encoded by :func:`servoelastic.plot.png.encode_png` (the same pixels as ``savefig`` on
-    that canvas, with its ``Software`` text and resolution)."""
+    the ticks outside the view (:func:`servoelastic.plot.ticks.ticks_in_view`), each
+    axis's ticks after its first copied from it (:func:`servoelastic.plot.ticks.copied_ticks`)
+    and the work matplotlib repeats within a draw done once
+    (:func:`servoelastic.plot.draw_once.repeated_work_once`), its pixels encoded by
+    :func:`servoelastic.plot.png.encode_png` (the same pixels as ``savefig`` on that
+    canvas, with its ``Software`` text and resolution)."""
     from matplotlib import __version__
 
     from servoelastic.plot.agg_text import CachedTextCanvas
+    from servoelastic.plot.draw_once import repeated_work_once
     from servoelastic.plot.png import encode_png
     from servoelastic.plot.ticks import copied_ticks, ticks_in_view
 
@@ -115,7 +119,8 @@ def save(figure: Figure, path: str | Path) -> None:
     ticks_in_view(figure)
     copied_ticks(figure)
     figure.set_dpi(DPI)
-    canvas.draw()
+    with repeated_work_once(figure):
+        canvas.draw()
     software = f"Matplotlib version{__version__}, https://matplotlib.org/"
     Path(path).write_bytes(encode_png(canvas.buffer_rgba(), DPI, software))
 

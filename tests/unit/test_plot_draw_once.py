@@ -1,0 +1,147 @@
+"""Work matplotlib repeats within one draw, done once (servoelastic.plot.draw_once), and
+nothing drawn changes.
+
+Independent model: the same figure drawn by matplotlib repeating the work. Every figure of
+the bundled example's run must come out pixel for pixel the same with the same tick labels
+(exact: the same pixels are expected, so no tolerance), while each axis's ticks are
+updated once per draw (three times without) and each ``loc="best"`` legend searches once
+(twice without).
+"""
+
+from __future__ import annotations
+
+import importlib
+from typing import Any
+
+import matplotlib.axis as maxis
+import matplotlib.legend as mlegend
+import numpy as np
+import pytest
+from matplotlib import rc_context
+from matplotlib.figure import Figure
+
+from servoelastic.case.load import load_case
+from servoelastic.job.pipeline import run_pipeline
+from servoelastic.plot.agg_text import CachedTextCanvas
+from servoelastic.plot.draw_once import AXIS_METHOD, LEGEND_METHOD, repeated_work_once
+from servoelastic.plot.render import DPI, RC_PARAMS, FigureJob
+from servoelastic.plot.ticks import copied_ticks, ticks_in_view
+
+
+def _counting(monkeypatch: pytest.MonkeyPatch, owner: Any, name: str) -> list[int]:
+    calls = [0]
+    real = getattr(owner, name)
+
+    def counted(*args: Any, **kwargs: Any) -> Any:
+        calls[0] += 1
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(owner, name, counted)
+    return calls
+
+
+def _drawn(figure: Any, once: bool) -> tuple[np.ndarray, list[list[str]]]:
+    figure.set_dpi(DPI)
+    canvas = CachedTextCanvas(figure)
+    ticks_in_view(figure)
+    copied_ticks(figure)
+    if once:
+        with repeated_work_once(figure):
+            canvas.draw()
+    else:
+        canvas.draw()
+    labels = [
+        [t.label1.get_text() for t in axis._update_ticks()]
+        for ax in figure.axes
+        for axis in (ax.xaxis, ax.yaxis)
+    ]
+    return np.asarray(canvas.buffer_rgba()).copy(), labels
+
+
+@pytest.fixture(scope="module")
+def jobs() -> list[FigureJob]:
+    from servoelastic.report.output import figure_jobs
+
+    return figure_jobs(run_pipeline(load_case(None, [])))
+
+
+def _build(job: FigureJob) -> Any:
+    module, name = job.builder.split(":")
+    with rc_context(dict(RC_PARAMS)):  # type: ignore[arg-type]
+        return getattr(importlib.import_module(module), name)(*job.args, **dict(job.kwargs))
+
+
+def test_every_run_figure_draws_the_same_pixels_doing_the_work_once(
+    jobs: list[FigureJob], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    updates = _counting(monkeypatch, maxis.Axis, AXIS_METHOD)
+    searches = _counting(monkeypatch, mlegend.Legend, LEGEND_METHOD)
+    totals = {"axes": 0, "best": 0, "updates": 0, "updates_once": 0, "searches_once": 0}
+    for job in jobs:
+        figure = _build(job)
+        updates[0] = searches[0] = 0
+        pixels, labels = _drawn(figure, once=False)
+        totals["updates"] += updates[0]
+        totals["best"] += searches[0]
+        figure = _build(job)
+        updates[0] = searches[0] = 0
+        once, once_labels = _drawn(figure, once=True)
+        np.testing.assert_array_equal(once, pixels, err_msg=job.file)
+        assert once_labels == labels, job.file
+        axes = len(figure.axes)
+        # the label pass above calls _update_ticks once more per axis, outside the draw
+        assert updates[0] == 2 * (2 * axes), job.file
+        totals["axes"] += axes
+        totals["updates_once"] += updates[0] - 2 * axes
+        totals["searches_once"] += searches[0]
+        # nothing left behind on the axes and legends
+        for ax in figure.axes:
+            assert AXIS_METHOD not in vars(ax.xaxis) and AXIS_METHOD not in vars(ax.yaxis)
+            legend = ax.get_legend()
+            assert legend is None or LEGEND_METHOD not in vars(legend)
+    # matplotlib updates each axis's ticks three times a draw and searches twice per legend
+    assert totals["updates"] - 2 * totals["axes"] == 3 * 2 * totals["axes"]
+    assert totals["updates_once"] == 2 * totals["axes"]
+    assert totals["best"] > 0 and totals["searches_once"] * 2 == totals["best"]
+
+
+def _legend_figure(limits: tuple[float, float]) -> Figure:
+    figure = Figure(figsize=(4.0, 3.0))
+    ax = figure.add_subplot()
+    x = np.linspace(0.0, 10.0, 50)
+    ax.plot(x, np.sin(x), label="sin")
+    ax.plot(x, 0.1 * x, label="line")
+    ax.legend(loc="best")
+    ax.set_xlim(*limits)
+    return figure
+
+
+def test_a_change_between_draws_is_seen() -> None:
+    """The answers live for one draw: limits changed before the next draw give that
+    draw's ticks (matplotlib's own), not the first draw's."""
+    figure = _legend_figure((0.0, 10.0))
+    canvas = CachedTextCanvas(figure)
+    with repeated_work_once(figure):
+        canvas.draw()
+    first = [t.get_text() for t in figure.axes[0].get_xticklabels()]
+    figure.axes[0].set_xlim(0.0, 3.0)
+    with repeated_work_once(figure):
+        canvas.draw()
+    again = np.asarray(canvas.buffer_rgba()).copy()
+    second = [t.get_text() for t in figure.axes[0].get_xticklabels()]
+    assert first != second
+    reference = _legend_figure((0.0, 3.0))
+    reference_canvas = CachedTextCanvas(reference)
+    reference_canvas.draw()
+    np.testing.assert_array_equal(again, np.asarray(reference_canvas.buffer_rgba()))
+
+
+def test_nested_use_leaves_the_outer_in_place() -> None:
+    figure = _legend_figure((0.0, 10.0))
+    axis = figure.axes[0].xaxis
+    with repeated_work_once(figure):
+        outer = vars(axis)[AXIS_METHOD]
+        with repeated_work_once(figure):
+            assert vars(axis)[AXIS_METHOD] is outer
+        assert vars(axis)[AXIS_METHOD] is outer
+    assert AXIS_METHOD not in vars(axis)
