@@ -145,3 +145,23 @@ def test_nested_use_leaves_the_outer_in_place() -> None:
             assert vars(axis)[AXIS_METHOD] is outer
         assert vars(axis)[AXIS_METHOD] is outer
     assert AXIS_METHOD not in vars(axis)
+
+
+def test_calls_of_another_form_go_to_matplotlib(monkeypatch: pytest.MonkeyPatch) -> None:
+    """A call with more arguments or keywords than matplotlib 3.11 makes is not kept:
+    each goes to matplotlib's method."""
+    figure = _legend_figure((0.0, 10.0))
+    canvas = CachedTextCanvas(figure)
+    canvas.draw()
+    legend = figure.axes[0].get_legend()
+    renderer = canvas.get_renderer()
+    seen: list[tuple[Any, ...]] = []
+    monkeypatch.setattr(
+        mlegend.Legend, LEGEND_METHOD, lambda self, *args, **kw: seen.append(args) or (1.0, 2.0)
+    )
+    with repeated_work_once(figure):
+        for _ in range(2):
+            legend._find_best_position(10.0, 5.0, renderer)
+            legend._find_best_position(10.0, 5.0, renderer, None)
+            legend._find_best_position(10.0, 5.0, renderer=renderer)
+    assert len(seen) == 1 + 2 + 2

@@ -23,9 +23,12 @@ AXIS_METHOD = "_update_ticks"
 LEGEND_METHOD = "_find_best_position"
 
 
-def _axis_key(axis: Any) -> tuple[Any, ...]:
+def _axis_key(axis: Any, *more: Any) -> tuple[Any, ...] | None:
     """What an axis's ticks depend on within a draw: its view interval, its scale, its
-    axes' extent in pixels (the automatic locators' tick count) and its tickers."""
+    axes' extent in pixels (the automatic locators' tick count) and its tickers; ``None``
+    (not kept) for a call with arguments (matplotlib 3.11's has none)."""
+    if more:
+        return None
     return (
         tuple(float(v) for v in axis.get_view_interval()),
         axis.get_scale(),
@@ -39,12 +42,15 @@ def _axis_key(axis: Any) -> tuple[Any, ...]:
 
 def _once_per_key(obj: Any, name: str, key: Any) -> None:
     """Install on ``obj`` a ``name`` that calls the class's ``name`` once per value of
-    ``key(obj, *args)`` and answers the same afterwards (a copy of a list answer)."""
+    ``key(obj, *args)`` and answers the same afterwards (a copy of a list answer); a
+    call with keywords, or whose key is ``None``, goes to the class's ``name`` as it is."""
     real = getattr(type(obj), name)
     answers: dict[Any, Any] = {}
 
-    def once(*args: Any) -> Any:
-        k = key(obj, *args)
+    def once(*args: Any, **kwargs: Any) -> Any:
+        k = None if kwargs else key(obj, *args)
+        if k is None:
+            return real(obj, *args, **kwargs)
         if k not in answers:
             answers[k] = real(obj, *args)
         answer = answers[k]
@@ -53,9 +59,14 @@ def _once_per_key(obj: Any, name: str, key: Any) -> None:
     setattr(obj, name, once)
 
 
-def _legend_key(legend: Any, width: float, height: float, renderer: Any) -> tuple[Any, ...]:
+def _legend_key(
+    legend: Any, width: float, height: float, renderer: Any, *more: Any
+) -> tuple[Any, ...] | None:
     """What a legend's best place depends on within a draw: its size (pixels), the
-    renderer, and the box it is placed in."""
+    renderer, and the box it is placed in; ``None`` (not kept) for a call with more
+    arguments than matplotlib 3.11's three."""
+    if more:
+        return None
     return (float(width), float(height), id(renderer), tuple(legend.get_bbox_to_anchor().bounds))
 
 
@@ -79,7 +90,7 @@ def repeated_work_once(figure: Any) -> Iterator[None]:
         if name in vars(obj):  # already installed (a nested call): leave it
             continue
         if name == AXIS_METHOD:
-            _once_per_key(obj, name, lambda axis: _axis_key(axis))
+            _once_per_key(obj, name, _axis_key)
         else:
             _once_per_key(obj, name, _legend_key)
         installed.append((obj, name))
