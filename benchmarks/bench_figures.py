@@ -288,6 +288,7 @@ def main() -> None:
             best_total = min(best_total, time.process_time() - start)
         print(f"\nall {len(jobs)} figures through plot.render.render: {best_total:.3f} s CPU")
         font_heights(jobs, tmp, render)
+        tick_copies(jobs, tmp, render)
         parts(jobs, tmp, render)
 
 
@@ -398,6 +399,51 @@ def font_heights(jobs: list[Any], directory: str, render: Callable[..., str]) ->
         f"font heights: {calls[0]} lookups a pass ({len(props)} fonts); matplotlib's own "
         f"{lookup * 1e6:.1f} us each, from the cache {cached * 1e6:.2f} us: "
         f"{calls[0] * (lookup - cached):.3f} s CPU saved a pass"
+    )
+
+
+def tick_copies(jobs: list[Any], directory: str, render: Callable[..., str]) -> None:
+    """On trees that copy an axis's later ticks from its first (``plot.ticks.copy_tick``):
+    the copies made in one more pass of every figure, and the CPU of one tick made as
+    matplotlib makes it (``Axis._get_tick`` and ``Axis._copy_tick_props``) against one
+    copy, so the CPU the copies save a pass is their difference times the copies."""
+    try:
+        from servoelastic.plot import ticks
+    except ImportError:
+        return
+    copy_tick = getattr(ticks, "copy_tick", None)
+    if copy_tick is None:
+        return
+    made = [0]
+
+    def counted(tick: Any) -> Any:
+        made[0] += 1
+        return copy_tick(tick)
+
+    ticks.copy_tick = counted
+    try:
+        for job in jobs:
+            render(job, directory)
+    finally:
+        ticks.copy_tick = copy_tick
+    from matplotlib.figure import Figure
+
+    axis = Figure().add_subplot().xaxis
+    first = axis.majorTicks[0]
+    kind = type(axis)
+    start = time.process_time()
+    for _ in range(200):
+        tick = kind._get_tick(axis, True)
+        kind._copy_tick_props(axis, first, tick)
+    by_matplotlib = (time.process_time() - start) / 200
+    start = time.process_time()
+    for _ in range(2000):
+        copy_tick(first)
+    copied = (time.process_time() - start) / 2000
+    print(
+        f"ticks: {made[0]} copied a pass; made by matplotlib {by_matplotlib * 1e3:.3f} ms "
+        f"each, copied {copied * 1e3:.3f} ms: {made[0] * (by_matplotlib - copied):.3f} s CPU "
+        "saved a pass"
     )
 
 

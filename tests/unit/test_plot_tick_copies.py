@@ -168,3 +168,20 @@ def test_copied_ticks_twice_changes_nothing_more() -> None:
     methods = (ax.xaxis._get_tick, ax.yaxis._copy_tick_props)
     copied_ticks(figure)
     assert (ax.xaxis._get_tick, ax.yaxis._copy_tick_props) == methods
+
+
+def test_a_tick_of_another_make_is_made_by_matplotlib(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Where the first tick lacks one of the parts a copy is made of (another matplotlib's
+    ticks), every tick is made by matplotlib, and the figure draws as matplotlib's."""
+    import servoelastic.plot.ticks as ticks_module
+
+    pixels, labels = _drawn(_busy_figure())
+    monkeypatch.setattr(ticks_module, "TICK_PARTS", (*TICK_PARTS, "part_of_another_make"))
+    made = _counting(monkeypatch, maxis.Tick, "__init__")
+    figure = _busy_figure()
+    made[0] = 0
+    copied_ticks(figure)
+    copies, copies_labels = _drawn(figure)
+    assert made[0] > 10
+    assert copies_labels == labels
+    np.testing.assert_array_equal(copies, pixels)

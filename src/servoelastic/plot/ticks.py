@@ -123,7 +123,8 @@ def copy_tick(tick: Any) -> Any:
     ``update_from``, a deep copy of each line's marker among them). The result is the
     first tick's state with another position, which the axis sets before it draws
     (``Axis._update_ticks``: ``update_position`` and the label texts). Copying the state
-    directly gives that tick at about a tenth of the cost; every value a setter replaces
+    directly gives that tick for a few percent of the cost (``benchmarks/bench_figures.py``
+    prints both); every value a setter replaces
     (data, transforms, markers, texts) is shared until it is replaced, as matplotlib's
     own copy shares transforms, and the two objects a setter changes in place (the
     callback registry, the font properties) are the copy's own.
@@ -137,7 +138,8 @@ def copy_tick(tick: Any) -> Any:
 
 def _copyable(axis: Any) -> bool:
     """Whether ``axis`` makes its ticks the way :func:`copied_ticks` replaces: a tick
-    class whose instances are made of :data:`TICK_PARTS`, and matplotlib's two methods."""
+    class and matplotlib's two methods, not already replaced (a tick not made of
+    :data:`TICK_PARTS` is made by matplotlib: ``copied_ticks``)."""
     kind = type(axis)
     return (
         getattr(kind, "_tick_class", None) is not None
@@ -165,7 +167,9 @@ def copied_ticks(figure: Any) -> None:
 
             def get_tick(major: bool, axis: Any = axis, kind: Any = kind) -> Any:
                 ticks = vars(axis).get("majorTicks" if major else "minorTicks")
-                if not ticks:  # the first (matplotlib's lazy list is empty while it makes it)
+                # the first (matplotlib's lazy list is empty while it makes it), or a tick
+                # of another make: matplotlib's
+                if not ticks or not all(part in vars(ticks[0]) for part in TICK_PARTS):
                     return kind._get_tick(axis, major)
                 return copy_tick(ticks[0])
 
