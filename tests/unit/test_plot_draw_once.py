@@ -165,3 +165,43 @@ def test_calls_of_another_form_go_to_matplotlib(monkeypatch: pytest.MonkeyPatch)
             legend._find_best_position(10.0, 5.0, renderer, None)
             legend._find_best_position(10.0, 5.0, renderer=renderer)
     assert len(seen) == 1 + 2 + 2
+
+
+def test_inside_one_block_each_input_of_the_key_is_followed() -> None:
+    """Within one block, a change of the view, of the axes' size in pixels or of a ticker
+    gives matplotlib's own ticks for the new state, and a legend of another size (or
+    anchored elsewhere) gets matplotlib's own place for it: the kept answers are keyed by
+    every one of those inputs."""
+    from matplotlib.ticker import FixedLocator
+
+    figure = _legend_figure((0.0, 10.0))
+    canvas = CachedTextCanvas(figure)
+    canvas.draw()
+    ax = figure.axes[0]
+    axis = ax.xaxis
+    renderer = canvas.get_renderer()
+    legend = ax.get_legend()
+
+    def locations() -> list[float]:
+        return [float(t.get_loc()) for t in axis._update_ticks()]
+
+    def matplotlib_locations() -> list[float]:
+        return [float(t.get_loc()) for t in maxis.Axis._update_ticks(axis)]
+
+    with repeated_work_once(figure):
+        before = locations()
+        figure.set_size_inches(1.2, 3.0)  # the axes' size: fewer ticks fit
+        assert locations() == matplotlib_locations() == [0.0, 5.0, 10.0] != before
+        ax.set_xlim(0.0, 3.0)  # the view
+        assert locations() == matplotlib_locations() == [0.0, 2.0]
+        axis.set_major_locator(FixedLocator([0.5, 1.5]))  # the ticker
+        assert locations() == [0.5, 1.5]
+        small = legend._find_best_position(10.0, 5.0, renderer)
+        assert small == mlegend.Legend._find_best_position(legend, 10.0, 5.0, renderer)
+        big = legend._find_best_position(400.0, 200.0, renderer)
+        assert big == mlegend.Legend._find_best_position(legend, 400.0, 200.0, renderer)
+        assert big != small
+        legend.set_bbox_to_anchor((0.0, 0.0, 0.5, 0.5))  # the box it is placed in
+        anchored = legend._find_best_position(10.0, 5.0, renderer)
+        assert anchored == mlegend.Legend._find_best_position(legend, 10.0, 5.0, renderer)
+        assert anchored != small
