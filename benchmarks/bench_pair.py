@@ -9,11 +9,14 @@ with ``PYTHONPATH`` set to the tree's ``src``:
   matplotlib's import included: the pipeline runs first (not timed), then
   ``plot.render.render_all`` of ``report.output.figure_jobs`` into a scratch directory;
 - ``run``: ``python -m servoelastic run --out DIR [ARGS]`` (CPU of the child, as
-  ``bench_run.py`` counts it without the subreaper; ``--no-plots`` draws no workers).
+  ``bench_run.py`` counts it without the subreaper; ``--no-plots`` draws no workers);
+- ``import``: matplotlib's import as ``servoelastic run`` makes it before its figures
+  (``plot.mpl_import.import_for_drawing``, or the plain import on a tree without it), after
+  numpy's (which ``run`` has imported by then).
 
 Make the parent's tree with ``git archive COMMIT src | tar -x -C DIR``.
 
-Run: ``python benchmarks/bench_pair.py figures SRC_A SRC_B [--pairs N]`` or
+Run: ``python benchmarks/bench_pair.py figures|import SRC_A SRC_B [--pairs N]`` or
 ``python benchmarks/bench_pair.py run SRC_A SRC_B [--pairs N] [--run-args="--no-plots"]``.
 """
 
@@ -39,11 +42,25 @@ render_all(jobs, tempfile.mkdtemp())
 print(time.process_time() - start)
 """
 
+IMPORT = """
+import time
+import numpy
+start = time.process_time()
+try:
+    from servoelastic.plot.mpl_import import import_for_drawing
+except ImportError:  # an older tree
+    import matplotlib.figure, matplotlib.backends.backend_agg, matplotlib.ticker, matplotlib.legend
+else:
+    import_for_drawing()
+print(time.process_time() - start)
+"""
 
-def figures_cpu(src: str) -> float:
-    """CPU (s) of matplotlib's import and every figure of the bundled run, tree ``src``."""
+
+def figures_cpu(src: str, snippet: str = FIGURES) -> float:
+    """CPU (s) of matplotlib's import and every figure of the bundled run, tree ``src``
+    (or of another ``snippet`` that prints its CPU last)."""
     out = subprocess.run(
-        [sys.executable, "-c", FIGURES],
+        [sys.executable, "-c", snippet],
         env=dict(os.environ, PYTHONPATH=src),
         capture_output=True,
         text=True,
@@ -69,7 +86,7 @@ def run_cpu(src: str, extra: list[str]) -> float:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("what", choices=["figures", "run"])
+    parser.add_argument("what", choices=["figures", "run", "import"])
     parser.add_argument("a", help="tree A's src directory (the parent)")
     parser.add_argument("b", help="tree B's src directory (the change)")
     parser.add_argument("--pairs", type=int, default=6)
@@ -80,7 +97,10 @@ def main() -> None:
     extra = args.run_args.split()
     for i in range(args.pairs):
         for src in (args.a, args.b) if i % 2 == 0 else (args.b, args.a):
-            cpu = figures_cpu(src) if args.what == "figures" else run_cpu(src, extra)
+            if args.what == "run":
+                cpu = run_cpu(src, extra)
+            else:
+                cpu = figures_cpu(src, FIGURES if args.what == "figures" else IMPORT)
             samples[src].append(cpu)
             loads.append(os.getloadavg()[0])
     print(f"{args.what}, {args.pairs} pairs, load average {min(loads):.1f}-{max(loads):.1f}")
