@@ -10,34 +10,19 @@ updated once per draw (three times without) and each ``loc="best"`` legend searc
 
 from __future__ import annotations
 
-import importlib
 from typing import Any
 
 import matplotlib.axis as maxis
 import matplotlib.legend as mlegend
 import numpy as np
 import pytest
-from matplotlib import rc_context
 from matplotlib.figure import Figure
 
-from servoelastic.case.load import load_case
-from servoelastic.job.pipeline import run_pipeline
+from plot_fixtures import build_figure, counting, example_figure_jobs
 from servoelastic.plot.agg_text import CachedTextCanvas
 from servoelastic.plot.draw_once import AXIS_METHOD, LEGEND_METHOD, repeated_work_once
-from servoelastic.plot.render import DPI, RC_PARAMS, FigureJob
+from servoelastic.plot.render import DPI, FigureJob
 from servoelastic.plot.ticks import copied_ticks, ticks_in_view
-
-
-def _counting(monkeypatch: pytest.MonkeyPatch, owner: Any, name: str) -> list[int]:
-    calls = [0]
-    real = getattr(owner, name)
-
-    def counted(*args: Any, **kwargs: Any) -> Any:
-        calls[0] += 1
-        return real(*args, **kwargs)
-
-    monkeypatch.setattr(owner, name, counted)
-    return calls
 
 
 def _drawn(figure: Any, once: bool) -> tuple[np.ndarray, list[list[str]]]:
@@ -59,31 +44,23 @@ def _drawn(figure: Any, once: bool) -> tuple[np.ndarray, list[list[str]]]:
 
 
 @pytest.fixture(scope="module")
-def jobs() -> list[FigureJob]:
-    from servoelastic.report.output import figure_jobs
-
-    return figure_jobs(run_pipeline(load_case(None, [])))
-
-
-def _build(job: FigureJob) -> Any:
-    module, name = job.builder.split(":")
-    with rc_context(dict(RC_PARAMS)):  # type: ignore[arg-type]
-        return getattr(importlib.import_module(module), name)(*job.args, **dict(job.kwargs))
+def jobs() -> tuple[FigureJob, ...]:
+    return example_figure_jobs()
 
 
 def test_every_run_figure_draws_the_same_pixels_doing_the_work_once(
-    jobs: list[FigureJob], monkeypatch: pytest.MonkeyPatch
+    jobs: tuple[FigureJob, ...], monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    updates = _counting(monkeypatch, maxis.Axis, AXIS_METHOD)
-    searches = _counting(monkeypatch, mlegend.Legend, LEGEND_METHOD)
+    updates = counting(monkeypatch, maxis.Axis, AXIS_METHOD)
+    searches = counting(monkeypatch, mlegend.Legend, LEGEND_METHOD)
     totals = {"axes": 0, "best": 0, "updates": 0, "updates_once": 0, "searches_once": 0}
     for job in jobs:
-        figure = _build(job)
+        figure = build_figure(job)
         updates[0] = searches[0] = 0
         pixels, labels = _drawn(figure, once=False)
         totals["updates"] += updates[0]
         totals["best"] += searches[0]
-        figure = _build(job)
+        figure = build_figure(job)
         updates[0] = searches[0] = 0
         once, once_labels = _drawn(figure, once=True)
         np.testing.assert_array_equal(once, pixels, err_msg=job.file)

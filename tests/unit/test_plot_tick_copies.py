@@ -11,20 +11,17 @@ Exact comparison: the same pixels are expected, so no tolerance is needed.
 
 from __future__ import annotations
 
-import importlib
 from collections.abc import Callable
 from typing import Any
 
 import matplotlib.axis as maxis
 import numpy as np
 import pytest
-from matplotlib import rc_context
 from matplotlib.figure import Figure
 
-from servoelastic.case.load import load_case
-from servoelastic.job.pipeline import run_pipeline
+from plot_fixtures import build_figure, counting, example_figure_jobs
 from servoelastic.plot.agg_text import CachedTextCanvas
-from servoelastic.plot.render import DPI, RC_PARAMS, FigureJob
+from servoelastic.plot.render import DPI, FigureJob
 from servoelastic.plot.ticks import TICK_PARTS, copied_ticks, ticks_in_view
 
 
@@ -41,48 +38,27 @@ def _drawn(figure: Any) -> tuple[np.ndarray, list[list[str]]]:
     return np.asarray(canvas.buffer_rgba()).copy(), labels
 
 
-def _counting(monkeypatch: pytest.MonkeyPatch, owner: Any, name: str) -> list[int]:
-    """Count the calls of ``owner.name`` (still calling it)."""
-    calls = [0]
-    real = getattr(owner, name)
-
-    def counted(*args: Any, **kwargs: Any) -> Any:
-        calls[0] += 1
-        return real(*args, **kwargs)
-
-    monkeypatch.setattr(owner, name, counted)
-    return calls
-
-
 @pytest.fixture(scope="module")
-def jobs() -> list[FigureJob]:
-    from servoelastic.report.output import figure_jobs
-
-    return figure_jobs(run_pipeline(load_case(None, [])))
-
-
-def _build(job: FigureJob) -> Any:
-    module, name = job.builder.split(":")
-    with rc_context(dict(RC_PARAMS)):  # type: ignore[arg-type]
-        return getattr(importlib.import_module(module), name)(*job.args, **dict(job.kwargs))
+def jobs() -> tuple[FigureJob, ...]:
+    return example_figure_jobs()
 
 
 def test_every_run_figure_draws_the_same_pixels_with_copied_ticks(
-    jobs: list[FigureJob], monkeypatch: pytest.MonkeyPatch
+    jobs: tuple[FigureJob, ...], monkeypatch: pytest.MonkeyPatch
 ) -> None:
     """Each of the run's figures: the same pixels and drawn tick labels; with the copies,
     matplotlib makes only each axis's first major and minor tick and copies no tick's
     properties (the copies already carry them)."""
-    made = _counting(monkeypatch, maxis.Tick, "__init__")
-    copied_props = _counting(monkeypatch, maxis.Axis, "_copy_tick_props")
+    made = counting(monkeypatch, maxis.Tick, "__init__")
+    copied_props = counting(monkeypatch, maxis.Axis, "_copy_tick_props")
     made_by_matplotlib = made_with_copies = 0
     for job in jobs:
-        figure = _build(job)
+        figure = build_figure(job)
         ticks_in_view(figure)
         made[0] = 0
         pixels, labels = _drawn(figure)
         made_by_matplotlib += made[0]
-        figure = _build(job)
+        figure = build_figure(job)
         ticks_in_view(figure)
         made[0] = copied_props[0] = 0  # the first ticks were made with the axes
         copied_ticks(figure)
@@ -177,7 +153,7 @@ def test_a_tick_of_another_make_is_made_by_matplotlib(monkeypatch: pytest.Monkey
 
     pixels, labels = _drawn(_busy_figure())
     monkeypatch.setattr(ticks_module, "TICK_PARTS", (*TICK_PARTS, "part_of_another_make"))
-    made = _counting(monkeypatch, maxis.Tick, "__init__")
+    made = counting(monkeypatch, maxis.Tick, "__init__")
     figure = _busy_figure()
     made[0] = 0
     copied_ticks(figure)

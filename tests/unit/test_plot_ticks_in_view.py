@@ -10,7 +10,6 @@ tolerance is needed where the same pixels are expected.
 
 from __future__ import annotations
 
-import importlib
 from typing import Any
 
 import numpy as np
@@ -19,16 +18,10 @@ from matplotlib import rc_context
 from matplotlib.figure import Figure
 from matplotlib.ticker import FixedLocator, LogLocator, MaxNLocator, NullLocator
 
-from servoelastic.case.load import load_case
-from servoelastic.job.pipeline import run_pipeline
+from plot_fixtures import build_figure, example_figure_jobs
 from servoelastic.plot.agg_text import CachedTextCanvas
 from servoelastic.plot.render import DPI, FigureJob
 from servoelastic.plot.ticks import InViewLocator, ticks_in_view
-
-
-def _build(job: FigureJob) -> Any:
-    module, name = job.builder.split(":")
-    return getattr(importlib.import_module(module), name)(*job.args, **dict(job.kwargs))
 
 
 def _drawn(figure: Any) -> tuple[np.ndarray, list[list[str]], int]:
@@ -45,23 +38,19 @@ def _drawn(figure: Any) -> tuple[np.ndarray, list[list[str]], int]:
 
 
 @pytest.fixture(scope="module")
-def jobs() -> list[FigureJob]:
-    return figure_jobs_of_example()
+def jobs() -> tuple[FigureJob, ...]:
+    return example_figure_jobs()
 
 
-def figure_jobs_of_example() -> list[FigureJob]:
-    from servoelastic.report.output import figure_jobs
-
-    return figure_jobs(run_pipeline(load_case(None, [])))
-
-
-def test_every_run_figure_draws_the_same_pixels_with_fewer_ticks(jobs: list[FigureJob]) -> None:
+def test_every_run_figure_draws_the_same_pixels_with_fewer_ticks(
+    jobs: tuple[FigureJob, ...],
+) -> None:
     """Each of the run's figures: the same PNG pixels and drawn tick labels, and over all
     figures fewer tick objects (matplotlib's locators give one beyond each end)."""
     made_before = made_after = 0
     for job in jobs:
-        pixels, labels, before = _drawn(_build(job))
-        figure = _build(job)
+        pixels, labels, before = _drawn(build_figure(job, run_rc=False))
+        figure = build_figure(job, run_rc=False)
         ticks_in_view(figure)
         trimmed, trimmed_labels, after = _drawn(figure)
         np.testing.assert_array_equal(trimmed, pixels, err_msg=job.file)

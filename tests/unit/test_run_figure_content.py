@@ -18,7 +18,6 @@ Regenerate (only when a figure's content is meant to change):
 
 from __future__ import annotations
 
-import importlib
 import json
 import os
 from pathlib import Path
@@ -30,10 +29,7 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.colors import to_hex
 from matplotlib.figure import Figure
 
-from servoelastic.case.load import load_case
-from servoelastic.job.pipeline import run_pipeline
-from servoelastic.plot.render import FigureJob
-from servoelastic.report.output import figure_jobs
+from plot_fixtures import build_figure, example_figure_jobs
 
 SNAPSHOT = Path(__file__).parents[1] / "data" / "run_figure_content.json"
 
@@ -104,16 +100,11 @@ def figure_content(figure: Figure) -> dict[str, Any]:
     return {"suptitle": suptitle, "axes": axes}
 
 
-def build(job: FigureJob) -> Figure:
-    module, name = job.builder.split(":")
-    figure: Figure = getattr(importlib.import_module(module), name)(*job.args, **dict(job.kwargs))
-    return figure
-
-
 @pytest.fixture(scope="module")
 def contents() -> dict[str, Any]:
-    jobs = figure_jobs(run_pipeline(load_case(None, [])))
-    return {job.file: figure_content(build(job)) for job in jobs}
+    return {
+        job.file: figure_content(build_figure(job, run_rc=False)) for job in example_figure_jobs()
+    }
 
 
 def test_every_figure_of_the_run_keeps_its_content(contents: dict[str, Any]) -> None:

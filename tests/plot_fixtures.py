@@ -1,0 +1,48 @@
+"""Shared by the figure tests: the bundled example's figure jobs (its pipeline run once per
+test process), a job's figure built as ``plot.render.render`` builds it, and a call counter."""
+
+from __future__ import annotations
+
+import functools
+import importlib
+from typing import Any
+
+import pytest
+from matplotlib import rc_context
+
+from servoelastic.plot.render import RC_PARAMS, FigureJob
+
+
+@functools.cache
+def example_figure_jobs() -> tuple[FigureJob, ...]:
+    """The figure jobs of ``servoelastic run`` on the bundled example (computed once; the
+    jobs are frozen and their arguments are only read)."""
+    from servoelastic.case.load import load_case
+    from servoelastic.job.pipeline import run_pipeline
+    from servoelastic.report.output import figure_jobs
+
+    return tuple(figure_jobs(run_pipeline(load_case(None, []))))
+
+
+def build_figure(job: FigureJob, *, run_rc: bool = True) -> Any:
+    """``job``'s figure, built under the rcParams ``plot.render.render`` builds it with
+    (``run_rc``), or under the defaults."""
+    module, name = job.builder.split(":")
+    builder = getattr(importlib.import_module(module), name)
+    if not run_rc:
+        return builder(*job.args, **dict(job.kwargs))
+    with rc_context(dict(RC_PARAMS)):  # type: ignore[arg-type]  # keys: rcParams names
+        return builder(*job.args, **dict(job.kwargs))
+
+
+def counting(monkeypatch: pytest.MonkeyPatch, owner: Any, name: str) -> list[int]:
+    """Count the calls of ``owner.name`` (still calling it): the count is the list's item."""
+    calls = [0]
+    real = getattr(owner, name)
+
+    def counted(*args: Any, **kwargs: Any) -> Any:
+        calls[0] += 1
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(owner, name, counted)
+    return calls
