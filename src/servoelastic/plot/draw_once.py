@@ -14,7 +14,7 @@ and given again; the pixels are matplotlib's (``tests/unit/test_plot_draw_once.p
 
 from __future__ import annotations
 
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from typing import Any
 
@@ -40,7 +40,7 @@ def _axis_key(axis: Any, *more: Any) -> tuple[Any, ...] | None:
     )
 
 
-def _once_per_key(obj: Any, name: str, key: Any) -> None:
+def _once_per_key(obj: Any, name: str, key: Callable[..., Any]) -> None:
     """Install on ``obj`` a ``name`` that calls the class's ``name`` once per value of
     ``key(obj, *args)`` and answers the same afterwards (a copy of a list answer); a
     call with keywords, or whose key is ``None``, goes to the class's ``name`` as it is."""
@@ -70,14 +70,15 @@ def _legend_key(
     return (float(width), float(height), id(renderer), tuple(legend.get_bbox_to_anchor().bounds))
 
 
-def _targets(figure: Any) -> Iterator[tuple[Any, str]]:
+def _targets(figure: Any) -> Iterator[tuple[Any, str, Callable[..., Any]]]:
+    """Each axis and axes legend of ``figure`` with its method and that method's key."""
     for axes in figure.axes:
         for axis in (axes.xaxis, axes.yaxis):
             if callable(getattr(type(axis), AXIS_METHOD, None)):
-                yield axis, AXIS_METHOD
+                yield axis, AXIS_METHOD, _axis_key
         legend = axes.get_legend()
         if legend is not None and callable(getattr(type(legend), LEGEND_METHOD, None)):
-            yield legend, LEGEND_METHOD
+            yield legend, LEGEND_METHOD, _legend_key
 
 
 @contextmanager
@@ -86,13 +87,10 @@ def repeated_work_once(figure: Any) -> Iterator[None]:
     axes legend's ``loc="best"`` search is computed once per value of what it depends on
     (see the module's docstring); afterwards the axes and legends are as before."""
     installed = []
-    for obj, name in _targets(figure):
+    for obj, name, key in _targets(figure):
         if name in vars(obj):  # already installed (a nested call): leave it
             continue
-        if name == AXIS_METHOD:
-            _once_per_key(obj, name, _axis_key)
-        else:
-            _once_per_key(obj, name, _legend_key)
+        _once_per_key(obj, name, key)
         installed.append((obj, name))
     try:
         yield
