@@ -144,7 +144,7 @@ def test_the_local_direction_in_closed_form(rate):
     s0, w = -1.0 if rate > 0 else 1.0, 2.0 * np.pi * 3.0
     A0 = np.array([[s0, 0.0, 0.0], [0.0, s0, w], [0.0, -w, s0]])
     A1 = np.diag([rate, rate, rate])
-    model = SimpleNamespace(A0=A0, A1=A1)
+    model = SimpleNamespace(A0=A0, A1=A1, roll_rate=0.0)
     for kind, frequency in (("divergence", 0.0), ("flutter", 3.0)):
         previous = Instability(kind, rate > 0, 0.97e5, 0.99 * frequency, "mode")
         found = local_crossing_onset(model, previous)
@@ -170,19 +170,103 @@ def test_the_local_direction_in_closed_form(rate):
     ids=["spinning-gain-0.05-mach-1.5", "spinning-band-mach-5.1"],
 )
 def test_local_fixed_points_on_one_crossing_end_on_sweeps(overrides, mach, monkeypatch):
-    """The spinning coupled channel where a bending-1 backward seed's local iteration goes
-    over to the bending-1 forward onset another seed continues (the two local fixed
-    points on one crossing, named differently; the full method names both forward):
-    those end on sweeps (``_shared``) and the crossings equal the full method's. Without
-    that rule the names differ (checked), so the case needs it."""
+    """The spinning coupled channel where, on the real pencil, a bending-1 backward
+    seed's local iteration goes over to the bending-1 forward onset another seed
+    continues (the two local fixed points on one crossing, named differently; the full
+    method names both forward): those end on sweeps (``_shared``) and the crossings equal
+    the full method's. Without that rule the names differ (checked), so the case needs it.
+
+    By default the half-size form is used where a start is clear of the other form's
+    roots (at Mach 5.1 the backward seed's: its Newton iteration stays on its own form's
+    roots, finds no crossing there and the seed ends on a sweep; at Mach 1.5 its start is
+    not clear and the real pencil is used): the crossings equal the full method's. The
+    rule is checked on the real pencil throughout (``HALF_CLEAR_RATIO`` 0, as for a
+    channel without the half-size form)."""
     from test_envelope_sweeps import _channel_at
 
     fixed_point = importlib.import_module("servoelastic.flight.envelope_fixed_point")
+    local_module = importlib.import_module("servoelastic.flight.envelope_local")
     build, first, grid = _channel_at(overrides, mach, "pitch_yaw")
     full = fixed_point.matched_crossings(build, first, mach, grid, local=False)
     local = fixed_point.matched_crossings(build, first, mach, grid)
     _same(local, full)
     assert any(c.iterations == 0 for c in local)  # the other crossings stay local
+    monkeypatch.setattr(local_module, "HALF_CLEAR_RATIO", 0.0)
+    _same(fixed_point.matched_crossings(build, first, mach, grid), full)
     monkeypatch.setattr(fixed_point, "_shared", lambda found, kept: [])
     raw = fixed_point.matched_crossings(build, first, mach, grid)
     assert [c.branch for c in raw] != [c.branch for c in full]
+
+
+def test_newton_on_the_half_size_form_is_newton_on_the_real_pencil(
+    spinning_at_mach_4_2, monkeypatch
+):
+    """Independent model: the same local crossing on the deflated real pencil (the half-size
+    form switched off). For every crossing of the spinning channel's labelled sweep whose
+    root is clear of the other form's, Newton's method runs on a pencil of half the states
+    and gives the real pencil's crossing: its dynamic pressure to 1e-11 relative (both stop
+    at 1e-13; the offsets are the round-off of eigenproblems of different sizes), frequency
+    to 1e-10 relative and direction exactly."""
+    import numpy as np
+
+    local_module = importlib.import_module("servoelastic.flight.envelope_local")
+    from servoelastic.flight.envelope import fixed_speed_crossings
+    from servoelastic.stability.structural import deflate_structural
+
+    model, grid = spinning_at_mach_4_2
+    deflation = deflate_structural(model.A0, model.A1)
+    crossings = [c for c in fixed_speed_crossings(model, grid) if c.kind == "flutter"]
+    halved = []
+    for c in crossings:
+        root = complex(0.0, 2.0 * np.pi * c.frequency_hz)
+        A0, _ = local_module._newton_pencil(model, deflation, c.dynamic_pressure, root)
+        halved.append(A0.shape[0] == deflation.A0.shape[0] // 2 and np.iscomplexobj(A0))
+    assert sum(halved) >= 3
+    half = [local_module.local_crossing_onset(model, c) for c in crossings]
+    monkeypatch.setattr(local_module, "HALF_CLEAR_RATIO", 0.0)
+    real = [local_module.local_crossing_onset(model, c) for c in crossings]
+    for h, r in zip(half, real, strict=True):
+        assert (h is None) == (r is None)
+        if h is not None and r is not None:
+            assert h[0].dynamic_pressure == pytest.approx(r[0].dynamic_pressure, rel=1e-11)
+            assert h[0].frequency_hz == pytest.approx(r[0].frequency_hz, rel=1e-10)
+            assert h[1] is r[1]
+
+
+def test_the_half_size_form_is_chosen_by_its_nearest_root(spinning_at_mach_4_2):
+    """The form holding the root nearest the start (``H``, or its conjugate for the
+    conjugate of one of ``H``'s roots), the real pencil where the two forms' nearest roots
+    are not clear of each other, and the real pencil for a model without spin."""
+    from dataclasses import replace as replace_model
+
+    import numpy as np
+
+    from servoelastic.flight.envelope_local import _newton_pencil
+    from servoelastic.stability.axisymmetric import model_half
+    from servoelastic.stability.structural import deflate_structural
+
+    model, _ = spinning_at_mach_4_2
+    deflation = deflate_structural(model.A0, model.A1)
+    half = model_half(model, deflation)
+    assert half is not None
+    q = 2e5
+    values = np.linalg.eigvals(half.H0 + q * half.H1)
+    # a root far from every other root and every conjugate root
+    gaps = [
+        min(
+            np.min(np.abs(np.delete(values, k) - v), initial=np.inf),
+            np.min(np.abs(values.conj() - v)),
+        )
+        for k, v in enumerate(values)
+    ]
+    k = int(np.argmax(gaps))
+    start = values[k] + 0.01 * gaps[k]
+    A0, A1 = _newton_pencil(model, deflation, q, start)
+    assert np.array_equal(A0, half.H0) and np.array_equal(A1, half.H1)
+    A0, A1 = _newton_pencil(model, deflation, q, np.conj(start))
+    assert np.array_equal(A0, half.H0.conj()) and np.array_equal(A1, half.H1.conj())
+    # halfway between the root and its conjugate: both forms as near
+    A0, _ = _newton_pencil(model, deflation, q, complex(values[k].real, 0.0))
+    assert A0 is deflation.A0
+    A0, _ = _newton_pencil(replace_model(model, roll_rate=0.0), deflation, q, start)
+    assert A0 is deflation.A0

@@ -38,9 +38,31 @@ def test_eig_lr_equals_scipy_eig_bit_for_bit(index):
     assert all(np.array_equal(eig_lr(A, left=False).right(k), right_only[:, k]) for k in [0, 1])
 
 
+@pytest.mark.parametrize("n", [1, 2, 15])
+def test_eig_lr_of_a_complex_matrix_equals_scipy_eig_bit_for_bit(n):
+    """A complex matrix (the half-size form of a spinning channel) by ``zgeev``: scipy
+    returns its vectors unpacked, as ``eig_lr`` does; the workspace is ``zgeev``'s."""
+    rng = np.random.default_rng(n)
+    A = rng.standard_normal((n, n)) + 1j * rng.standard_normal((n, n))
+    values, left, right = scipy.linalg.eig(A, left=True, right=True)
+    eigen = eig_lr(A)
+    assert np.array_equal(eigen.values, values)
+    for k in range(n):
+        assert eigen.left(k).dtype == left.dtype == complex
+        assert np.array_equal(eigen.left(k), left[:, k])
+        assert np.array_equal(eigen.right(k), right[:, k])
+    _, right_only = scipy.linalg.eig(A, right=True)
+    assert np.array_equal(eig_lr(A, left=False).values, values)
+    assert np.array_equal(eig_lr(A, left=False).right(0), right_only[:, 0])
+    # not the real part of the matrix: a real matrix's eigenvalues are conjugate pairs
+    assert not np.array_equal(np.sort_complex(values), np.sort_complex(values.conj()))
+
+
 def test_eig_lr_refuses_a_matrix_that_is_not_finite():
     with pytest.raises(ValueError):
         eig_lr(np.array([[np.nan, 0.0], [0.0, 1.0]]))
+    with pytest.raises(ValueError):
+        eig_lr(np.array([[complex(np.inf, 0.0), 0.0], [0.0, 1.0j]]))
 
 
 def _scipy_newton(A0, A1, q, root):

@@ -28,6 +28,7 @@ from servoelastic.vehicle import FloatArray
 if TYPE_CHECKING:
     from servoelastic.model.channel import ChannelModel
     from servoelastic.stability.crossings import Instability
+    from servoelastic.stability.structural import Deflation
 
 #: Newton passes (each :data:`servoelastic.stability.exact.NEWTON_STEPS` steps) of a local
 #: flutter crossing; it stops earlier once the crossing moves by less than 1e-13 relative.
@@ -163,20 +164,55 @@ def local_crossing_onset(
         found = replace(previous, dynamic_pressure=float(mu[k]))
         return found, _direction(complex(slopes[k]))
     root = complex(0.0, 2.0 * np.pi * previous.frequency_hz)
+    A0, A1 = _newton_pencil(model, deflation, q, root)
     slope: complex | None = None
     for _ in range(LOCAL_PASSES):
-        moved, root, slope = _newton(deflation.A0, deflation.A1, q, root)
+        moved, root, slope = _newton(A0, A1, q, root)
         if moved is None or not np.isfinite(moved):
             return None
         done = abs(moved - q) <= 1e-13 * max(abs(moved), 1.0)
         q = moved
         if done:
             break
-    scale = float(np.max(np.abs(np.linalg.eigvals(deflation.A0 + q * deflation.A1))))
+    scale = float(np.max(np.abs(np.linalg.eigvals(A0 + q * A1))))
     if abs(root.real) > ZERO_RTOL * scale or root.imag <= ZERO_RTOL * scale:
         return None
     found = replace(previous, dynamic_pressure=q, frequency_hz=root.imag / (2.0 * np.pi))
     return found, None if slope is None else _direction(slope)
+
+
+#: The half-size form is followed only where the root nearest the start is this much nearer
+#: (relative) than the nearest root of the conjugate form: a forward and a backward whirl
+#: close together (one in each form) are left to the real pencil, where Newton's method may
+#: go over from one to the other as it did before the half-size form was used (what
+#: ``envelope_fixed_point._shared`` catches).
+HALF_CLEAR_RATIO = 0.25
+
+
+def _newton_pencil(
+    model: ChannelModel, deflation: Deflation, q: float, root: complex
+) -> tuple[np.ndarray, np.ndarray]:
+    """The pencil Newton's method follows ``root`` (1/s) on from ``q`` (Pa).
+
+    The deflated real pencil, or for a spinning axisymmetric ``pitch_yaw`` model its
+    half-size complex form ``H0 + qbar H1`` (:func:`servoelastic.stability.axisymmetric.
+    model_half`; half the states, each eigenproblem about half the cost) or the conjugate
+    of that form, whichever holds the root nearest ``root`` at ``q``, when that root is
+    clear of the other form's (:data:`HALF_CLEAR_RATIO`). The real pencil's roots are those
+    of ``H`` and their conjugates, so the root on the axis, its frequency and its slope are
+    the real pencil's, to round-off."""
+    from servoelastic.stability.axisymmetric import model_half
+
+    half = model_half(model, deflation)
+    if half is None:
+        return deflation.A0, deflation.A1
+    values = np.linalg.eigvals(half.H0 + q * half.H1)
+    near, near_conj = np.min(np.abs(values - root)), np.min(np.abs(values.conj() - root))
+    if near < HALF_CLEAR_RATIO * near_conj:
+        return half.H0, half.H1
+    if near_conj < HALF_CLEAR_RATIO * near:
+        return half.H0.conj(), half.H1.conj()
+    return deflation.A0, deflation.A1
 
 
 def _direction(slope: complex) -> bool | None:
@@ -187,6 +223,7 @@ def _direction(slope: complex) -> bool | None:
 
 
 __all__ = [
+    "HALF_CLEAR_RATIO",
     "LOCAL_PASSES",
     "local_crossing",
     "local_crossing_onset",

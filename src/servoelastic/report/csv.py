@@ -35,24 +35,34 @@ def root_rows(result: RunResult) -> Iterator[tuple[object, ...]]:
 
     A mirrored channel (yaw copied from pitch) gets its own rows, so each channel reads alone.
     """
+    # Each column is converted to Python floats once (``tolist``) and formatted with ``repr``
+    # (the shortest text that reads back to the same float), rather than element by element:
+    # the table has a row per (qbar, branch), some 16 000 rows for the bundled example.
     for name, run in result.channels.items():
         sweep = run.stability.sweep
         gain = "" if sweep.gain is None else repr(float(sweep.gain))
-        frequency = sweep.frequency_hz
-        damping = sweep.damping_ratio
-        for k, qbar in enumerate(sweep.dynamic_pressure):
-            for j, label in enumerate(sweep.branch_labels):
-                root = sweep.roots[k, j]
-                yield (
-                    name,
-                    repr(float(qbar)),
-                    gain,
-                    label,
-                    repr(float(root.real)),
-                    repr(float(root.imag)),
-                    repr(float(frequency[k, j])),
-                    repr(float(damping[k, j])),
-                )
+        labels = list(sweep.branch_labels)
+        nq, nb = len(sweep.dynamic_pressure), len(labels)
+        roots = np.asarray(sweep.roots)
+        columns = (
+            np.repeat(np.asarray(sweep.dynamic_pressure, dtype=float), nb),
+            roots.real.ravel(),
+            roots.imag.ravel(),
+            np.asarray(sweep.frequency_hz, dtype=float).ravel(),
+            np.asarray(sweep.damping_ratio, dtype=float).ravel(),
+        )
+        qbar, real, imag, frequency, damping = (map(repr, c.tolist()) for c in columns)
+        yield from zip(
+            [name] * (nq * nb),
+            qbar,
+            [gain] * (nq * nb),
+            labels * nq,
+            real,
+            imag,
+            frequency,
+            damping,
+            strict=True,
+        )
 
 
 def write_roots_csv(path: Path, result: RunResult) -> None:

@@ -23,34 +23,39 @@ from scipy.linalg import lapack
 from servoelastic.vehicle import FloatArray
 
 _GEEV, _GEEV_LWORK = lapack.get_lapack_funcs(("geev", "geev_lwork"), (np.zeros((1, 1)),))
+_ZGEEV, _ZGEEV_LWORK = lapack.get_lapack_funcs(
+    ("geev", "geev_lwork"), (np.zeros((1, 1), dtype=complex),)
+)
 _GESDD, _GESDD_LWORK = lapack.get_lapack_funcs(("gesdd", "gesdd_lwork"), (np.zeros((1, 1)),))
 
 
 @cache
-def _lwork(n: int, left: bool) -> int:
+def _lwork(n: int, left: bool, complex_: bool = False) -> int:
     # scipy's workspace: the LAPACK query, truncated to an integer (float64)
-    work, info = _GEEV_LWORK(n, compute_vl=int(left), compute_vr=1)
+    query = _ZGEEV_LWORK if complex_ else _GEEV_LWORK
+    work, info = query(n, compute_vl=int(left), compute_vr=1)
     if info != 0:  # pragma: no cover - LAPACK refuses only a negative size
-        raise ValueError(f"dgeev workspace query failed (info={info})")
+        raise ValueError(f"geev workspace query failed (info={info})")
     return int(work.real)
 
 
 @dataclass(frozen=True)
 class Eigen:
-    """Eigenvalues of a real matrix and LAPACK's packed real eigenvectors.
+    """Eigenvalues of a matrix and LAPACK's eigenvectors, packed for a real matrix.
 
     Attributes
     ----------
     values : ndarray of complex, shape (n,)
         As ``scipy.linalg.eig`` returns them (1/s for a state matrix).
     packed_left, packed_right : ndarray, shape (n, n)
-        ``dgeev``'s real eigenvectors (a complex pair as its real and imaginary columns);
-        ``packed_left`` is empty when left vectors were not computed.
+        ``dgeev``'s real eigenvectors (a complex pair as its real and imaginary columns),
+        or ``zgeev``'s complex ones for a complex matrix; ``packed_left`` is empty when
+        left vectors were not computed.
     """
 
     values: np.ndarray
-    packed_left: FloatArray
-    packed_right: FloatArray
+    packed_left: np.ndarray
+    packed_right: np.ndarray
 
     def left(self, k: int) -> np.ndarray:
         """Left eigenvector ``k``, equal to column ``k`` of scipy's ``vl``."""
@@ -61,15 +66,31 @@ class Eigen:
         return _column(self.values, self.packed_right, k)
 
 
-def eig_lr(A: FloatArray, left: bool = True) -> Eigen:
-    """Eigenvalues and eigenvectors of the real square ``A`` by LAPACK ``dgeev``, as
-    ``scipy.linalg.eig(A, left=left, right=True)`` computes them.
+def eig_lr(A: np.ndarray, left: bool = True) -> Eigen:
+    """Eigenvalues and eigenvectors of the square ``A`` by LAPACK ``dgeev`` (``zgeev`` for
+    a complex ``A``), as ``scipy.linalg.eig(A, left=left, right=True)`` computes them.
+
+    A complex matrix is the half-size form of a spinning channel
+    (:mod:`servoelastic.stability.axisymmetric`): ``zgeev``'s vectors are complex already,
+    and scipy returns them as they are (``Eigen.packed_left``, ``packed_right``).
 
     Raises
     ------
     ValueError
-        For a matrix that is not finite, or when ``dgeev`` does not converge.
+        For a matrix that is not finite, or when ``geev`` does not converge.
     """
+    if np.iscomplexobj(A):
+        c = np.asarray_chkfinite(A, dtype=complex)
+        w, vl, vr, info = _ZGEEV(
+            c,
+            lwork=_lwork(c.shape[0], left, True),
+            compute_vl=int(left),
+            compute_vr=1,
+            overwrite_a=False,
+        )
+        if info != 0:
+            raise ValueError(f"eig algorithm (geev) did not converge (info={info})")
+        return Eigen(values=w, packed_left=vl, packed_right=vr)
     a = np.asarray_chkfinite(A, dtype=float)
     n = a.shape[0]
     wr, wi, vl, vr, info = _GEEV(
@@ -196,7 +217,10 @@ def svd_full(M: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
 def _column(values: np.ndarray, packed: FloatArray, k: int) -> np.ndarray:
     """Column ``k`` of scipy's ``_make_complex_eigvecs(values, packed)``: real when every
     eigenvalue is real (scipy then returns LAPACK's real vectors), else complex, a pair
-    ``j, j + 1`` (``Im values[j] > 0``) being ``packed[:, j] +- 1j packed[:, j + 1]``."""
+    ``j, j + 1`` (``Im values[j] > 0``) being ``packed[:, j] +- 1j packed[:, j + 1]``;
+    ``zgeev``'s complex vectors (a complex matrix's) are not packed."""
+    if np.iscomplexobj(packed):
+        return np.array(packed[:, k])
     imag = values.imag
     if np.all(imag == 0.0):
         return np.array(packed[:, k])
