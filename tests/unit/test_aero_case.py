@@ -82,3 +82,24 @@ def test_forward_sweep_with_override_allowed() -> None:
         "aerodynamics.fin_set.0.tip_leading_edge_offset=-0.5",
         "aerodynamics.fin_set.0.lift_slope=3.0",
     )
+
+
+def test_forward_sweep_checked_at_every_envelope_mach() -> None:
+    """A forward-swept leading edge (offset -0.3 m on a 0.2 m span: tan 56 deg = 1.5) is
+    supersonic where sqrt(M^2 - 1) > 1.5 (M > 1.80): at the flight's Mach 5 a panel method
+    applies, at envelope Mach numbers of 1.2 and 1.5 none does, and the error names the
+    first of them; Mach numbers that all have a method, or the user's lift_slope, load."""
+    swept = ["aerodynamics.fin_set.0.tip_leading_edge_offset=-0.3", "flight.mach=5.0"]
+    _load(*swept, "flight.speed=1500")
+    _load(*swept, "flight.speed=1500", "analysis.envelope.mach=[2.0, 5.0]")
+    with pytest.raises(CaseError) as info:
+        _load(*swept, "flight.speed=1500", "analysis.envelope.mach=[1.2, 1.5, 5.0]")
+    message = str(info.value)
+    assert "aerodynamics.fin_set[0].tip_leading_edge_offset = -0.3" in message
+    assert "Mach 1.2 (analysis.envelope.mach[0])" in message
+    _load(
+        *swept,
+        "flight.speed=1500",
+        "analysis.envelope.mach=[1.5, 5.0]",
+        "aerodynamics.fin_set.0.lift_slope=3.0",
+    )

@@ -14,6 +14,7 @@ from servoelastic.case.stations import check_on_body
 from servoelastic.errors import field_error, field_warning
 
 if TYPE_CHECKING:
+    from servoelastic.aero.panel_geometry import PanelGeometry
     from servoelastic.case.schema import CaseFile
 
 #: Relative tolerance on the body table's ends against the structural stations.
@@ -278,23 +279,41 @@ def check_coupled_fin_range(case: CaseFile) -> None:
             )
 
 
-def check_fins_at_mach(case: CaseFile, mach: float, where: str) -> None:
-    """A panel method applies to every fin set at ``mach`` (``where`` names its source)."""
+def _forward_swept(case: CaseFile) -> list[tuple[int, FinSetSection, PanelGeometry]]:
+    """The fin sets (index, spec, planform) with a forward-swept leading edge and no
+    ``lift_slope`` of the user's: the only ones a Mach number can leave without a panel
+    method."""
     from servoelastic.aero.fin_set import panel_geometry
+
+    aero = case.aerodynamics
+    if aero is None:
+        return []
+    out = []
+    for i, fin in enumerate(aero.fin_set):
+        if fin.lift_slope is not None:
+            continue  # the user's slope; the centre of pressure falls back to planform
+        geometry = panel_geometry(fin.to_fin_set())
+        if geometry.leading_edge_slope < 0.0:
+            out.append((i, fin, geometry))
+    return out
+
+
+def check_fins_at_mach(
+    case: CaseFile,
+    mach: float,
+    where: str,
+    swept: list[tuple[int, FinSetSection, PanelGeometry]] | None = None,
+) -> None:
+    """A panel method applies to every fin set at ``mach`` (``where`` names its source;
+    ``swept``: :func:`_forward_swept` of the case, when already known)."""
     from servoelastic.aero.panel_supersonic import leading_edge_is_supersonic
     from servoelastic.aero.ranges import SUBSONIC_MAX_MACH, SUPERSONIC_MIN_MACH
 
-    aero = case.aerodynamics
-    if aero is None or mach <= SUBSONIC_MAX_MACH:
+    if case.aerodynamics is None or mach <= SUBSONIC_MAX_MACH:
         return
     supersonic = max(mach, SUPERSONIC_MIN_MACH)  # the transonic blend uses M = 1.2
-    for i, fin in enumerate(aero.fin_set):
-        geometry = panel_geometry(fin.to_fin_set())
-        if geometry.leading_edge_slope < 0.0 and not leading_edge_is_supersonic(
-            geometry, supersonic
-        ):
-            if fin.lift_slope is not None:
-                continue  # the user's slope; the centre of pressure falls back to planform
+    for i, fin, geometry in _forward_swept(case) if swept is None else swept:
+        if not leading_edge_is_supersonic(geometry, supersonic):
             raise field_error(
                 f"aerodynamics.fin_set[{i}].tip_leading_edge_offset",
                 fin.tip_leading_edge_offset,
@@ -309,8 +328,12 @@ def check_envelope_fins(case: CaseFile) -> None:
     section = case.analysis.envelope
     if section is None:
         return
+    # the planforms once, not once per Mach; none forward-swept: every Mach has a method
+    swept = _forward_swept(case)
+    if not swept:
+        return
     for i, mach in enumerate(section.mach_values()):
-        check_fins_at_mach(case, mach, f"analysis.envelope.mach[{i}]")
+        check_fins_at_mach(case, mach, f"analysis.envelope.mach[{i}]", swept)
 
 
 #: Checks needing other sections, run after validation (see ``case/checks.py``).
