@@ -13,7 +13,13 @@ rad/s (the coupled ``pitch_yaw`` channel, 32 states, 30 after deflation; 401 poi
   ``stability.axisymmetric``), and the largest difference of their roots relative to the
   spectral radius;
 - with ``--fins``, ``fin gain study``: the same study of the pitch channel of the bundled
-  example with an 8-mode coupled G10 plate on its fins (32 states; ``bench_fins.py``).
+  example with an 8-mode coupled G10 plate on its fins (32 states; ``bench_fins.py``);
+- with ``--envelope N``: ``flight.envelope.envelope_analysis`` of the spinning case ``N``
+  times each way, alternating, with the local crossings' Newton iterations on the
+  half-size complex form where it is clear (``flight.envelope_local.HALF_CLEAR_RATIO``,
+  the default) and on the real pencil throughout (the ratio set to 0): the median and
+  fastest CPU of each, the Newton passes (``stability.exact._newton`` calls) on each
+  size, and the largest relative change of any crossing's dynamic pressure or frequency.
 
 The script runs on any checkout (``PYTHONPATH=<checkout>/src``): a stage the checkout does
 not have (``half_size``) is skipped, so the parent commit and a change can be timed back to
@@ -21,7 +27,7 @@ back. BENCHMARK-RESULT lines: ``spin_whirl_cpu``, ``spin_gain_study_cpu``,
 ``spin_sweep_half_over_real`` (no goals: the pipeline's figure is ``bench_run.py``'s
 ``spin_cpu_over_plain``).
 
-Run: ``python benchmarks/bench_spin.py [--repeats N] [--fins]``.
+Run: ``python benchmarks/bench_spin.py [--repeats N] [--fins] [--envelope N]``.
 """
 
 from __future__ import annotations
@@ -53,7 +59,13 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--fins", action="store_true", help="also the 8-mode fin gain study")
+    parser.add_argument(
+        "--envelope", type=int, default=0, metavar="N", help="envelope, half-size Newton or not"
+    )
     args = parser.parse_args()
+    if args.envelope:
+        envelope(args.envelope)
+        return
     from servoelastic.flight.spin import vehicle_spin_verdict
     from servoelastic.stability.gain_study import gain_study
     from servoelastic.stability.sweep import sweep_roots
@@ -103,6 +115,75 @@ def main() -> None:
             fin = cpu(lambda: gain_study(pitch, a.gain_sweep.values, fin_grid), args.repeats)
             print(f"fin gain study (pitch, {pitch.n_states} states): {fin:.3f} s CPU")
             emit("fin_gain_study_cpu", fin, "s", None, "8-mode fin pitch gain study, CPU")
+
+
+def envelope(pairs: int) -> None:
+    """``envelope_analysis`` of the spinning case with Newton's method on the half-size form
+    (where clear) and on the real pencil, alternately ``pairs`` times each."""
+    import statistics
+    import time
+    from collections import Counter
+
+    from servoelastic.flight import envelope_local
+    from servoelastic.flight.envelope import envelope_analysis
+    from servoelastic.stability import exact
+
+    vehicle, modes, _ = spinning_case()
+    default = envelope_local.HALF_CLEAR_RATIO
+    newton = exact._newton
+    sizes: Counter[tuple[str, int]] = Counter()
+    ways = {"half-size where clear": default, "real pencil": 0.0}
+
+    def counted(A0, A1, q, root):  # type: ignore[no-untyped-def]
+        sizes[(way, A0.shape[0])] += 1
+        return newton(A0, A1, q, root)
+
+    times: dict[str, list[float]] = {w: [] for w in ways}
+    found = {}
+    exact._newton = counted  # type: ignore[assignment]
+    try:
+        with threadpool_limits(1):
+            for k in range(pairs):
+                order = list(ways) if k % 2 == 0 else list(ways)[::-1]
+                for way in order:
+                    envelope_local.HALF_CLEAR_RATIO = ways[way]
+                    start = time.process_time()
+                    found[way] = envelope_analysis(vehicle, modes)
+                    times[way].append(time.process_time() - start)
+    finally:
+        exact._newton = newton  # type: ignore[assignment]
+        envelope_local.HALF_CLEAR_RATIO = default
+    print(
+        f"envelope_analysis, spinning case, {pairs} each, alternating (load average "
+        f"{os.getloadavg()[0]:.2f}):"
+    )
+    for way, t in times.items():
+        calls = ", ".join(
+            f"{n // pairs} of {m} states" for (w, m), n in sorted(sizes.items()) if w == way
+        )
+        print(
+            f"  {way}: median {statistics.median(t):.3f} s, fastest {min(t):.3f} s CPU; "
+            f"Newton passes per run (each up to NEWTON_STEPS + 2 eigenproblems): {calls}"
+        )
+    a, b = (found[w] for w in ways)
+    worst = 0.0
+    for pa, pb in zip(a.points, b.points, strict=True):
+        for name in pa.channels:
+            for ca, cb in zip(pa.channels[name], pb.channels[name], strict=True):
+                assert (ca.kind, ca.onset, ca.branch) == (cb.kind, cb.onset, cb.branch)
+                for x, y in (
+                    (ca.dynamic_pressure, cb.dynamic_pressure),
+                    (ca.frequency_hz, cb.frequency_hz),
+                ):
+                    worst = max(worst, abs(x - y) / max(abs(y), 1e-300))
+    ratio = statistics.median(times["half-size where clear"]) / statistics.median(
+        times["real pencil"]
+    )
+    print(
+        f"  median ratio {ratio:.3f}; the same crossings and names, the largest relative "
+        f"change of a dynamic pressure or frequency {worst:.2g}"
+    )
+    emit("spin_envelope_half_newton_over_real", ratio, "x real pencil", None)
 
 
 if __name__ == "__main__":
