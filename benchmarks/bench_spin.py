@@ -27,7 +27,7 @@ back. BENCHMARK-RESULT lines: ``spin_whirl_cpu``, ``spin_gain_study_cpu``,
 ``spin_sweep_half_over_real`` (no goals: the pipeline's figure is ``bench_run.py``'s
 ``spin_cpu_over_plain``).
 
-Run: ``python benchmarks/bench_spin.py [--repeats N] [--fins] [--envelope N]``.
+Run: ``python benchmarks/bench_spin.py [--repeats N] [--fins] [--envelope N [--set K=V ...]]``.
 """
 
 from __future__ import annotations
@@ -41,14 +41,15 @@ from threadpoolctl import threadpool_limits
 from bench_result import cpu, emit
 
 
-def spinning_case(roll_rate: float = 20.0):  # type: ignore[no-untyped-def]
-    """The bundled example at ``roll_rate`` (rad/s): vehicle, modes, pitch_yaw model."""
+def spinning_case(roll_rate: float = 20.0, overrides: tuple[str, ...] = ()):  # type: ignore[no-untyped-def]
+    """The bundled example at ``roll_rate`` (rad/s), with ``overrides`` (``K=V``) after it:
+    vehicle, modes, pitch_yaw model."""
     from servoelastic.aero.model import aerodynamics
     from servoelastic.cli.common import load_vehicle
     from servoelastic.model.build import channel_models
     from servoelastic.structure.modes import free_free_modes
 
-    vehicle = load_vehicle(None, [f"flight.roll_rate={roll_rate}"])
+    vehicle = load_vehicle(None, [f"flight.roll_rate={roll_rate}", *overrides])
     analysis = vehicle.analysis
     modes = free_free_modes(vehicle.structure, analysis.bending_modes, analysis.torsion_modes)
     aero = aerodynamics(vehicle.aerodynamics, vehicle.flight, modes.cg_station)
@@ -62,9 +63,12 @@ def main() -> None:
     parser.add_argument(
         "--envelope", type=int, default=0, metavar="N", help="envelope, half-size Newton or not"
     )
+    parser.add_argument(
+        "--set", dest="overrides", action="append", default=[], help="K=V, with --envelope"
+    )
     args = parser.parse_args()
     if args.envelope:
-        envelope(args.envelope)
+        envelope(args.envelope, tuple(args.overrides))
         return
     from servoelastic.flight.spin import vehicle_spin_verdict
     from servoelastic.stability.gain_study import gain_study
@@ -117,9 +121,10 @@ def main() -> None:
             emit("fin_gain_study_cpu", fin, "s", None, "8-mode fin pitch gain study, CPU")
 
 
-def envelope(pairs: int) -> None:
-    """``envelope_analysis`` of the spinning case with Newton's method on the half-size form
-    (where clear) and on the real pencil, alternately ``pairs`` times each."""
+def envelope(pairs: int, overrides: tuple[str, ...] = ()) -> None:
+    """``envelope_analysis`` of the spinning case (``overrides`` after its roll rate) with
+    Newton's method on the half-size form (where clear) and on the real pencil,
+    alternately ``pairs`` times each."""
     import statistics
     import time
     from collections import Counter
@@ -128,7 +133,7 @@ def envelope(pairs: int) -> None:
     from servoelastic.flight.envelope import envelope_analysis
     from servoelastic.stability import exact
 
-    vehicle, modes, _ = spinning_case()
+    vehicle, modes, _ = spinning_case(overrides=overrides)
     default = envelope_local.HALF_CLEAR_RATIO
     newton = exact._newton
     sizes: Counter[tuple[str, int]] = Counter()
@@ -154,7 +159,8 @@ def envelope(pairs: int) -> None:
         exact._newton = newton  # type: ignore[assignment]
         envelope_local.HALF_CLEAR_RATIO = default
     print(
-        f"envelope_analysis, spinning case, {pairs} each, alternating (load average "
+        f"envelope_analysis, spinning case {' '.join(overrides)}, {pairs} each, alternating "
+        f"(load average "
         f"{os.getloadavg()[0]:.2f}):"
     )
     for way, t in times.items():

@@ -7,6 +7,7 @@ from pathlib import Path
 from typing import Any, cast
 
 import numpy as np
+import pytest
 
 from servoelastic.job.pipeline import ChannelRun, RunResult
 from servoelastic.model.channel import ChannelModel
@@ -105,3 +106,20 @@ def test_npz_only_when_roots_kept(tmp_path: Path) -> None:
         np.testing.assert_array_equal(data["pitch_gains"], [0.01, 0.02])
         np.testing.assert_array_equal(data["pitch_dynamic_pressure"], QBAR)
         assert list(data["roll_branches"]) == list(LABELS)
+
+
+@pytest.mark.parametrize("rows_per_block", [1, 6])
+def test_roots_csv_is_the_same_in_blocks(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, rows_per_block: int
+) -> None:
+    """Written a block of grid points at a time (three branches: one point a block, or two
+    points and a last block of one): the same bytes as in one block."""
+    from servoelastic.report import csv as roots_csv
+
+    whole = tmp_path / "whole.csv"
+    write_roots_csv(whole, _result())
+    monkeypatch.setattr(roots_csv, "ROWS_PER_BLOCK", rows_per_block)
+    blocks = tmp_path / "blocks.csv"
+    write_roots_csv(blocks, _result())
+    assert blocks.read_bytes() == whole.read_bytes()
+    assert len(whole.read_text().splitlines()) == 1 + 2 * QBAR.size * len(LABELS)

@@ -35,34 +35,48 @@ def root_rows(result: RunResult) -> Iterator[tuple[object, ...]]:
 
     A mirrored channel (yaw copied from pitch) gets its own rows, so each channel reads alone.
     """
-    # Each column is converted to Python floats once (``tolist``) and formatted with ``repr``
-    # (the shortest text that reads back to the same float), rather than element by element:
-    # the table has a row per (qbar, branch), some 16 000 rows for the bundled example.
+    # Each column is converted to Python floats (``tolist``) and formatted with ``repr`` (the
+    # shortest text that reads back to the same float) a block of grid points at a time,
+    # rather than element by element: the table has a row per (qbar, branch), some 16 000
+    # rows for the bundled example and millions for a long grid of many modes, whose
+    # columns are never all held as Python objects at once (ROWS_PER_BLOCK).
     for name, run in result.channels.items():
         sweep = run.stability.sweep
         gain = "" if sweep.gain is None else repr(float(sweep.gain))
         labels = list(sweep.branch_labels)
-        nq, nb = len(sweep.dynamic_pressure), len(labels)
+        nb = len(labels)
+        q = np.asarray(sweep.dynamic_pressure, dtype=float)
         roots = np.asarray(sweep.roots)
-        columns = (
-            np.repeat(np.asarray(sweep.dynamic_pressure, dtype=float), nb),
-            roots.real.ravel(),
-            roots.imag.ravel(),
-            np.asarray(sweep.frequency_hz, dtype=float).ravel(),
-            np.asarray(sweep.damping_ratio, dtype=float).ravel(),
-        )
-        qbar, real, imag, frequency, damping = (map(repr, c.tolist()) for c in columns)
-        yield from zip(
-            [name] * (nq * nb),
-            qbar,
-            [gain] * (nq * nb),
-            labels * nq,
-            real,
-            imag,
-            frequency,
-            damping,
-            strict=True,
-        )
+        frequency = np.asarray(sweep.frequency_hz, dtype=float)
+        damping = np.asarray(sweep.damping_ratio, dtype=float)
+        step = max(1, ROWS_PER_BLOCK // max(nb, 1))
+        for k in range(0, q.size, step):
+            block = slice(k, k + step)
+            points = q[block].size
+            columns = (
+                np.repeat(q[block], nb),
+                roots[block].real.ravel(),
+                roots[block].imag.ravel(),
+                frequency[block].ravel(),
+                damping[block].ravel(),
+            )
+            qbar, real, imag, freq, zeta = (map(repr, c.tolist()) for c in columns)
+            yield from zip(
+                [name] * (points * nb),
+                qbar,
+                [gain] * (points * nb),
+                labels * points,
+                real,
+                imag,
+                freq,
+                zeta,
+                strict=True,
+            )
+
+
+#: Rows of ``roots.csv`` formatted together (:func:`root_rows`): bounds the Python objects
+#: held at once to about a megabyte.
+ROWS_PER_BLOCK = 2048
 
 
 def write_roots_csv(path: Path, result: RunResult) -> None:
