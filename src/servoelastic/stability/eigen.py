@@ -1,5 +1,5 @@
-"""``scipy.linalg.eig(A, left=True, right=True)`` of a small real matrix, without its
-per-call overhead, to the bit.
+"""``scipy.linalg.eig(A, left=True, right=True)`` of a small real (or complex) matrix, without
+its per-call overhead, to the bit.
 
 Newton's method on an axis crossing (:func:`servoelastic.stability.exact._newton`) needs
 the eigenvalues and one left and one right eigenvector of a 10-20 state matrix, five times
@@ -8,7 +8,9 @@ per crossing. ``scipy.linalg.eig`` spends more than half of such a call outside 
 eigenvectors, of which one is used): measured 151 us against 64 us for its ``dgeev`` on
 15 states (one BLAS thread). :func:`eig_lr` calls the same LAPACK routine with the same
 workspace and unpacks only the columns asked for, the way scipy unpacks them, so values
-and vectors are scipy's bit for bit (``tests/unit/test_stability_eigen.py``).
+and vectors are scipy's bit for bit (``tests/unit/test_stability_eigen.py``). A complex
+matrix (a spinning channel's half-size form, :mod:`servoelastic.stability.axisymmetric`)
+goes to ``zgeev``, whose vectors need no unpacking.
 :func:`svd_full` does the same for the structural deflation's SVDs.
 """
 
