@@ -1,16 +1,20 @@
 """Shared by the figure tests: the bundled example's figure jobs (its pipeline run once per
-test process), a job's figure built as ``plot.render.render`` builds it, and a call counter."""
+test process), a job's figure built as ``plot.render.render`` builds it, its pixels and
+drawn tick labels, and a call counter."""
 
 from __future__ import annotations
 
 import functools
 import importlib
+from collections.abc import Callable
 from typing import Any
 
+import numpy as np
 import pytest
 from matplotlib import rc_context
 
-from servoelastic.plot.render import RC_PARAMS, FigureJob
+from servoelastic.plot.agg_text import CachedTextCanvas
+from servoelastic.plot.render import DPI, RC_PARAMS, FigureJob
 
 
 @functools.cache
@@ -33,6 +37,25 @@ def build_figure(job: FigureJob, *, run_rc: bool = True) -> Any:
         return builder(*job.args, **dict(job.kwargs))
     with rc_context(dict(RC_PARAMS)):  # type: ignore[arg-type]  # keys: rcParams names
         return builder(*job.args, **dict(job.kwargs))
+
+
+def drawn(
+    figure: Any, draw: Callable[[CachedTextCanvas], None] | None = None
+) -> tuple[np.ndarray, list[list[str]]]:
+    """The pixels of ``figure`` drawn at the run's DPI on the run's canvas (by ``draw(canvas)``
+    when given, else ``canvas.draw()``) and the drawn ticks' labels per axis."""
+    figure.set_dpi(DPI)
+    canvas = CachedTextCanvas(figure)
+    if draw is None:
+        canvas.draw()
+    else:
+        draw(canvas)
+    labels = [
+        [t.label1.get_text() for t in axis._update_ticks()]
+        for ax in figure.axes
+        for axis in (ax.xaxis, ax.yaxis)
+    ]
+    return np.asarray(canvas.buffer_rgba()).copy(), labels
 
 
 def counting(monkeypatch: pytest.MonkeyPatch, owner: Any, name: str) -> list[int]:

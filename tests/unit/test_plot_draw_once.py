@@ -18,29 +18,24 @@ import numpy as np
 import pytest
 from matplotlib.figure import Figure
 
-from plot_fixtures import build_figure, counting, example_figure_jobs
+from plot_fixtures import build_figure, counting, drawn, example_figure_jobs
 from servoelastic.plot.agg_text import CachedTextCanvas
 from servoelastic.plot.draw_once import AXIS_METHOD, LEGEND_METHOD, repeated_work_once
-from servoelastic.plot.render import DPI, FigureJob
+from servoelastic.plot.render import FigureJob
 from servoelastic.plot.ticks import copied_ticks, ticks_in_view
 
 
 def _drawn(figure: Any, once: bool) -> tuple[np.ndarray, list[list[str]]]:
-    figure.set_dpi(DPI)
-    canvas = CachedTextCanvas(figure)
-    ticks_in_view(figure)
-    copied_ticks(figure)
-    if once:
-        with repeated_work_once(figure):
+    def draw(canvas: Any) -> None:
+        ticks_in_view(figure)
+        copied_ticks(figure)
+        if once:
+            with repeated_work_once(figure):
+                canvas.draw()
+        else:
             canvas.draw()
-    else:
-        canvas.draw()
-    labels = [
-        [t.label1.get_text() for t in axis._update_ticks()]
-        for ax in figure.axes
-        for axis in (ax.xaxis, ax.yaxis)
-    ]
-    return np.asarray(canvas.buffer_rgba()).copy(), labels
+
+    return drawn(figure, draw)
 
 
 @pytest.fixture(scope="module")

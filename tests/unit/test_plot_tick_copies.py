@@ -19,23 +19,14 @@ import numpy as np
 import pytest
 from matplotlib.figure import Figure
 
-from plot_fixtures import build_figure, counting, example_figure_jobs
-from servoelastic.plot.agg_text import CachedTextCanvas
-from servoelastic.plot.render import DPI, FigureJob
+from plot_fixtures import build_figure, counting, drawn, example_figure_jobs
+from servoelastic.plot.render import FigureJob
 from servoelastic.plot.ticks import TICK_PARTS, copied_ticks, ticks_in_view
 
 
 def _drawn(figure: Any) -> tuple[np.ndarray, list[list[str]]]:
     """Pixels and the drawn ticks' labels per axis."""
-    figure.set_dpi(DPI)
-    canvas = CachedTextCanvas(figure)
-    canvas.draw()
-    labels = [
-        [t.label1.get_text() for t in axis._update_ticks()]
-        for ax in figure.axes
-        for axis in (ax.xaxis, ax.yaxis)
-    ]
-    return np.asarray(canvas.buffer_rgba()).copy(), labels
+    return drawn(figure)
 
 
 @pytest.fixture(scope="module")
