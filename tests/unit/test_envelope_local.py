@@ -270,3 +270,33 @@ def test_the_half_size_form_is_chosen_by_its_nearest_root(spinning_at_mach_4_2):
     assert A0 is deflation.A0
     A0, _ = _newton_pencil(replace_model(model, roll_rate=0.0), deflation, q, start)
     assert A0 is deflation.A0
+
+
+@pytest.mark.parametrize(
+    ("frequency", "kept"), [(3.0, True), (1e-4, False)], ids=["flutter", "zero-band"]
+)
+def test_the_zero_band_is_measured_at_the_crossing(frequency, kept):
+    """Closed form: a pair ``-1 + 1e-5 qbar +- j 2 pi f`` crosses the axis at ``qbar`` =
+    1e5 Pa, beside a real root ``-1 - 1e3 qbar`` (1/s) that makes the pencil's spectral
+    radius 1e8 1/s there and 1 at ``qbar = 0``. A root on the axis is a flutter crossing
+    only where its frequency is clear of the zero band of the pencil *at the crossing*
+    (``ZERO_RTOL`` 1e-7 times 1e8: 10 rad/s): at 3 Hz (18.8 rad/s) it is one, at 1e-4 Hz (6.3e-4
+    rad/s, far above the band of the pencil at ``qbar = 0``) it is round-off of the
+    crossing's pencil, and no local crossing is returned."""
+    from types import SimpleNamespace
+
+    import numpy as np
+
+    from servoelastic.flight.envelope_local import local_crossing_onset
+
+    w = 2.0 * np.pi * frequency
+    A0 = np.array([[-1.0, w, 0.0], [-w, -1.0, 0.0], [0.0, 0.0, -1.0]])
+    A1 = np.diag([1e-5, 1e-5, -1e3])
+    model = SimpleNamespace(A0=A0, A1=A1, roll_rate=0.0)
+    found = local_crossing_onset(model, Instability("flutter", True, 0.97e5, frequency, "m"))
+    if kept:
+        assert found is not None and found[1] is True
+        assert found[0].dynamic_pressure == pytest.approx(1e5, rel=1e-12)
+        assert found[0].frequency_hz == pytest.approx(frequency, rel=1e-12)
+    else:
+        assert found is None
