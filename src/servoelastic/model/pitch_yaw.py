@@ -37,7 +37,7 @@ import numpy as np
 from servoelastic.aero.result import AeroResult
 from servoelastic.model.channel import ChannelModel, yaw_state_name
 from servoelastic.model.loop import Airframe, close_loop, open_airframe
-from servoelastic.model.pitch import pitch_airframe
+from servoelastic.model.pitch import pitch_aero_matrix, pitch_airframe
 from servoelastic.structure.modes import ModalResult
 from servoelastic.vehicle import ControlLoop, Flight, FloatArray
 
@@ -109,8 +109,10 @@ def pitch_yaw_airframe(
     (Airframe, Airframe)
         Same ``A0``/``A1``; the first has the pitch control and sensor, the second the yaw ones.
     """
-    pitch = pitch_airframe(modes, aero, flight.speed, sensor_stations[0], "pitch")
-    yaw = pitch_airframe(modes, aero, flight.speed, sensor_stations[1], "yaw")
+    # one aerodynamic matrix for both planes (the same shapes, aerodynamics and speed)
+    Q = pitch_aero_matrix(modes, aero, flight.speed) if flight.speed > 0.0 else None
+    pitch = pitch_airframe(modes, aero, flight.speed, sensor_stations[0], "pitch", aero_matrix=Q)
+    yaw = pitch_airframe(modes, aero, flight.speed, sensor_stations[1], "yaw", aero_matrix=Q)
     if fins:
         return _with_fins(modes, flight, (pitch, yaw), fins, commanded)
     half = pitch.A0.shape[0]

@@ -79,19 +79,48 @@ def _null_space(M: FloatArray) -> FloatArray:
     return np.asarray(vh[rank:].conj().T)
 
 
+#: Deflations :func:`deflate_structural` keeps, by the bits of their matrices, before the
+#: store is emptied. A run deflates one model several times (a spinning envelope point's
+#: local crossing, its sweep and its exact seeds; a channel's sweep and its exact
+#: crossings): 126 deflations of 77 matrices in the spinning example's analysis.
+KEPT_DEFLATIONS = 64
+
+_KEPT: dict[bytes, Deflation] = {}
+
+
 def deflate_structural(A0: FloatArray, A1: FloatArray) -> Deflation:
     """Remove every root of ``A0 + qbar*A1`` that is zero for all ``qbar`` with a constant
     null vector (see the module notes).
+
+    The same matrices (shape and bits) give the same :class:`Deflation` object, computed
+    once while it is kept (:data:`KEPT_DEFLATIONS`); its arrays are read-only.
 
     Parameters
     ----------
     A0, A1 : ndarray, shape (n, n)
         State matrix at zero dynamic pressure (1/s) and its derivative (1/(s Pa)).
     """
-    n = A0.shape[0]
+    # copies: the kept arrays are never the caller's (a pencil without structural zeros
+    # is its own deflation)
+    a0 = np.array(A0, dtype=float)
+    a1 = np.array(A1, dtype=float)
+    key = np.array(a0.shape + a1.shape, dtype=np.int64).tobytes() + a0.tobytes() + a1.tobytes()
+    kept = _KEPT.get(key)
+    if kept is not None:
+        return kept
+    deflation = _deflate(a0, a1)
+    for array in (deflation.basis, deflation.A0, deflation.A1, deflation.null_vectors):
+        array.flags.writeable = False
+    if len(_KEPT) >= KEPT_DEFLATIONS:
+        _KEPT.clear()
+    _KEPT[key] = deflation
+    return deflation
+
+
+def _deflate(a0: FloatArray, a1: FloatArray) -> Deflation:
+    """:func:`deflate_structural`, computed."""
+    n = a0.shape[0]
     basis = np.eye(n)
-    a0 = np.asarray(A0, dtype=float)
-    a1 = np.asarray(A1, dtype=float)
     nulls: list[FloatArray] = []
     while a0.shape[0] > 0:
         # balance the two halves so the null test does not depend on the unit of qbar
@@ -121,4 +150,11 @@ def zero_tolerance(roots: np.ndarray) -> FloatArray:
     return np.asarray(ZERO_RTOL * np.maximum(rho, np.finfo(float).tiny))
 
 
-__all__ = ["NULL_RTOL", "ZERO_RTOL", "Deflation", "deflate_structural", "zero_tolerance"]
+__all__ = [
+    "KEPT_DEFLATIONS",
+    "NULL_RTOL",
+    "ZERO_RTOL",
+    "Deflation",
+    "deflate_structural",
+    "zero_tolerance",
+]
