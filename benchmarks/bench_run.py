@@ -16,15 +16,17 @@ Prints (no assertions, not a test):
 
 With ``--spin`` (on by default; ``--no-spin`` skips it) also ``run --no-plots --set
 flight.roll_rate=20`` (a spinning vehicle: the coupled pitch-yaw channel) against the plain
-``run --no-plots``: its CPU over the plain run's (issue 28's goal: at most 2) and its wall
-time over its own CPU (goal: at most 1.5; on a loaded machine the wall time grows with the
-load, so read it with the load average and the voluntary context switches, the times the
-process waited rather than was preempted).
+``run --no-plots``, in pairs run back to back (:func:`spin`): its CPU over the plain run's
+(issue 28's goal: at most 2; the median of the pairs' ratios) and its wall time over its
+own CPU (goal: at most 1.5; on a loaded machine the wall time grows with the load, so read
+it with the load average and the voluntary context switches, the times the process waited
+rather than was preempted).
 
 Each figure with a goal is also printed as one ``BENCHMARK-RESULT`` line for ``run_all.py``.
 
 Run: ``python benchmarks/bench_run.py [--repeats N]`` (best of N, default 2; the CPU and wall
-times are the best of N each, not necessarily of the same run).
+times are the best of N each, not necessarily of the same run; the spinning case's pairs:
+at least ``SPIN_PAIRS``).
 """
 
 from __future__ import annotations
@@ -151,26 +153,45 @@ def main() -> None:
     if "run --no-plots" in cpus:
         emit("run_no_plots_cpu_ratio", cpus["run --no-plots"] / ref, "x reference", None)
     if parsed.spin and "run --no-plots" in cpus:
-        spin(repeats, cpus["run --no-plots"])
+        spin(repeats)
 
 
-def spin(repeats: int, plain: float) -> None:
-    """A spinning case's CPU against the plain run's, and its wall time against its CPU."""
-    best, ratio, waits = np.inf, np.inf, 0
-    for _ in range(repeats):
+#: Pairs (the plain run, then the spinning one) of :func:`spin`, at least.
+SPIN_PAIRS = 3
+
+
+def spin(repeats: int) -> None:
+    """A spinning case's CPU against the plain run's, and its wall time against its CPU.
+
+    Measured in pairs, the plain ``run --no-plots`` and the spinning one back to back
+    (``max(repeats, SPIN_PAIRS)`` pairs), so that the machine's speed, which drifts from
+    minute to minute on a shared machine, is nearly the same for both runs of a pair: the
+    figure is the median of the pairs' ratios (also printed: each pair's, and the fastest
+    spinning run over the fastest plain one)."""
+    plains, spins, ratios, walls, waits = [], [], [], [], 0
+    for _ in range(max(repeats, SPIN_PAIRS)):
+        with tempfile.TemporaryDirectory() as tmp:
+            plain, _ = child_cpu(["run", "--out", str(Path(tmp) / "out"), "--no-plots"])
         with tempfile.TemporaryDirectory() as tmp:
             out = str(Path(tmp) / "out")
             cpu, wall, waits = child_usage(
                 ["run", "--out", out, "--no-plots", "--set", "flight.roll_rate=20"]
             )
-        best, ratio = min(best, cpu), min(ratio, wall / cpu)
+        plains.append(plain)
+        spins.append(cpu)
+        ratios.append(cpu / plain)
+        walls.append(wall / cpu)
+    ratio, wall_ratio = float(np.median(ratios)), float(np.median(walls))
     print(
-        f"servoelastic run --no-plots --set flight.roll_rate=20: {best:.2f} s CPU, "
-        f"{best / plain:.2f} x the plain run's (goal <= 2); wall / CPU {ratio:.2f} (goal <= "
-        f"1.5), {waits} voluntary context switches; load average {os.getloadavg()[0]:.2f}"
+        f"servoelastic run --no-plots --set flight.roll_rate=20: {min(spins):.2f} s CPU "
+        f"(fastest), the plain run {min(plains):.2f} s; {ratio:.2f} x the plain run's, the "
+        f"median of {len(ratios)} pairs ({', '.join(f'{r:.2f}' for r in ratios)}; fastest "
+        f"over fastest {min(spins) / min(plains):.2f}) (goal <= 2); wall / CPU "
+        f"{wall_ratio:.2f} (median; goal <= 1.5), {waits} voluntary context switches; load "
+        f"average {os.getloadavg()[0]:.2f}"
     )
-    emit("spin_cpu_over_plain", best / plain, "x plain run", 2.0, "spinning case, CPU")
-    emit("spin_wall_over_cpu", ratio, "x its CPU", 1.5, "spinning case, wall time")
+    emit("spin_cpu_over_plain", ratio, "x plain run", 2.0, "spinning case, CPU")
+    emit("spin_wall_over_cpu", wall_ratio, "x its CPU", 1.5, "spinning case, wall time")
 
 
 if __name__ == "__main__":
