@@ -19,7 +19,12 @@ rad/s (the coupled ``pitch_yaw`` channel, 32 states, 30 after deflation; 401 poi
   half-size complex form where it is clear (``flight.envelope_local.HALF_CLEAR_RATIO``,
   the default) and on the real pencil throughout (the ratio set to 0): the median and
   fastest CPU of each, the Newton passes (``stability.exact._newton`` calls) on each
-  size, and the largest relative change of any crossing's dynamic pressure or frequency.
+  size, and the largest relative change of any crossing's dynamic pressure or frequency;
+- with ``--kept N``: ``job.pipeline.run_pipeline`` of the spinning case ``N`` times each
+  way, alternating, with the structural deflations kept by their pencils' bits
+  (``stability.structural.deflate_structural``, the default) and each one computed: the
+  median and fastest CPU of each, the deflations asked for and the distinct pencils, and
+  whether ``results.json``'s text is the same both ways.
 
 The script runs on any checkout (``PYTHONPATH=<checkout>/src``): a stage the checkout does
 not have (``half_size``) is skipped, so the parent commit and a change can be timed back to
@@ -27,7 +32,8 @@ back. BENCHMARK-RESULT lines: ``spin_whirl_cpu``, ``spin_gain_study_cpu``,
 ``spin_sweep_half_over_real`` (no goals: the pipeline's figure is ``bench_run.py``'s
 ``spin_cpu_over_plain``).
 
-Run: ``python benchmarks/bench_spin.py [--repeats N] [--fins] [--envelope N [--set K=V ...]]``.
+Run: ``python benchmarks/bench_spin.py [--repeats N] [--fins] [--envelope N [--set K=V ...]]
+[--kept N]``.
 """
 
 from __future__ import annotations
@@ -66,7 +72,13 @@ def main() -> None:
     parser.add_argument(
         "--set", dest="overrides", action="append", default=[], help="K=V, with --envelope"
     )
+    parser.add_argument(
+        "--kept", type=int, default=0, metavar="N", help="pipeline, deflations kept or not"
+    )
     args = parser.parse_args()
+    if args.kept:
+        kept(args.kept)
+        return
     if args.envelope:
         envelope(args.envelope, tuple(args.overrides))
         return
@@ -190,6 +202,63 @@ def envelope(pairs: int, overrides: tuple[str, ...] = ()) -> None:
         f"change of a dynamic pressure or frequency {worst:.2g}"
     )
     emit("spin_envelope_half_newton_over_real", ratio, "x real pencil", None)
+
+
+def kept(pairs: int) -> None:
+    """``run_pipeline`` of the spinning case with the structural deflations kept and each
+    computed, alternately ``pairs`` times each."""
+    import statistics
+    import time
+
+    from servoelastic.job.pipeline import run_pipeline
+    from servoelastic.report.json_text import to_json
+    from servoelastic.report.results import CaseSource, results_dict
+    from servoelastic.stability import structural
+
+    class Never(dict):  # type: ignore[type-arg]
+        """A store that keeps nothing: every deflation computed."""
+
+        def __setitem__(self, key: object, value: object) -> None:
+            asked[0] += 1
+
+    vehicle, _, _ = spinning_case()
+    store = structural._KEPT
+    asked = [0]
+    distinct: set[bytes] = set()
+    original = structural._deflate
+
+    def counted(a0, a1):  # type: ignore[no-untyped-def]
+        distinct.add(a0.tobytes() + a1.tobytes())
+        return original(a0, a1)
+
+    ways = {"kept": store, "each computed": Never()}
+    times: dict[str, list[float]] = {w: [] for w in ways}
+    texts = {}
+    try:
+        with threadpool_limits(1):
+            run_pipeline(vehicle)  # imports and first calls, not timed
+            for k in range(pairs):
+                for way in list(ways) if k % 2 == 0 else list(ways)[::-1]:
+                    structural._KEPT = ways[way]
+                    store.clear()
+                    structural._deflate = counted if way == "each computed" else original
+                    start = time.process_time()
+                    result = run_pipeline(vehicle)
+                    times[way].append(time.process_time() - start)
+                    texts[way] = to_json(results_dict(result, CaseSource(None), []))
+    finally:
+        structural._KEPT = store
+        structural._deflate = original
+    print(f"run_pipeline, spinning case, {pairs} each, alternating (load average "
+          f"{os.getloadavg()[0]:.2f}):")  # fmt: skip
+    for way, t in times.items():
+        print(f"  {way}: median {statistics.median(t):.3f} s, fastest {min(t):.3f} s CPU")
+    print(
+        f"  deflations per run {asked[0] // pairs}, of {len(distinct)} distinct pencils; "
+        f"results.json the same text: {texts['kept'] == texts['each computed']}"
+    )
+    ratio = statistics.median(times["kept"]) / statistics.median(times["each computed"])
+    print(f"  median ratio {ratio:.3f}")
 
 
 if __name__ == "__main__":
