@@ -1,0 +1,157 @@
+"""Phase crossovers of a loop found as zeros of its odd part, without a frequency grid.
+
+A phase crossover is where ``L(j omega)`` crosses the negative real axis: ``Im L(j w)``
+changes sign with ``Re L < 0`` (:mod:`~servoelastic.margins.crossovers`). For a real loop
+``L(-j w) = conj L(j w)``, so ``Im L(j w) = (L(j w) - L(-j w)) / 2j``: every crossover
+frequency is an imaginary-axis zero of the odd part ``H(s) = L(s) - L(-s)``. With
+``L(s) = -gain C (sI - A)^-1 B``::
+
+    H(s) = -gain [C  C] (sI - diag(A, -A))^-1 [B; B],
+
+a state space of ``2n`` states, whose finite zeros are the finite generalised eigenvalues
+of its Rosenbrock pencil (``2n + 1`` rows): one QZ instead of the adaptive grid of
+:func:`~servoelastic.margins.frequency_response.frequency_response` (hundreds of
+frequencies and its Schur form's substitutions). The loop is balanced first (the same
+powers of two as :class:`~servoelastic.margins.frequency_response.SchurLoop`; ``ggev``
+permutes but does not scale).
+
+The zeros near the imaginary axis in the range are only candidates: each is kept where the
+exact ``sin(phase)`` changes sign in a small bracket around it and Brent's method locates
+the crossing there (:func:`~servoelastic.margins.crossovers.brent`, as the grid's
+brackets are refined), with ``Re L < 0``. A zero of ``H`` that is not a crossing (a zero
+of ``L`` or a pole on the axis, where the phase jumps; a near-axis pair where ``Im L``
+touches zero without changing sign) fails that test. A pencil that is singular (``H``
+identically zero) is left to the grid (``None``).
+
+Used by a study's smallest ``|GM|`` (:func:`smallest_gain_margin_db`, docs/study.md).
+On the bundled example's loops (pitch, yaw and roll at 41 dynamic pressures each) the
+crossovers are the grid's, the frequencies within 3e-14 relative
+(``tests/unit/test_margins_phase_zeros.py``); unlike the grid, which can step over two
+crossovers closer together than its spacing, the zeros find every one in the range.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.linalg
+
+from servoelastic.margins.crossovers import brent, gain_margin_db
+from servoelastic.margins.frequency_response import (
+    OpenLoop,
+    SchurLoop,
+    _balancing,
+    check_frequency_range,
+    default_frequency_range,
+)
+
+#: A zero ``z`` of the odd part is a candidate crossover where ``|Re z| <= AXIS_RTOL |z|``
+#: (the QZ puts the axis zeros of the bundled loops within 1e-10 relative of it; the
+#: bracket test decides).
+AXIS_RTOL = 1e-4
+
+#: A generalised eigenvalue whose ``alpha`` and ``beta`` are both within this many machine
+#: epsilons of zero (``alpha`` relative to the pencil's largest entry, ``beta`` to the unit
+#: identity block) is ``0/0``: the pencil is singular.
+SINGULAR_EPS = 1e3
+
+#: Relative half-widths of the brackets tried around a candidate, narrowest first: the
+#: first with a sign change of ``sin(phase)`` is refined.
+BRACKETS = (1e-8, 1e-5, 1e-3)
+
+
+def odd_part_zeros(loop: OpenLoop) -> np.ndarray | None:
+    """Finite zeros (1/s) of ``H(s) = L(s) - L(-s)`` (module notes); ``None`` where its
+    Rosenbrock pencil is singular (``H`` identically zero)."""
+    n = loop.n_states
+    d = _balancing(loop)
+    A = loop.A * (d[None, :] / d[:, None])
+    b, c = loop.B / d, loop.C * d
+    M = np.zeros((2 * n + 1, 2 * n + 1))
+    M[:n, :n], M[n : 2 * n, n : 2 * n] = A, -A
+    M[:n, 2 * n] = M[n : 2 * n, 2 * n] = b
+    M[2 * n, :n] = M[2 * n, n : 2 * n] = c
+    N = np.zeros_like(M)
+    N[np.arange(2 * n), np.arange(2 * n)] = 1.0
+    alpha, beta = scipy.linalg.eigvals(M, N, homogeneous_eigvals=True)
+    tiny = SINGULAR_EPS * np.finfo(float).eps
+    if np.any(
+        (np.abs(alpha) <= tiny * max(float(np.max(np.abs(M))), 1.0)) & (np.abs(beta) <= tiny)
+    ):
+        return None  # 0/0: a singular pencil, its eigenvalues are not the zeros
+    finite = np.abs(beta) > np.finfo(float).eps * np.abs(alpha)
+    return np.asarray(alpha[finite] / beta[finite])
+
+
+def phase_crossovers(
+    loop: OpenLoop, omega_min: float | None = None, omega_max: float | None = None
+) -> list[tuple[float, complex]] | None:
+    """Every phase crossover (rad/s) of ``loop`` in ``omega_min .. omega_max`` (default
+    :func:`~servoelastic.margins.frequency_response.default_frequency_range`), ascending,
+    with ``L`` there (real part negative); ``None`` where the odd part's pencil is singular.
+
+    Raises
+    ------
+    ValueError
+        For an empty, inverted or non-positive range.
+    """
+    lo, hi = default_frequency_range(loop)
+    omega_min = lo if omega_min is None else float(omega_min)
+    omega_max = hi if omega_max is None else float(omega_max)
+    check_frequency_range(omega_min, omega_max)
+    zeros = odd_part_zeros(loop)
+    if zeros is None:
+        return None
+    near = (
+        (zeros.imag > omega_min)
+        & (zeros.imag < omega_max)
+        & (np.abs(zeros.real) <= AXIS_RTOL * np.abs(zeros))
+    )
+    candidates = np.unique(zeros.imag[near])
+    if candidates.size == 0:
+        return []
+    at = SchurLoop.from_loop(loop).at
+
+    def sin_phase(w: float) -> float:
+        value = at(1j * w)
+        size = abs(value)
+        return value.imag / size if size > 0.0 and np.isfinite(size) else np.nan
+
+    out: list[tuple[float, complex]] = []
+    for w0 in candidates:
+        if not at(1j * w0).real < 0.0:
+            continue  # a crossing of the positive real axis (or L infinite there)
+        for width in BRACKETS:
+            w = brent(sin_phase, w0 * (1.0 - width), w0 * (1.0 + width))
+            if w is not None:
+                break
+        if w is None:
+            continue
+        value = at(1j * w)
+        if value.real < 0.0 and not any(abs(w - v) <= 1e-12 * w for v, _ in out):
+            out.append((w, value))
+    return sorted(out, key=lambda item: item[0])
+
+
+def smallest_gain_margin_db(
+    loop: OpenLoop, omega_min: float | None = None, omega_max: float | None = None
+) -> float | None:
+    """The smallest ``|GM|`` (dB) of ``loop`` in ``omega_min .. omega_max`` (rad/s), None
+    without a phase crossover: from the odd part's zeros (:func:`phase_crossovers`), and
+    from the grid (:func:`servoelastic.margins.crossovers.smallest_gain_margin_db`) where
+    its pencil is singular."""
+    crossings = phase_crossovers(loop, omega_min, omega_max)
+    if crossings is None:
+        from servoelastic.margins.crossovers import smallest_gain_margin_db as on_grid
+
+        return on_grid(loop, omega_min, omega_max)
+    return min((abs(gain_margin_db(value)) for _, value in crossings), default=None)
+
+
+__all__ = [
+    "AXIS_RTOL",
+    "BRACKETS",
+    "SINGULAR_EPS",
+    "odd_part_zeros",
+    "phase_crossovers",
+    "smallest_gain_margin_db",
+]

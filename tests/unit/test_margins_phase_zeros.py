@@ -1,0 +1,127 @@
+"""Phase crossovers from the zeros of the loop's odd part (:mod:`servoelastic.margins.
+phase_zeros`), against the adaptive grid and against closed forms.
+
+Independent references:
+
+- the grid method (:func:`servoelastic.margins.crossovers.phase_crossovers` on
+  :func:`~servoelastic.margins.frequency_response.response_and_evaluator`, what ``run``
+  reports): on the bundled example's loops, plain (pitch, yaw, roll at 41 dynamic
+  pressures each) and spinning (the coupled channel's pitch loop at 11), the same
+  crossovers. Both refine each crossing by Brent's method to ``1e-13`` in ``log omega``
+  from different brackets, so the frequencies agree to ``1e-12`` relative and the margins
+  to ``1e-9`` dB (a bracket's end moves a root by at most its tolerance);
+- ``L = K / (s + 1)^3``: each pole gives -60 deg at ``omega = sqrt 3`` rad/s, where
+  ``|L| = K / 8``: ``GM = 20 log10(8 / K)`` dB exactly.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from servoelastic.case.load import load_case
+from servoelastic.cli.margins import build_loop_models
+from servoelastic.margins import crossovers, phase_zeros
+from servoelastic.margins.frequency_response import OpenLoop, open_loop, response_and_evaluator
+
+
+def _grid(loop: OpenLoop) -> list[tuple[float, complex]]:
+    response, evaluate = response_and_evaluator(loop)
+    return crossovers.phase_crossovers(evaluate, response.omega, response.response)
+
+
+def _same(loop: OpenLoop) -> tuple[int, int]:
+    """(crossovers compared, 1 where the pencil was singular and the grid took over)."""
+    grid = _grid(loop)
+    exact = phase_zeros.phase_crossovers(loop)
+    if exact is None:  # the grid's, to the bit
+        assert phase_zeros.smallest_gain_margin_db(loop) == crossovers.smallest_gain_margin_db(loop)
+        return 0, 1
+    assert len(exact) == len(grid), (loop.channel, loop.dynamic_pressure)
+    for (w, value), (w_grid, value_grid) in zip(exact, grid, strict=True):
+        assert w == pytest.approx(w_grid, rel=1e-12)
+        gm = crossovers.gain_margin_db(value)
+        assert gm == pytest.approx(crossovers.gain_margin_db(value_grid), abs=1e-9)
+    smallest = phase_zeros.smallest_gain_margin_db(loop)
+    on_grid = crossovers.smallest_gain_margin_db(loop)
+    assert (smallest is None) == (on_grid is None)
+    if smallest is not None:
+        assert smallest == pytest.approx(on_grid, abs=1e-9)
+    return len(exact), 0
+
+
+def test_the_grids_crossovers_on_the_bundled_loops() -> None:
+    """At ``qbar = 0`` (no aerodynamics) a loop's rigid-body zero roots are roots of both
+    ``A`` and ``-A`` that no input or output sees: the odd part's pencil is singular there,
+    and only there, and the grid takes over."""
+    vehicle = load_case(None)
+    top = vehicle.analysis.dynamic_pressure.values()[-1]
+    models = build_loop_models(vehicle)
+    counts = [
+        _same(open_loop(m, float(q))) for m in models.values() for q in np.linspace(0, top, 41)
+    ]
+    assert sum(c for c, _ in counts) > 100  # several crossovers per loop, not an empty test
+    assert sum(s for _, s in counts) <= len(models)  # singular at qbar = 0 at most
+
+
+def test_the_grids_crossovers_on_the_spinning_loop() -> None:
+    vehicle = load_case(None, ["flight.roll_rate=20"])
+    model = build_loop_models(vehicle)["pitch_yaw"]
+    top = vehicle.analysis.dynamic_pressure.values()[-1]
+    counts = [_same(open_loop(model, float(q))) for q in np.linspace(0.0, top, 11)]
+    assert sum(c for c, _ in counts) > 10 and sum(s for _, s in counts) <= 1
+
+
+def _cubic(K: float, zero: float | None = None) -> OpenLoop:
+    # companion form of (s + 1)^3 = s^3 + 3 s^2 + 3 s + 1; output K (times s^2 + zero^2)
+    A = np.array([[0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [-1.0, -3.0, -3.0]])
+    B = np.array([0.0, 0.0, 1.0])
+    C = np.array([K, 0.0, 0.0]) if zero is None else np.array([K * zero**2, 0.0, K])
+    return OpenLoop(A=A, B=B, C=C, gain=-1.0)  # L = -gain C (sI - A)^-1 B
+
+
+@pytest.mark.parametrize("K", [0.5, 2.0, 7.9])
+def test_the_closed_form_crossover(K: float) -> None:
+    found = phase_zeros.phase_crossovers(_cubic(K))
+    assert found is not None and len(found) == 1
+    w, value = found[0]
+    assert w == pytest.approx(math.sqrt(3.0), rel=1e-13)
+    assert value.real == pytest.approx(-K / 8.0, rel=1e-12)
+    expected = 20.0 * math.log10(8.0 / K)
+    assert phase_zeros.smallest_gain_margin_db(_cubic(K)) == pytest.approx(expected, rel=1e-12)
+
+
+def test_a_zero_of_the_loop_on_the_axis_is_not_a_crossover() -> None:
+    """``L = K (s^2 + 4) / (s + 1)^3``: ``L(2j) = 0``, a zero of the odd part where the phase
+    jumps by 180 deg without crossing; the crossovers are the grid's."""
+    loop = _cubic(2.0, zero=2.0)
+    zeros = phase_zeros.odd_part_zeros(loop)
+    assert zeros is not None and np.min(np.abs(zeros - 2j)) < 1e-9
+    found = phase_zeros.phase_crossovers(loop)
+    assert found is not None
+    assert all(abs(w - 2.0) > 1e-3 for w, _ in found)
+    assert [w for w, _ in found] == pytest.approx([w for w, _ in _grid(loop)], rel=1e-12)
+
+
+def test_an_even_loop_is_left_to_the_grid(monkeypatch) -> None:
+    """``L = 1 / (s^2 + 1)`` is real on the whole axis: the odd part is identically zero,
+    its pencil singular, and the smallest margin is the grid's."""
+    loop = OpenLoop(
+        A=np.array([[0.0, 1.0], [-1.0, 0.0]]), B=np.array([0.0, 1.0]), C=np.array([1.0, 0.0]),
+        gain=-1.0,
+    )  # fmt: skip
+    assert phase_zeros.odd_part_zeros(loop) is None
+    assert phase_zeros.phase_crossovers(loop) is None
+    calls = []
+    monkeypatch.setattr(crossovers, "smallest_gain_margin_db", lambda *a: calls.append(a) or 1.5)
+    assert phase_zeros.smallest_gain_margin_db(loop) == 1.5 and len(calls) == 1
+
+
+def test_the_range_bounds_the_crossovers() -> None:
+    loop = _cubic(2.0)
+    assert phase_zeros.phase_crossovers(loop, 2.0, 10.0) == []
+    assert len(phase_zeros.phase_crossovers(loop, 1.0, 2.0) or []) == 1
+    with pytest.raises(ValueError, match="empty or inverted"):
+        phase_zeros.phase_crossovers(loop, 2.0, 1.0)
