@@ -20,11 +20,13 @@ rad/s (the coupled ``pitch_yaw`` channel, 32 states, 30 after deflation; 401 poi
   the default) and on the real pencil throughout (the ratio set to 0): the median and
   fastest CPU of each, the Newton passes (``stability.exact._newton`` calls) on each
   size, and the largest relative change of any crossing's dynamic pressure or frequency;
-- with ``--kept N``: ``job.pipeline.run_pipeline`` of the spinning case ``N`` times each
-  way, alternating, with the structural deflations kept by their pencils' bits
-  (``stability.structural.deflate_structural``, the default) and each one computed: the
-  median and fastest CPU of each, the deflations asked for and the distinct pencils, and
-  whether ``results.json``'s text is the same both ways.
+- with ``--kept N [--set K=V ...]``: ``job.pipeline.run_pipeline`` of the spinning case
+  ``N`` times each way, alternating, with the structural deflations kept by their pencils'
+  bits (``stability.structural.deflate_structural``, the default) and each one computed:
+  the median and fastest CPU of each, the deflations asked for and the distinct pencils,
+  whether ``results.json``'s text is the same both ways, and the calls and CPU of
+  ``model.pitch.pitch_aero_matrix`` in one more run (``--set flight.roll_rate=0``: the
+  plain case).
 
 The script runs on any checkout (``PYTHONPATH=<checkout>/src``): a stage the checkout does
 not have (``half_size``) is skipped, so the parent commit and a change can be timed back to
@@ -32,8 +34,8 @@ back. BENCHMARK-RESULT lines: ``spin_whirl_cpu``, ``spin_gain_study_cpu``,
 ``spin_sweep_half_over_real`` (no goals: the pipeline's figure is ``bench_run.py``'s
 ``spin_cpu_over_plain``).
 
-Run: ``python benchmarks/bench_spin.py [--repeats N] [--fins] [--envelope N [--set K=V ...]]
-[--kept N]``.
+Run: ``python benchmarks/bench_spin.py [--repeats N] [--fins] [--envelope N | --kept N]
+[--set K=V ...]``.
 """
 
 from __future__ import annotations
@@ -70,14 +72,14 @@ def main() -> None:
         "--envelope", type=int, default=0, metavar="N", help="envelope, half-size Newton or not"
     )
     parser.add_argument(
-        "--set", dest="overrides", action="append", default=[], help="K=V, with --envelope"
+        "--set", dest="overrides", action="append", default=[], help="K=V (--envelope, --kept)"
     )
     parser.add_argument(
         "--kept", type=int, default=0, metavar="N", help="pipeline, deflations kept or not"
     )
     args = parser.parse_args()
     if args.kept:
-        kept(args.kept)
+        kept(args.kept, tuple(args.overrides))
         return
     if args.envelope:
         envelope(args.envelope, tuple(args.overrides))
@@ -204,13 +206,16 @@ def envelope(pairs: int, overrides: tuple[str, ...] = ()) -> None:
     emit("spin_envelope_half_newton_over_real", ratio, "x real pencil", None)
 
 
-def kept(pairs: int) -> None:
-    """``run_pipeline`` of the spinning case with the structural deflations kept and each
-    computed, alternately ``pairs`` times each."""
+def kept(pairs: int, overrides: tuple[str, ...] = ()) -> None:
+    """``run_pipeline`` of the spinning case (``overrides`` after its roll rate) with the
+    structural deflations kept and each computed, alternately ``pairs`` times each; and
+    the calls of ``model.pitch.pitch_aero_matrix`` a run makes."""
     import statistics
     import time
 
+    from servoelastic.cli.common import load_vehicle
     from servoelastic.job.pipeline import run_pipeline
+    from servoelastic.model import pitch, pitch_yaw
     from servoelastic.report.json_text import to_json
     from servoelastic.report.results import CaseSource, results_dict
     from servoelastic.stability import structural
@@ -221,15 +226,24 @@ def kept(pairs: int) -> None:
         def __setitem__(self, key: object, value: object) -> None:
             asked[0] += 1
 
-    vehicle, _, _ = spinning_case()
+    vehicle = load_vehicle(None, ["flight.roll_rate=20", *overrides])
     store = structural._KEPT
     asked = [0]
     distinct: set[bytes] = set()
     original = structural._deflate
+    aero_matrix = pitch.pitch_aero_matrix
+    aero_calls = [0, 0.0]
 
     def counted(a0, a1):  # type: ignore[no-untyped-def]
         distinct.add(a0.tobytes() + a1.tobytes())
         return original(a0, a1)
+
+    def counted_aero(*args):  # type: ignore[no-untyped-def]
+        start = time.process_time()
+        out = aero_matrix(*args)
+        aero_calls[0] += 1
+        aero_calls[1] += time.process_time() - start
+        return out
 
     ways = {"kept": store, "each computed": Never()}
     times: dict[str, list[float]] = {w: [] for w in ways}
@@ -246,11 +260,14 @@ def kept(pairs: int) -> None:
                     result = run_pipeline(vehicle)
                     times[way].append(time.process_time() - start)
                     texts[way] = to_json(results_dict(result, CaseSource(None), []))
+            pitch.pitch_aero_matrix = pitch_yaw.pitch_aero_matrix = counted_aero  # type: ignore[assignment]
+            run_pipeline(vehicle)
     finally:
         structural._KEPT = store
         structural._deflate = original
-    print(f"run_pipeline, spinning case, {pairs} each, alternating (load average "
-          f"{os.getloadavg()[0]:.2f}):")  # fmt: skip
+        pitch.pitch_aero_matrix = pitch_yaw.pitch_aero_matrix = aero_matrix  # type: ignore[assignment]
+    print(f"run_pipeline, spinning case {' '.join(overrides)}, {pairs} each, alternating "
+          f"(load average {os.getloadavg()[0]:.2f}):")  # fmt: skip
     for way, t in times.items():
         print(f"  {way}: median {statistics.median(t):.3f} s, fastest {min(t):.3f} s CPU")
     print(
@@ -259,6 +276,7 @@ def kept(pairs: int) -> None:
     )
     ratio = statistics.median(times["kept"]) / statistics.median(times["each computed"])
     print(f"  median ratio {ratio:.3f}")
+    print(f"  pitch_aero_matrix: {aero_calls[0]} calls a run, {aero_calls[1]:.3f} s CPU")
 
 
 if __name__ == "__main__":

@@ -69,7 +69,11 @@ def _cpu(fn: Callable[[], Any], repeats: int) -> tuple[float, Any]:
 
 def stages(points: int, repeats: int) -> None:
     from servoelastic.aero.model import aerodynamics
-    from servoelastic.margins.crossovers import smallest_gain_margin_db
+
+    try:  # the study's: from the odd part's zeros where the tree has them
+        from servoelastic.margins.phase_zeros import smallest_gain_margin_db
+    except ImportError:
+        from servoelastic.margins.crossovers import smallest_gain_margin_db
     from servoelastic.margins.frequency_response import open_loop
     from servoelastic.margins.margins import loop_margins
     from servoelastic.model.build import channel_model
@@ -186,9 +190,12 @@ SAMPLE_STAGES = (
     ("servoelastic.stability.bialternate", "reduced_pencil", "    of which the reduction"),
     ("servoelastic.stability.exact", "_axis_pairs", "  axis pairs and Newton"),
     ("servoelastic.stability.exact", "divergence_crossings", "  divergence (det pencil)"),
-    ("servoelastic.margins.crossovers", "smallest_gain_margin_db", "the smallest |GM| (pitch)"),
+    ("servoelastic.margins.crossovers", "smallest_gain_margin_db", "the smallest |GM|, on a grid"),
     ("servoelastic.margins.crossovers", "response_and_evaluator", "  frequency grid and Schur"),
     ("servoelastic.margins.crossovers", "phase_crossovers", "  phase crossovers (Brent)"),
+    ("servoelastic.margins.phase_zeros", "smallest_gain_margin_db", "the smallest |GM|, by zeros"),
+    ("servoelastic.margins.phase_zeros", "odd_part_zeros", "  the odd part's zeros (QZ)"),
+    ("servoelastic.margins.phase_zeros", "brent", "  the candidates' brackets (Brent)"),
 )
 
 
@@ -215,8 +222,14 @@ def sample_stages(samples: int = 200) -> None:
         return wrapper
 
     originals = []
+    shown = []
     for module_name, name, label in SAMPLE_STAGES:
-        module = importlib.import_module(module_name)
+        try:  # a stage the tree does not have (the parent of a change) is left out
+            module = importlib.import_module(module_name)
+            getattr(module, name)
+        except (ImportError, AttributeError):
+            continue
+        shown.append(label)
         originals.append((module, name, getattr(module, name)))
         setattr(module, name, timed(getattr(module, name), label))
     try:
@@ -237,7 +250,7 @@ def sample_stages(samples: int = 200) -> None:
     counted = samples - spec.chunk_size
     print(f"stages of a sample ({counted} samples, CPU per sample; a stage includes its callees):")
     print(f"  {'whole sample':40s} {total / counted * 1e3:6.2f} ms")
-    for _, _, label in SAMPLE_STAGES:
+    for label in shown:
         print(f"  {label:40s} {spent[label] / counted * 1e3:6.2f} ms")
 
 

@@ -125,3 +125,16 @@ def test_the_range_bounds_the_crossovers() -> None:
     assert len(phase_zeros.phase_crossovers(loop, 1.0, 2.0) or []) == 1
     with pytest.raises(ValueError, match="empty or inverted"):
         phase_zeros.phase_crossovers(loop, 2.0, 1.0)
+
+
+def test_the_schur_form_is_the_grids() -> None:
+    """The crossovers are evaluated on the grid's own Schur form, to the bit (the balancing
+    computed once for the zeros and the form)."""
+    from servoelastic.margins.frequency_response import SchurLoop, _balancing
+
+    vehicle = load_case(None)
+    loop = open_loop(build_loop_models(vehicle)["pitch"], 6.0e4)
+    mine, theirs = phase_zeros._schur_loop(loop, _balancing(loop)), SchurLoop.from_loop(loop)
+    for name in ("T", "b", "c"):
+        np.testing.assert_array_equal(getattr(mine, name), getattr(theirs, name))
+    assert mine.gain == theirs.gain

@@ -59,11 +59,12 @@ SINGULAR_EPS = 1e3
 BRACKETS = (1e-8, 1e-5, 1e-3)
 
 
-def odd_part_zeros(loop: OpenLoop) -> np.ndarray | None:
+def odd_part_zeros(loop: OpenLoop, d: np.ndarray | None = None) -> np.ndarray | None:
     """Finite zeros (1/s) of ``H(s) = L(s) - L(-s)`` (module notes); ``None`` where its
-    Rosenbrock pencil is singular (``H`` identically zero)."""
+    Rosenbrock pencil is singular (``H`` identically zero). ``d``: the loop's balancing
+    (``frequency_response._balancing``), when already computed."""
     n = loop.n_states
-    d = _balancing(loop)
+    d = _balancing(loop) if d is None else d
     A = loop.A * (d[None, :] / d[:, None])
     b, c = loop.B / d, loop.C * d
     M = np.zeros((2 * n + 1, 2 * n + 1))
@@ -98,7 +99,8 @@ def phase_crossovers(
     omega_min = lo if omega_min is None else float(omega_min)
     omega_max = hi if omega_max is None else float(omega_max)
     check_frequency_range(omega_min, omega_max)
-    zeros = odd_part_zeros(loop)
+    d = _balancing(loop)
+    zeros = odd_part_zeros(loop, d)
     if zeros is None:
         return None
     near = (
@@ -109,7 +111,7 @@ def phase_crossovers(
     candidates = np.unique(zeros.imag[near])
     if candidates.size == 0:
         return []
-    at = SchurLoop.from_loop(loop).at
+    at = _schur_loop(loop, d).at
 
     def sin_phase(w: float) -> float:
         value = at(1j * w)
@@ -126,10 +128,18 @@ def phase_crossovers(
                 break
         if w is None:
             continue
-        value = at(1j * w)
-        if value.real < 0.0 and not any(abs(w - v) <= 1e-12 * w for v, _ in out):
-            out.append((w, value))
+        # within the bracket of a crossing on the negative real axis (Re L < 0 at w0): the
+        # same crossing when two candidates are refined to one
+        if not any(abs(w - v) <= 1e-12 * w for v, _ in out):
+            out.append((w, at(1j * w)))
     return sorted(out, key=lambda item: item[0])
+
+
+def _schur_loop(loop: OpenLoop, d: np.ndarray) -> SchurLoop:
+    """``SchurLoop.from_loop(loop)`` on the balancing ``d`` already computed (the same
+    arithmetic)."""
+    T, Z = scipy.linalg.schur(loop.A * (d[None, :] / d[:, None]), output="complex")
+    return SchurLoop(T=T, b=Z.conj().T @ (loop.B / d), c=(loop.C * d) @ Z, gain=loop.gain)
 
 
 def smallest_gain_margin_db(

@@ -3,12 +3,13 @@
 Per channel: the lowest flutter and free-flight divergence dynamic pressures on the grid's
 range, from the exact pencils without a tracked sweep (:func:`.onsets.lowest_onsets`; the
 sweep of ``servoelastic run`` finds the same onsets, ``docs/study.md``) and the smallest
-``|GM|`` at the
-operating dynamic pressure (the margins of
-:func:`servoelastic.margins.study.analyse_loop`, the loop ``results.json`` reports under
-``margins.conditions``). Within a chunk the modes, the aerodynamics and each channel's
-quantities are reused (or the modes derived) when a sample does not change their inputs,
-and a yaw plane that mirrors pitch is not built (:mod:`servoelastic.study.reuse`).
+``|GM|`` at the operating dynamic pressure (of the loop ``results.json`` reports under
+``margins.conditions``, its phase crossovers from the zeros of the loop's odd part,
+:mod:`servoelastic.margins.phase_zeros`: the crossovers of
+:func:`servoelastic.margins.study.analyse_loop`'s grid, and any it steps over). Within
+a chunk the modes, the aerodynamics and each channel's quantities are reused (or the modes
+derived) when a sample does not change their inputs, and a yaw plane that mirrors pitch is
+not built (:mod:`servoelastic.study.reuse`).
 """
 
 from __future__ import annotations
@@ -170,8 +171,8 @@ def _model(
 
 def _quantities(model: ChannelModel, grid: FloatArray, q_operating: float | None) -> Quantities:
     """The onsets and the smallest ``|GM|`` at ``q_operating`` (Pa) of one channel."""
-    from servoelastic.margins.crossovers import smallest_gain_margin_db
     from servoelastic.margins.frequency_response import open_loop
+    from servoelastic.margins.phase_zeros import smallest_gain_margin_db
     from servoelastic.margins.study import check_dynamic_pressure
     from servoelastic.study.onsets import lowest_onsets
 
@@ -179,7 +180,9 @@ def _quantities(model: ChannelModel, grid: FloatArray, q_operating: float | None
     margin: float | None = None
     if model.loop is not None and q_operating is not None:
         # analyse_loop's gain margins, without its Nyquist count (the closed loop's
-        # stability is already in the onsets), the phase margins and the names
+        # stability is already in the onsets), the phase margins and the names: the phase
+        # crossovers from the zeros of the loop's odd part, not the frequency grid
+        # (margins.phase_zeros; the grid's crossovers, and any it steps over)
         check_dynamic_pressure(q_operating)
         margin = smallest_gain_margin_db(open_loop(model, q_operating))
     return {
