@@ -234,9 +234,15 @@ def kept(pairs: int, overrides: tuple[str, ...] = ()) -> None:
     aero_matrix = pitch.pitch_aero_matrix
     aero_calls = [0, 0.0]
 
+    deflating = {"kept": [0, 0.0], "each computed": [0, 0.0]}  # calls, CPU (s)
+
     def counted(a0, a1):  # type: ignore[no-untyped-def]
         distinct.add(a0.tobytes() + a1.tobytes())
-        return original(a0, a1)
+        start = time.process_time()
+        out = original(a0, a1)
+        deflating[way][0] += 1
+        deflating[way][1] += time.process_time() - start
+        return out
 
     def counted_aero(*args):  # type: ignore[no-untyped-def]
         start = time.process_time()
@@ -255,11 +261,12 @@ def kept(pairs: int, overrides: tuple[str, ...] = ()) -> None:
                 for way in list(ways) if k % 2 == 0 else list(ways)[::-1]:
                     structural._KEPT = ways[way]
                     store.clear()
-                    structural._deflate = counted if way == "each computed" else original
+                    structural._deflate = counted
                     start = time.process_time()
                     result = run_pipeline(vehicle)
                     times[way].append(time.process_time() - start)
                     texts[way] = to_json(results_dict(result, CaseSource(None), []))
+            structural._KEPT, structural._deflate = store, original
             pitch.pitch_aero_matrix = pitch_yaw.pitch_aero_matrix = counted_aero  # type: ignore[assignment]
             run_pipeline(vehicle)
     finally:
@@ -271,9 +278,11 @@ def kept(pairs: int, overrides: tuple[str, ...] = ()) -> None:
     for way, t in times.items():
         print(f"  {way}: median {statistics.median(t):.3f} s, fastest {min(t):.3f} s CPU")
     print(
-        f"  deflations per run {asked[0] // pairs}, of {len(distinct)} distinct pencils; "
-        f"results.json the same text: {texts['kept'] == texts['each computed']}"
+        f"  deflations asked for per run {asked[0] // pairs}, of {len(distinct)} distinct "
+        f"pencils; results.json the same text: {texts['kept'] == texts['each computed']}"
     )
+    for way, (calls, spent) in deflating.items():
+        print(f"  {way}: {calls // pairs} deflations computed a run, {spent / pairs:.3f} s CPU")
     ratio = statistics.median(times["kept"]) / statistics.median(times["each computed"])
     print(f"  median ratio {ratio:.3f}")
     print(f"  pitch_aero_matrix: {aero_calls[0]} calls a run, {aero_calls[1]:.3f} s CPU")
