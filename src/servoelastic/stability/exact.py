@@ -104,23 +104,33 @@ def flutter_crossings(
     infinite eigenvalues (:func:`servoelastic.stability.bialternate.reduced_pencil`; the
     same crossings, polished from candidates that differ at rounding).
     """
-    n = A0.shape[0]
-    if n < 2:
-        return []
+    out: list[ExactCrossing] = []
+    for q0 in flutter_candidates(A0, A1, q_min, q_max, reduced=reduced):
+        out.extend(_axis_pairs(A0, A1, float(q0)))
+    out = [c for c in out if q_min <= c.dynamic_pressure <= q_max]
+    return _unique(sorted(out, key=lambda c: c.dynamic_pressure))
+
+
+#: A flutter candidate's crossing lies within this fraction of the range of the candidate
+#: (the candidates are rounded at ~1e-9 relative; Newton's method moves them that much).
+CANDIDATE_RTOL = 1e-6
+
+
+def flutter_candidates(
+    A0: FloatArray, A1: FloatArray, q_min: float, q_max: float, *, reduced: bool = False
+) -> FloatArray:
+    """The bialternate pencil's real candidates (Pa) within :data:`CANDIDATE_RTOL` of the
+    range ``q_min .. q_max``, ascending, distinct (:func:`flutter_crossings`)."""
+    if A0.shape[0] < 2:
+        return np.zeros(0)
     candidates = bialternate.candidates(A0, A1, reduced=reduced)
     finite = np.isfinite(candidates)
     real = finite & (
         np.abs(candidates.imag) <= REAL_RTOL * np.maximum(np.abs(candidates.real), 1.0)
     )
-    span = max(abs(q_max - q_min), 1.0)
-    margin = 1e-6 * span
+    margin = CANDIDATE_RTOL * max(abs(q_max - q_min), 1.0)
     mu = np.unique(candidates.real[real & (candidates.real >= q_min - margin)])
-    mu = mu[mu <= q_max + margin]
-    out: list[ExactCrossing] = []
-    for q0 in mu:
-        out.extend(_axis_pairs(A0, A1, float(q0)))
-    out = [c for c in out if q_min <= c.dynamic_pressure <= q_max]
-    return _unique(sorted(out, key=lambda c: c.dynamic_pressure))
+    return np.asarray(mu[mu <= q_max + margin])
 
 
 def _axis_pairs(A0: FloatArray, A1: FloatArray, q0: float) -> list[ExactCrossing]:
@@ -218,14 +228,58 @@ def lowest_onsets(
     :func:`flutter_crossings` (a study's samples use it).
     """
     span = max(abs(q_max - q_min), 1.0)
-    flutter, divergence = exact_crossings(
-        deflation, q_min - EDGE_RTOL * span, q_max, reduced=reduced
+    low = q_min - EDGE_RTOL * span
+    divergence = divergence_crossings(deflation.A0, deflation.A1, low, q_max)
+    onsets = (_classified(deflation, c, q_min, span) for c in divergence)
+    return _lowest_flutter(deflation, low, q_max, q_min, reduced), next(
+        (c for c in onsets if c.onset), None
     )
-    found = []
-    for crossings in (flutter, divergence):
-        onsets = (_classified(deflation, c, q_min, span) for c in crossings)
-        found.append(next((c for c in onsets if c.onset), None))
-    return found[0], found[1]
+
+
+def _lowest_flutter(
+    deflation: Deflation, low: float, q_max: float, q_min: float, reduced: bool
+) -> ExactCrossing | None:
+    """``lowest_onsets``'s flutter onset: the first onset of :func:`flutter_crossings` on
+    ``low .. q_max`` (Pa), the candidates polished in ascending order only until the lowest
+    onset found lies below the next one's reach. A candidate's crossing lies within
+    :data:`CANDIDATE_RTOL` of the range of it (Newton's method moves it by its rounding),
+    so no later candidate gives a lower crossing: the same onset as polishing them all
+    (``tests/unit/test_stability_exact_lowest.py``). That is checked on every candidate
+    polished; where one's crossing lies farther, every candidate is polished, as
+    :func:`flutter_crossings` does."""
+    A0, A1 = deflation.A0, deflation.A1
+    span = max(abs(q_max - q_min), 1.0)
+    margin = CANDIDATE_RTOL * max(abs(q_max - low), 1.0)
+    mu = flutter_candidates(A0, A1, low, q_max, reduced=reduced)
+    found: list[ExactCrossing] = []
+    for i, q0 in enumerate(mu):
+        pairs = _axis_pairs(A0, A1, float(q0))
+        found += pairs
+        if any(abs(c.dynamic_pressure - q0) > margin for c in pairs):
+            for q1 in mu[i + 1 :]:  # a crossing away from its candidate: all of them
+                found += _axis_pairs(A0, A1, float(q1))
+            break
+        reach = mu[i + 1] - margin if i + 1 < mu.size else np.inf
+        first = _first_onset(deflation, found, low, q_max, q_min, span)
+        if first is not None and first.dynamic_pressure <= reach:
+            return first
+    return _first_onset(deflation, found, low, q_max, q_min, span)
+
+
+def _first_onset(
+    deflation: Deflation,
+    found: list[ExactCrossing],
+    low: float,
+    q_max: float,
+    q_min: float,
+    span: float,
+) -> ExactCrossing | None:
+    """The first onset of ``found`` on ``low .. q_max`` (Pa), as ``lowest_onsets`` reads
+    :func:`flutter_crossings`: ascending, repeats dropped, each classified."""
+    inside = [c for c in found if low <= c.dynamic_pressure <= q_max]
+    crossings = _unique(sorted(inside, key=lambda c: c.dynamic_pressure))
+    onsets = (_classified(deflation, c, q_min, span) for c in crossings)
+    return next((c for c in onsets if c.onset), None)
 
 
 def crossings_after_start(deflation: Deflation, q_min: float, q_max: float) -> list[ExactCrossing]:
@@ -267,12 +321,14 @@ def _unstable(deflation: Deflation, q: float, kind: str) -> int:
 
 
 __all__ = [
+    "CANDIDATE_RTOL",
     "EXACT_MAX_STATES",
     "ExactCrossing",
     "bialternate_sum",
     "crossings_after_start",
     "divergence_crossings",
     "exact_crossings",
+    "flutter_candidates",
     "flutter_crossings",
     "lowest_onsets",
 ]
