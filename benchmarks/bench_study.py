@@ -19,7 +19,12 @@ Prints (no assertions, not a test):
   minus those of ``N``: without the pool's start-up and the workers' first chunk).
 
 Run: ``python benchmarks/bench_study.py`` (``--samples 48 --repeats 3`` by default);
-``--sample-stages``: the marginal figure and what each stage of those samples costs.
+``--sample-stages``: the marginal figure and what each stage of those samples costs;
+``--phase-zeros``: only the smallest ``|GM|`` by the odd part's zeros
+(``margins.phase_zeros``) against the grid's on the bundled loops (pitch, yaw and roll at
+41 dynamic pressures, the spinning channel's loop at 11): the crossovers compared, the
+loops left to the grid, the largest differences, the zeros' distance from the axis, and
+the CPU of each method per loop.
 BLAS is limited to one thread, as in the study's workers.
 """
 
@@ -364,6 +369,60 @@ def throughput(samples: int) -> None:
         print(f"load average after the runs: {os.getloadavg()[0]:.1f}")
 
 
+def phase_zeros_against_grid() -> None:
+    """The odd part's zeros against the frequency grid on the bundled loops (``--phase-zeros``)."""
+    from servoelastic.cli.margins import build_loop_models
+    from servoelastic.margins import crossovers, phase_zeros
+    from servoelastic.margins.frequency_response import open_loop, response_and_evaluator
+
+    loops = []
+    for overrides, channels, points in (
+        ([], None, 41),
+        (["flight.roll_rate=20"], ("pitch_yaw",), 11),
+    ):
+        vehicle = load_case(None, overrides)
+        top = float(vehicle.analysis.dynamic_pressure.values()[-1])  # type: ignore[union-attr]
+        for name, model in build_loop_models(vehicle).items():
+            if channels is None or name in channels:
+                loops += [open_loop(model, float(q)) for q in np.linspace(0.0, top, points)]
+    compared = singular = 0
+    worst_w = worst_db = worst_axis = 0.0
+    t_grid = t_zeros = 0.0
+    for loop in loops:
+        start = time.process_time()
+        response, evaluate = response_and_evaluator(loop)
+        grid = crossovers.phase_crossovers(evaluate, response.omega, response.response)
+        t_grid += time.process_time() - start
+        start = time.process_time()
+        found = phase_zeros.phase_crossovers(loop)
+        t_zeros += time.process_time() - start
+        if found is None:
+            singular += 1
+            continue
+        if len(found) != len(grid):
+            print(f"  differ: {loop.channel} at {loop.dynamic_pressure:.6g} Pa: {found} {grid}")
+            continue
+        zeros = phase_zeros.odd_part_zeros(loop)
+        assert zeros is not None
+        for (w, value), (w_grid, value_grid) in zip(found, grid, strict=True):
+            compared += 1
+            worst_w = max(worst_w, abs(w - w_grid) / w_grid)
+            gm, gm_grid = crossovers.gain_margin_db(value), crossovers.gain_margin_db(value_grid)
+            worst_db = max(worst_db, abs(gm - gm_grid))
+            z = zeros[np.argmin(np.abs(zeros - 1j * w))]
+            worst_axis = max(worst_axis, abs(z.real) / abs(z))
+    print(
+        f"phase crossovers on {len(loops)} bundled loops: {compared} compared, {singular} loops "
+        f"with a singular pencil (left to the grid); largest differences: frequency "
+        f"{worst_w:.2g} relative, gain margin {worst_db:.2g} dB; the crossovers' zeros within "
+        f"{worst_axis:.2g} relative of the axis"
+    )
+    print(
+        f"  CPU per loop: the grid {t_grid / len(loops) * 1e3:.2f} ms (frequency response "
+        f"and crossovers), the zeros {t_zeros / len(loops) * 1e3:.2f} ms"
+    )
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--samples", type=int, default=48)
@@ -373,7 +432,14 @@ def main() -> None:
         action="store_true",
         help="print only the marginal figure and the CPU per sample of each stage of it",
     )
+    parser.add_argument(
+        "--phase-zeros", action="store_true", help="only the gain margin's zeros against the grid"
+    )
     args = parser.parse_args()
+    if args.phase_zeros:
+        with threadpool_limits(1):
+            phase_zeros_against_grid()
+        return
     # scipy's own OpenBLAS must be loaded before the limit, or it keeps a thread per core
     import scipy.linalg  # noqa: F401
 

@@ -252,6 +252,7 @@ def _lowest_flutter(
     margin = CANDIDATE_RTOL * max(abs(q_max - low), 1.0)
     mu = flutter_candidates(A0, A1, low, q_max, reduced=reduced)
     found: list[ExactCrossing] = []
+    classified: dict[ExactCrossing, ExactCrossing] = {}  # each crossing classified once
     for i, q0 in enumerate(mu):
         pairs = _axis_pairs(A0, A1, float(q0))
         found += pairs
@@ -260,26 +261,30 @@ def _lowest_flutter(
                 found += _axis_pairs(A0, A1, float(q1))
             break
         reach = mu[i + 1] - margin if i + 1 < mu.size else np.inf
-        first = _first_onset(deflation, found, low, q_max, q_min, span)
+        first = _first_onset(deflation, found, (low, q_max, q_min, span), classified)
         if first is not None and first.dynamic_pressure <= reach:
             return first
-    return _first_onset(deflation, found, low, q_max, q_min, span)
+    return _first_onset(deflation, found, (low, q_max, q_min, span), classified)
 
 
 def _first_onset(
     deflation: Deflation,
     found: list[ExactCrossing],
-    low: float,
-    q_max: float,
-    q_min: float,
-    span: float,
+    bounds: tuple[float, float, float, float],
+    classified: dict[ExactCrossing, ExactCrossing],
 ) -> ExactCrossing | None:
-    """The first onset of ``found`` on ``low .. q_max`` (Pa), as ``lowest_onsets`` reads
-    :func:`flutter_crossings`: ascending, repeats dropped, each classified."""
+    """The first onset of ``found`` on ``low .. q_max`` (Pa; ``bounds``: ``low, q_max,
+    q_min, span``), as ``lowest_onsets`` reads :func:`flutter_crossings`: ascending,
+    repeats dropped, each classified (once: ``classified`` keeps them; a crossing whose
+    slope is undefined is classified by two eigenproblems)."""
+    low, q_max, q_min, span = bounds
     inside = [c for c in found if low <= c.dynamic_pressure <= q_max]
-    crossings = _unique(sorted(inside, key=lambda c: c.dynamic_pressure))
-    onsets = (_classified(deflation, c, q_min, span) for c in crossings)
-    return next((c for c in onsets if c.onset), None)
+    for c in _unique(sorted(inside, key=lambda c: c.dynamic_pressure)):
+        if c not in classified:
+            classified[c] = _classified(deflation, c, q_min, span)
+        if classified[c].onset:
+            return classified[c]
+    return None
 
 
 def crossings_after_start(deflation: Deflation, q_min: float, q_max: float) -> list[ExactCrossing]:
