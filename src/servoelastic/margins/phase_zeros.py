@@ -24,10 +24,12 @@ touches zero without changing sign) fails that test. A pencil that is singular (
 identically zero) is left to the grid (``None``).
 
 Used by a study's smallest ``|GM|`` (:func:`smallest_gain_margin_db`, docs/study.md).
-On the bundled example's loops (pitch, yaw and roll at 41 dynamic pressures each) the
-crossovers are the grid's, the frequencies within 3e-14 relative
-(``tests/unit/test_margins_phase_zeros.py``); unlike the grid, which can step over two
-crossovers closer together than its spacing, the zeros find every one in the range.
+On 134 loops of the bundled example (pitch, yaw and roll at 41 dynamic pressures each, the
+spinning channel's loop at 11) the 350 crossovers are the grid's, the frequencies within
+2.8e-14 relative and the margins within 5.5e-11 dB (``python benchmarks/bench_study.py
+--phase-zeros``; ``tests/unit/test_margins_phase_zeros.py`` holds them to 1e-12 and 1e-9
+dB); unlike the grid, which can step over two crossovers closer together than its
+spacing, the zeros find every one in the range.
 """
 
 from __future__ import annotations
@@ -45,8 +47,8 @@ from servoelastic.margins.frequency_response import (
 )
 
 #: A zero ``z`` of the odd part is a candidate crossover where ``|Re z| <= AXIS_RTOL |z|``
-#: (the QZ puts the axis zeros of the bundled loops within 1e-10 relative of it; the
-#: bracket test decides).
+#: (the QZ puts the crossovers' zeros of the bundled loops within 2.9e-14 relative of the
+#: axis, ``benchmarks/bench_study.py --phase-zeros``; the bracket test decides).
 AXIS_RTOL = 1e-4
 
 #: A generalised eigenvalue whose ``alpha`` and ``beta`` are both within this many machine
