@@ -134,7 +134,7 @@ def test_the_schur_form_is_the_grids() -> None:
 
     vehicle = load_case(None)
     loop = open_loop(build_loop_models(vehicle)["pitch"], 6.0e4)
-    mine, theirs = phase_zeros._schur_loop(loop, _balancing(loop)), SchurLoop.from_loop(loop)
+    mine, theirs = SchurLoop.from_loop(loop, _balancing(loop)), SchurLoop.from_loop(loop)
     for name in ("T", "b", "c"):
         np.testing.assert_array_equal(getattr(mine, name), getattr(theirs, name))
     assert mine.gain == theirs.gain

@@ -147,9 +147,9 @@ class SchurLoop:
     gain: float
 
     @classmethod
-    def from_loop(cls, loop: OpenLoop) -> SchurLoop:
-        # balanced first (_balancing); then the unitary reduction A_b = Z T Z^H
-        d = _balancing(loop)
+    def from_loop(cls, loop: OpenLoop, d: FloatArray | None = None) -> SchurLoop:
+        # balanced first (_balancing, or ``d`` when already computed); then A_b = Z T Z^H
+        d = _balancing(loop) if d is None else d
         T, Z = scipy.linalg.schur(loop.A * (d[None, :] / d[:, None]), output="complex")
         return cls(T=T, b=Z.conj().T @ (loop.B / d), c=(loop.C * d) @ Z, gain=loop.gain)
 

@@ -113,7 +113,7 @@ def phase_crossovers(
     candidates = np.unique(zeros.imag[near])
     if candidates.size == 0:
         return []
-    at = _schur_loop(loop, d).at
+    at = SchurLoop.from_loop(loop, d).at
 
     def sin_phase(w: float) -> float:
         value = at(1j * w)
@@ -135,13 +135,6 @@ def phase_crossovers(
         if not any(abs(w - v) <= 1e-12 * w for v, _ in out):
             out.append((w, at(1j * w)))
     return sorted(out, key=lambda item: item[0])
-
-
-def _schur_loop(loop: OpenLoop, d: np.ndarray) -> SchurLoop:
-    """``SchurLoop.from_loop(loop)`` on the balancing ``d`` already computed (the same
-    arithmetic)."""
-    T, Z = scipy.linalg.schur(loop.A * (d[None, :] / d[:, None]), output="complex")
-    return SchurLoop(T=T, b=Z.conj().T @ (loop.B / d), c=(loop.C * d) @ Z, gain=loop.gain)
 
 
 def smallest_gain_margin_db(
