@@ -28,6 +28,21 @@ If ``B0[zero]`` has not full row rank the pencil is singular on those rows for e
 used. The candidates then differ from the full pencil's at rounding; they are only starting
 points of Newton's method (:func:`servoelastic.stability.exact._axis_pairs`), which polishes
 both to the same crossing (``tests/unit/test_stability_bialternate.py``).
+
+:func:`shifted_candidates` gets the same finite eigenvalues from one standard eigenproblem
+of that reduced size, about a shift ``sigma`` inside the range. With ``C = B0 + sigma B1``
+regular and ``R`` the rows of ``B1`` that are not zero, ``(B0 + qbar B1) x = 0`` is
+``w = -(qbar - sigma) N w`` for ``w = B1[R] x`` and ``N = B1[R] C^-1[:, R]`` (``x`` is
+``-(qbar - sigma) C^-1`` of ``B1 x``, which is zero outside ``R``). So every finite
+``qbar`` is ``sigma - 1/mu`` for an eigenvalue ``mu != 0`` of ``N`` (77 x 77 for the
+bundled pitch channel), and the infinite ones are its zero eigenvalues. An LU of ``C``, one
+solve and LAPACK's ``dgeev`` cost about half of the reduced pencil's QZ with its QR
+(``python benchmarks/bench_study.py --sample-stages``). Where ``C`` is singular or nearly
+(the shift within :data:`SHIFT_RTOL` of the range of an eigenvalue, or the pencil singular
+for every ``qbar``), ``N`` has an eigenvalue that large, or one not finite, and the caller
+takes the QZ. The eigenvalues nearest the shift are the most accurate; across the
+range they agree with the full pencil's to 1.4e-10 of the range on 33 bundled and synthetic
+pencils (``tests/unit/test_stability_bialternate_shifted.py``).
 """
 
 from __future__ import annotations
@@ -46,6 +61,11 @@ RANK_RTOL = 1e-15
 
 #: ``|R_ii|`` below this fraction of ``max |B0|`` marks ``B0[zero]`` rank deficient.
 ROW_RANK_RTOL = 1e-10
+
+#: :func:`shifted_candidates` declines where a generalised eigenvalue lies within this
+#: fraction of the range of its shift (the others then rounded by more than ``1e-10`` of
+#: the range).
+SHIFT_RTOL = 1e-6
 
 
 def bialternate_sum(A: FloatArray) -> FloatArray:
@@ -123,14 +143,9 @@ def reduced_pencil(A0: FloatArray, A1: FloatArray) -> tuple[FloatArray, FloatArr
     n = A0.shape[0]
     if n < 3 or not np.any(A1):
         return full_pencil(A0, A1)
-    U, S, _ = svd_full(A1)  # scipy.linalg.svd(A1), to the bit
-    rank = int(np.count_nonzero(S > RANK_RTOL * S[0]))
+    B0, B1, rank = _rotated(A0, A1)
     if n - rank < 2:  # no pair of unreached directions, no zero row
         return full_pencil(A0, A1)
-    a0 = U.T @ A0 @ U
-    a1 = U.T @ A1 @ U
-    a1[rank:, :] = 0.0
-    B0, B1 = bialternate_scattered(a0), bialternate_scattered(a1)
     zero = ~np.any(B1, axis=1)
     m = int(np.count_nonzero(zero))
     Q, R = scipy.linalg.qr(B0[zero].T)
@@ -140,6 +155,55 @@ def reduced_pencil(A0: FloatArray, A1: FloatArray) -> tuple[FloatArray, FloatArr
         return full_pencil(A0, A1)
     rest = Q[:, m:]
     return B0[~zero] @ rest, B1[~zero] @ rest
+
+
+def shifted_candidates(
+    A0: FloatArray, A1: FloatArray, shift: float, span: float
+) -> np.ndarray | None:
+    """The finite generalised eigenvalues of :func:`full_pencil` (Pa, to rounding; ``inf``
+    for the infinite ones left) from one standard eigenproblem instead of a QZ (the module
+    notes), or ``None`` where one lies within :data:`SHIFT_RTOL` of ``span`` of the shift
+    (``B0 + shift B1`` singular or nearly).
+
+    Parameters
+    ----------
+    A0, A1 : ndarray, shape (n, n)
+        The deflated state matrix at zero dynamic pressure (1/s) and its derivative
+        (1/(s Pa)).
+    shift : float
+        The dynamic pressure ``sigma`` (Pa) about which the pencil is inverted: the
+        eigenvalues nearest it are the most accurate.
+    span : float
+        The width of the range of interest (Pa).
+    """
+    n = A0.shape[0]
+    if n < 2 or not np.any(A1):
+        return np.zeros(0, dtype=complex)
+    B0, B1, _ = _rotated(A0, A1)
+    reached = np.any(B1, axis=1)
+    lu, pivots, info = scipy.linalg.lapack.dgetrf(B0 + shift * B1)
+    if info != 0:  # an exact zero pivot: the shift is an eigenvalue
+        return None
+    # Y = C^-T B1[R]^T, so N = B1[R] C^-1 restricted to the columns R is Y[R]^T
+    Y, _ = scipy.linalg.lapack.dgetrs(lu, pivots, np.asfortranarray(B1[reached].T), trans=1)
+    mu = np.linalg.eigvals(Y[reached].T)  # LAPACK's dgeev as scipy's, with less overhead
+    # an eigenvalue qbar near the shift is a large mu, and rounds the others by
+    # eps |mu| (qbar - shift)^2: declined, as a singular C (or pencil) is
+    if not np.all(np.isfinite(mu)) or np.max(np.abs(mu), initial=0.0) * SHIFT_RTOL * span > 1.0:
+        return None
+    with np.errstate(divide="ignore"):
+        return np.asarray(shift - 1.0 / mu)
+
+
+def _rotated(A0: FloatArray, A1: FloatArray) -> tuple[FloatArray, FloatArray, int]:
+    """``(2a0 (.) I, 2a1 (.) I)`` of ``a_k = U^T A_k U`` (``A1 = U S V^T``), the rows of
+    ``a1`` beyond its rank zeroed (step 1 of the module notes), and that rank."""
+    U, S, _ = svd_full(A1)  # scipy.linalg.svd(A1), to the bit
+    rank = int(np.count_nonzero(S > RANK_RTOL * S[0]))
+    a0 = U.T @ A0 @ U
+    a1 = U.T @ A1 @ U
+    a1[rank:, :] = 0.0
+    return bialternate_scattered(a0), bialternate_scattered(a1), rank
 
 
 def candidates(A0: FloatArray, A1: FloatArray, *, reduced: bool = False) -> np.ndarray:
@@ -154,9 +218,11 @@ def candidates(A0: FloatArray, A1: FloatArray, *, reduced: bool = False) -> np.n
 __all__ = [
     "RANK_RTOL",
     "ROW_RANK_RTOL",
+    "SHIFT_RTOL",
     "bialternate_scattered",
     "bialternate_sum",
     "candidates",
     "full_pencil",
     "reduced_pencil",
+    "shifted_candidates",
 ]

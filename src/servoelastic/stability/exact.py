@@ -101,8 +101,10 @@ def flutter_crossings(
     ``A0``, ``A1`` must be deflated of their structural zeros. Pairs at the origin and real
     pairs ``+-sigma`` (also roots of the bialternate pencil) are not flutter and are left out.
     ``reduced``: the candidates from the bialternate pencil without its structurally
-    infinite eigenvalues (:func:`servoelastic.stability.bialternate.reduced_pencil`; the
-    same crossings, polished from candidates that differ at rounding).
+    infinite eigenvalues, by one standard eigenproblem about a shift
+    (:func:`servoelastic.stability.bialternate.shifted_candidates`, at :data:`SHIFTS`) or
+    the QZ of :func:`servoelastic.stability.bialternate.reduced_pencil`; the same
+    crossings, polished from candidates that differ at rounding.
     """
     out: list[ExactCrossing] = []
     for q0 in flutter_candidates(A0, A1, q_min, q_max, reduced=reduced):
@@ -115,6 +117,11 @@ def flutter_crossings(
 #: (the candidates are rounded at ~1e-9 relative; Newton's method moves them that much).
 CANDIDATE_RTOL = 1e-6
 
+#: Where in the range (fractions from ``q_min``) the reduced candidates are computed about
+#: (:func:`~servoelastic.stability.bialternate.shifted_candidates`), the second where an
+#: eigenvalue lies at the first; the reduced pencil's QZ where both are declined.
+SHIFTS = (0.5, 0.3)
+
 
 def flutter_candidates(
     A0: FloatArray, A1: FloatArray, q_min: float, q_max: float, *, reduced: bool = False
@@ -123,7 +130,14 @@ def flutter_candidates(
     range ``q_min .. q_max``, ascending, distinct (:func:`flutter_crossings`)."""
     if A0.shape[0] < 2:
         return np.zeros(0)
-    candidates = bialternate.candidates(A0, A1, reduced=reduced)
+    candidates = None
+    span = max(abs(q_max - q_min), 1.0)
+    for at in SHIFTS if reduced else ():
+        candidates = bialternate.shifted_candidates(A0, A1, q_min + at * (q_max - q_min), span)
+        if candidates is not None:
+            break
+    if candidates is None:
+        candidates = bialternate.candidates(A0, A1, reduced=reduced)
     finite = np.isfinite(candidates)
     real = finite & (
         np.abs(candidates.imag) <= REAL_RTOL * np.maximum(np.abs(candidates.real), 1.0)
