@@ -36,9 +36,14 @@ def brent(function: Callable[[float], float], lo: float, hi: float) -> float | N
     phase jumps by 180 deg without passing through a crossover).
     """
 
+    seen: dict[float, float] = {}  # brentq's root is a point it evaluated: the residual
+
     # crossings are found in log(omega): the grid is logarithmic and so is the root's scale
     def f(log_w: float) -> float:
-        return float(function(float(np.exp(log_w))))
+        value = seen.get(log_w)
+        if value is None:
+            value = seen[log_w] = float(function(float(np.exp(log_w))))
+        return value
 
     a, b = float(np.log(lo)), float(np.log(hi))
     fa, fb = f(a), f(b)
@@ -88,11 +93,7 @@ def phase_crossovers(
 
     # SchurLoop.at: one frequency without the array handling (another evaluator: its call)
     at = getattr(evaluate, "at", None) or (lambda s: complex(evaluate(s)))
-
-    def sin_phase(w: float) -> float:
-        value = at(1j * w)
-        size = abs(value)
-        return value.imag / size if size > 0.0 and np.isfinite(size) else np.nan
+    sin_phase, value_at = sin_phase_of(at)
 
     finite = np.isfinite(response) & (response != 0)
     magnitude = np.where(finite, np.abs(response), np.nan)
@@ -106,10 +107,32 @@ def phase_crossovers(
         w = brent(sin_phase, omega[i], omega[i + 1])
         if w is None:
             continue
-        value = at(1j * w)
+        value = value_at(w)
         if value.real < 0.0:
             out.append((w, value))
     return out
+
+
+def sin_phase_of(
+    at: Callable[[complex], complex],
+) -> tuple[Callable[[float], float], Callable[[float], complex]]:
+    """``sin(phase)`` of ``L(j w)`` from ``at(s) = L(s)`` (NaN where ``L`` is 0 or not
+    finite), and ``L(j w)``, each ``L`` evaluated once per ``w`` (rad/s): a crossover's
+    value is taken where Brent's method left it."""
+    values: dict[float, complex] = {}
+
+    def value_at(w: float) -> complex:
+        value = values.get(w)
+        if value is None:
+            value = values[w] = at(1j * w)
+        return value
+
+    def sin_phase(w: float) -> float:
+        value = value_at(w)
+        size = abs(value)
+        return value.imag / size if size > 0.0 and np.isfinite(size) else np.nan
+
+    return sin_phase, value_at
 
 
 def gain_margin_db(value: complex) -> float:
@@ -140,5 +163,6 @@ __all__ = [
     "gain_margin_db",
     "phase_crossovers",
     "side",
+    "sin_phase_of",
     "smallest_gain_margin_db",
 ]

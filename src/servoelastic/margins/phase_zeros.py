@@ -37,7 +37,7 @@ from __future__ import annotations
 import numpy as np
 import scipy.linalg
 
-from servoelastic.margins.crossovers import brent, gain_margin_db
+from servoelastic.margins.crossovers import brent, gain_margin_db, sin_phase_of
 from servoelastic.margins.frequency_response import (
     OpenLoop,
     SchurLoop,
@@ -113,16 +113,10 @@ def phase_crossovers(
     candidates = np.unique(zeros.imag[near])
     if candidates.size == 0:
         return []
-    at = SchurLoop.from_loop(loop, d).at
-
-    def sin_phase(w: float) -> float:
-        value = at(1j * w)
-        size = abs(value)
-        return value.imag / size if size > 0.0 and np.isfinite(size) else np.nan
-
+    sin_phase, value_at = sin_phase_of(SchurLoop.from_loop(loop, d).at)
     out: list[tuple[float, complex]] = []
     for w0 in candidates:
-        if not at(1j * w0).real < 0.0:
+        if not value_at(float(w0)).real < 0.0:
             continue  # a crossing of the positive real axis (or L infinite there)
         for width in BRACKETS:
             w = brent(sin_phase, w0 * (1.0 - width), w0 * (1.0 + width))
@@ -133,7 +127,7 @@ def phase_crossovers(
         # within the bracket of a crossing on the negative real axis (Re L < 0 at w0): the
         # same crossing when two candidates are refined to one
         if not any(abs(w - v) <= 1e-12 * w for v, _ in out):
-            out.append((w, at(1j * w)))
+            out.append((w, value_at(w)))
     return sorted(out, key=lambda item: item[0])
 
 
