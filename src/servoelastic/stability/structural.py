@@ -127,9 +127,9 @@ def _deflate(a0: FloatArray, a1: FloatArray) -> Deflation:
         n0 = np.linalg.norm(a0)
         n1 = np.linalg.norm(a1)
         s = n0 / n1 if n1 > 0 and n0 > 0 else 1.0
-        left = _null_space(np.hstack([a0, s * a1]).T)
-        right = _null_space(np.vstack([a0, s * a1]))
-        vec = left if left.shape[1] else right
+        vec = _null_space(np.hstack([a0, s * a1]).T)  # a left null vector first
+        if not vec.shape[1]:
+            vec = _null_space(np.vstack([a0, s * a1]))
         if vec.shape[1] == 0:
             break
         # remove one direction at a time: after it goes, the next vector of a chain appears
