@@ -5,7 +5,8 @@ Prints (no assertions, not a test):
 - the CPU per sample at the margin of a study of the bundled example with every channel,
   the pitch gain and the bending stiffness sampled, on one worker (the chunks of 120
   samples minus those of 20; issue 28's goal: at most 10 ms), and its result line for
-  ``run_all.py``;
+  ``run_all.py``; beside it the reference workload of ``bench_run.py`` measured just after
+  (the machine's speed moves within a day), and the sample per second of it;
 - CPU time per stage of one sample of the bundled vehicle's pitch channel at six bending
   modes, no torsion modes (the pitch channel has none): modes, aerodynamics, channel model,
   the lowest onsets from the exact pencils (and, for comparison, the tracked sweep with its
@@ -24,7 +25,9 @@ Run: ``python benchmarks/bench_study.py`` (``--samples 48 --repeats 3`` by defau
 (``margins.phase_zeros``) against the grid's on the bundled loops (pitch, yaw and roll at
 41 dynamic pressures, the spinning channel's loop at 11): the crossovers compared, the
 loops left to the grid, the largest differences, the zeros' distance from the axis, and
-the CPU of each method per loop.
+the CPU of each method per loop; ``--candidates``: only the flutter candidates of 60
+samples' pitch pencils by the full pencil's QZ, the reduced pencil's QZ and the standard
+eigenproblem about a shift that a sample uses, interleaved, five rounds.
 BLAS is limited to one thread, as in the study's workers.
 """
 
@@ -179,6 +182,15 @@ def marginal(repeats: int, small: int = 20, large: int = 120) -> float:
         f"a study sample of the bundled example (channels {', '.join(spec.channels)}; "
         f"pitch gain and bending stiffness sampled; one worker), CPU at the margin "
         f"({large} samples against {small}): {best * 1e3:.1f} ms (goal <= 10 ms)"
+    )
+    # the machine's speed moves by a factor of two within a day: the sample beside the
+    # reference workload of bench_run.py, measured just after it
+    from bench_run import reference_cpu
+
+    reference = reference_cpu()
+    print(
+        f"  the reference workload of bench_run.py just after: {reference:.2f} s CPU; the "
+        f"sample is {best * 1e3 / reference:.2f} ms per second of it"
     )
     emit("study_sample_marginal_cpu", best * 1e3, "ms", 10.0, "study sample at the margin")
     return best
@@ -425,6 +437,58 @@ def phase_zeros_against_grid() -> None:
     )
 
 
+def candidates_on_samples(samples: int = 60, rounds: int = 5) -> None:
+    """The flutter candidates of a study's own pitch pencils three ways, interleaved
+    (``--candidates``): the full bialternate pencil's QZ (``run``'s), the reduced pencil's
+    QZ, and the standard eigenproblem about the range's middle that a sample uses
+    (``bialternate.shifted_candidates``)."""
+    import dataclasses
+
+    from servoelastic.stability import bialternate, exact
+    from servoelastic.study.evaluate import evaluate_chunk
+    from servoelastic.study.run import prepare_study
+
+    pencils = []
+    lowest = exact.lowest_onsets
+
+    def kept(deflation: Any, q_min: float, q_max: float, **kwargs: Any) -> Any:
+        pencils.append((np.array(deflation.A0), np.array(deflation.A1), q_min, q_max))
+        return lowest(deflation, q_min, q_max, **kwargs)
+
+    with tempfile.TemporaryDirectory() as tmp:
+        case = Path(tmp) / "bench.toml"
+        case.write_text(bundled_case_path().read_text() + STUDY)
+        spec = prepare_study(case, [], samples=samples)
+    spec = dataclasses.replace(spec, design=dataclasses.replace(spec.design, samples=samples))
+    exact.lowest_onsets = kept  # type: ignore[assignment]
+    try:
+        for chunk in range(spec.chunks):
+            evaluate_chunk(spec, chunk)
+    finally:
+        exact.lowest_onsets = lowest  # type: ignore[assignment]
+    ways: dict[str, Callable[..., Any]] = {
+        "the full pencil's QZ": lambda A0, A1, lo, hi: bialternate.candidates(A0, A1),
+        "the reduced pencil's QZ": lambda A0, A1, lo, hi: bialternate.candidates(
+            A0, A1, reduced=True
+        ),
+        "one standard eigenproblem": lambda A0, A1, lo, hi: bialternate.shifted_candidates(
+            A0, A1, lo + exact.SHIFTS[0] * (hi - lo), hi - lo
+        ),
+    }
+    spent: dict[str, list[float]] = {name: [] for name in ways}
+    for _ in range(rounds):
+        for name, way in ways.items():
+            start = time.process_time()
+            for pencil in pencils:
+                way(*pencil)
+            spent[name].append((time.process_time() - start) / len(pencils) * 1e3)
+    states = pencils[0][0].shape[0]
+    print(f"flutter candidates of {len(pencils)} sample pencils ({states} states), CPU per pencil:")
+    for name, values in spent.items():
+        shown = " ".join(f"{v:.2f}" for v in values)
+        print(f"  {name:28s} median {np.median(values):.2f} ms ({rounds} rounds: {shown})")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--samples", type=int, default=48)
@@ -437,7 +501,16 @@ def main() -> None:
     parser.add_argument(
         "--phase-zeros", action="store_true", help="only the gain margin's zeros against the grid"
     )
+    parser.add_argument(
+        "--candidates",
+        action="store_true",
+        help="only the flutter candidates of the samples' pencils, three ways, interleaved",
+    )
     args = parser.parse_args()
+    if args.candidates:
+        with threadpool_limits(1):
+            candidates_on_samples()
+        return
     if args.phase_zeros:
         with threadpool_limits(1):
             phase_zeros_against_grid()

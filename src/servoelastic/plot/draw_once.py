@@ -10,6 +10,14 @@ view limits, the axes' size in pixels, the locators and formatters, the legend's
 the data it avoids), so :func:`repeated_work_once` has each answer computed once per draw
 and given again; the pixels are matplotlib's (``tests/unit/test_plot_draw_once.py``).
 ``benchmarks/bench_figures.py`` prints what that saves.
+
+A legend's contents are boxes in boxes (a column of rows, each a handle and a label), and
+each box's extent is computed from its children's whenever it is asked for: for the
+legend's frame, again for its place, again as each box draws and places its children, so
+a label's extent is measured about five times a draw. Within a draw nothing they depend
+on changes but a box's width (set by its parent in ``mode="expand"``), so each packer's
+extent and offsets, and each label's and handle area's extent, are computed once per
+renderer, resolution and size (:data:`BOX_METHODS`).
 """
 
 from __future__ import annotations
@@ -53,10 +61,20 @@ def _once_per_key(obj: Any, name: str, key: Callable[..., Any]) -> None:
             return real(obj, *args, **kwargs)
         if k not in answers:
             answers[k] = real(obj, *args)
-        answer = answers[k]
-        return list(answer) if isinstance(answer, list) else answer
+        return _copied(answers[k])
 
     setattr(obj, name, once)
+
+
+def _copied(answer: Any) -> Any:
+    """A kept answer as given again: a list copied, a bounding box frozen (a copy), a
+    box's ``(bbox, offsets)`` both; anything else as it is."""
+    if isinstance(answer, list):
+        return list(answer)
+    if isinstance(answer, tuple):
+        return tuple(_copied(part) for part in answer)
+    frozen = getattr(answer, "frozen", None)
+    return frozen() if callable(frozen) else answer
 
 
 def _legend_key(
@@ -70,6 +88,40 @@ def _legend_key(
     return (float(width), float(height), id(renderer), tuple(legend.get_bbox_to_anchor().bounds))
 
 
+def _box_key(box: Any, renderer: Any, *more: Any) -> tuple[Any, ...] | None:
+    """What a legend box's extent depends on within a draw: the renderer, its resolution
+    and the box's own size (``None`` for other sizes, and for a call with more arguments
+    than matplotlib 3.11's renderer)."""
+    if more:
+        return None
+    size = tuple(getattr(box, name, None) for name in ("width", "height", "xdescent", "ydescent"))
+    return (id(renderer), float(renderer.points_to_pixels(1.0)), size)
+
+
+def _boxes(box: Any) -> Iterator[tuple[Any, str]]:
+    """The boxes of a legend's tree whose extent :data:`BOX_METHODS` keeps, with the
+    method; a box of another kind is left as it is, and so are its children."""
+    import matplotlib.offsetbox as moffsetbox
+
+    name = BOX_METHODS.get(type(box).__name__)
+    if name is None or getattr(moffsetbox, type(box).__name__, None) is not type(box):
+        return
+    yield box, name
+    for child in box.get_children():
+        yield from _boxes(child)
+
+
+#: The offset boxes of a legend whose extent is kept within a draw, by class name, and the
+#: method that computes it (matplotlib 3.11): the packers' extent with their children's
+#: offsets, and a label's or a handle area's extent.
+BOX_METHODS = {
+    "VPacker": "_get_bbox_and_child_offsets",
+    "HPacker": "_get_bbox_and_child_offsets",
+    "TextArea": "get_bbox",
+    "DrawingArea": "get_bbox",
+}
+
+
 def _targets(figure: Any) -> Iterator[tuple[Any, str, Callable[..., Any]]]:
     """Each axis and axes legend of ``figure`` with its method and that method's key."""
     for axes in figure.axes:
@@ -79,6 +131,9 @@ def _targets(figure: Any) -> Iterator[tuple[Any, str, Callable[..., Any]]]:
         legend = axes.get_legend()
         if legend is not None and callable(getattr(type(legend), LEGEND_METHOD, None)):
             yield legend, LEGEND_METHOD, _legend_key
+        for box, name in _boxes(getattr(legend, "_legend_box", None)):
+            if callable(getattr(type(box), name, None)):
+                yield box, name, _box_key
 
 
 @contextmanager
@@ -99,4 +154,4 @@ def repeated_work_once(figure: Any) -> Iterator[None]:
             delattr(obj, name)
 
 
-__all__ = ["AXIS_METHOD", "LEGEND_METHOD", "repeated_work_once"]
+__all__ = ["AXIS_METHOD", "BOX_METHODS", "LEGEND_METHOD", "repeated_work_once"]
