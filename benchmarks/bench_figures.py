@@ -23,6 +23,9 @@ Prints (no assertions, not a test), for the bundled example (or ``--example boos
   alive before it frozen, as ``render_all`` does, on trees that do);
 - the sums, and all the figures once more through :func:`plot.render.render` (build and
   save in one call, as a run does);
+- on trees that keep them (``plot.draw_once.BOX_METHODS``), the legend boxes' extents
+  matplotlib computes in one more pass with the boxes kept and with none kept, and the
+  CPU of each pass;
 - where the drawing goes: one more warm pass with matplotlib's text drawing and measuring
   (and the cached-text canvas's, ``plot.agg_text``, where the tree has it), tick update,
   creation and drawing, legend creation, drawing and its ``loc="best"`` search, axes
@@ -289,6 +292,7 @@ def main() -> None:
         print(f"\nall {len(jobs)} figures through plot.render.render: {best_total:.3f} s CPU")
         font_heights(jobs, tmp, render)
         tick_copies(jobs, tmp, render)
+        legend_boxes(jobs, tmp, render)
         parts(jobs, tmp, render)
 
 
@@ -444,6 +448,51 @@ def tick_copies(jobs: list[Any], directory: str, render: Callable[..., str]) -> 
         f"ticks: {made[0]} copied a pass; made by matplotlib {by_matplotlib * 1e3:.3f} ms "
         f"each, copied {copied * 1e3:.3f} ms: {made[0] * (by_matplotlib - copied):.3f} s CPU "
         "saved a pass"
+    )
+
+
+def legend_boxes(jobs: list[Any], directory: str, render: Callable[..., str]) -> None:
+    """On trees that keep a legend's box extents for a draw (``plot.draw_once.BOX_METHODS``):
+    the extents matplotlib computes in one more pass of every figure, with the boxes kept
+    and with none kept (``BOX_METHODS`` emptied), and the CPU of each pass."""
+    try:
+        from servoelastic.plot import draw_once
+    except ImportError:
+        return
+    kept = getattr(draw_once, "BOX_METHODS", None)
+    if not kept:
+        return
+    import matplotlib.offsetbox as moffsetbox
+
+    measured = [0]
+    originals = []
+    for name, method in kept.items():
+        owner = getattr(moffsetbox, name)
+        real = vars(owner)[method]
+
+        def counted(self: Any, *args: Any, _real: Any = real, **kwargs: Any) -> Any:
+            measured[0] += 1
+            return _real(self, *args, **kwargs)
+
+        originals.append((owner, method, real))
+        setattr(owner, method, counted)
+    found = {}
+    try:
+        for label, methods in (("kept", kept), ("not kept", {})):
+            draw_once.BOX_METHODS = methods
+            measured[0] = 0
+            start = time.process_time()
+            for job in jobs:
+                render(job, directory)
+            found[label] = (measured[0], time.process_time() - start)
+    finally:
+        draw_once.BOX_METHODS = kept
+        for owner, method, real in originals:
+            setattr(owner, method, real)
+    print(
+        f"legend boxes: {found['kept'][0]} extents computed a pass with the boxes kept, "
+        f"{found['not kept'][0]} without; the pass {found['kept'][1]:.3f} s and "
+        f"{found['not kept'][1]:.3f} s CPU"
     )
 
 

@@ -215,12 +215,15 @@ SAMPLE_STAGES = (
     ("servoelastic.margins.phase_zeros", "smallest_gain_margin_db", "the smallest |GM|, by zeros"),
     ("servoelastic.margins.phase_zeros", "odd_part_zeros", "  the odd part's zeros (QZ)"),
     ("servoelastic.margins.phase_zeros", "brent", "  the candidates' brackets (Brent)"),
+    ("servoelastic.margins.frequency_response", "SchurLoop.at", "  L(j w) at one frequency"),
+    ("servoelastic.stability.structural", "_null_space", "  a null space (one SVD)"),
 )
 
 
 def sample_stages(samples: int = 200) -> None:
     """CPU per sample of each stage of the marginal study's samples (chunks after the
-    first; each stage's function wrapped by a timer, so a stage includes what it calls)."""
+    first; each stage's function wrapped by a timer, so a stage includes what it calls),
+    and its calls per sample. A stage ``Class.method`` wraps the class's method."""
     import dataclasses
     import importlib
     from collections import Counter
@@ -229,10 +232,12 @@ def sample_stages(samples: int = 200) -> None:
     from servoelastic.study.run import prepare_study
 
     spent: Counter[str] = Counter()
+    calls: Counter[str] = Counter()
 
     def timed(function: Callable[..., Any], label: str) -> Callable[..., Any]:
         def wrapper(*args: Any, **kwargs: Any) -> Any:
             start = time.process_time()
+            calls[label] += 1
             try:
                 return function(*args, **kwargs)
             finally:
@@ -242,15 +247,18 @@ def sample_stages(samples: int = 200) -> None:
 
     originals = []
     shown = []
-    for module_name, name, label in SAMPLE_STAGES:
+    for module_name, path, label in SAMPLE_STAGES:
         try:  # a stage the tree does not have (the parent of a change) is left out
-            module = importlib.import_module(module_name)
-            getattr(module, name)
-        except (ImportError, AttributeError):
+            owner: Any = importlib.import_module(module_name)
+            *outer, name = path.split(".")
+            for part in outer:
+                owner = getattr(owner, part)
+            original = vars(owner)[name] if isinstance(owner, type) else getattr(owner, name)
+        except (ImportError, AttributeError, KeyError):
             continue
         shown.append(label)
-        originals.append((module, name, getattr(module, name)))
-        setattr(module, name, timed(getattr(module, name), label))
+        originals.append((owner, name, original))
+        setattr(owner, name, timed(getattr(owner, name), label))
     try:
         with tempfile.TemporaryDirectory() as tmp:
             case = Path(tmp) / "bench.toml"
@@ -264,13 +272,19 @@ def sample_stages(samples: int = 200) -> None:
             evaluate_chunk(spec, chunk)
         total = time.process_time() - start
     finally:
-        for module, name, original in originals:
-            setattr(module, name, original)
+        for owner, name, original in originals:
+            setattr(owner, name, original)
     counted = samples - spec.chunk_size
-    print(f"stages of a sample ({counted} samples, CPU per sample; a stage includes its callees):")
+    print(
+        f"stages of a sample ({counted} samples, CPU and calls per sample; a stage includes "
+        f"its callees):"
+    )
     print(f"  {'whole sample':40s} {total / counted * 1e3:6.2f} ms")
     for label in shown:
-        print(f"  {label:40s} {spent[label] / counted * 1e3:6.2f} ms")
+        print(
+            f"  {label:40s} {spent[label] / counted * 1e3:6.2f} ms "
+            f"{calls[label] / counted:6.2f} calls"
+        )
 
 
 def _pool_start() -> float:
