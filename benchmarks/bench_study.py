@@ -501,6 +501,21 @@ def candidates_on_samples(samples: int = 60, rounds: int = 5) -> None:
     for name, values in spent.items():
         shown = " ".join(f"{v:.2f}" for v in values)
         print(f"  {name:28s} median {np.median(values):.2f} ms ({rounds} rounds: {shown})")
+    # what a sample keeps (exact.flutter_candidates), with the shifts and with the full QZ
+    worst, differ, found = 0.0, 0, 0
+    for A0, A1, lo, hi in pencils:
+        full = exact.flutter_candidates(A0, A1, lo, hi)
+        shifted = exact.flutter_candidates(A0, A1, lo, hi, reduced=True)
+        found += full.size
+        if full.size != shifted.size:
+            differ += 1
+        elif full.size:
+            worst = max(worst, float(np.max(np.abs(full - shifted))) / max(hi - lo, 1.0))
+    print(
+        f"  the candidates a sample keeps: {found} from the full pencil's QZ; {differ} pencils "
+        f"with another number from the shifted eigenproblem; the largest difference "
+        f"{worst:.2g} of the range"
+    )
 
 
 def main() -> None:

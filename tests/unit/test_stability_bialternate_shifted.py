@@ -19,11 +19,11 @@ SPAN = GRID[1] - GRID[0]
 @pytest.mark.parametrize("at", [0.5, 0.3, 0.9])
 @pytest.mark.parametrize("index", range(len(DEFLATIONS)))
 def test_shifted_candidates_are_the_full_pencils(index: int, at: float) -> None:
-    """The real ones in the range to 1e-9 of them (measured: 1.4e-10 of the range at worst
-    on 33 pencils, the full QZ's own rounding); every finite eigenvalue below 1e9 Pa
-    matched one to one, to 1e-8 within 10 ranges of the shift (farther out an eigenvalue
-    is rounded by ``eps |qbar - shift|^2`` over the range, as the module notes say: 4.6e-8
-    at 4e8 Pa on a bundled pitch pencil, 5.8e-8 at 5e7 Pa on a synthetic one)."""
+    """The real ones in the range to 1e-9 of them (the full QZ's own rounding; 1.2e-11 of
+    the range at worst on 61 study samples' pencils, ``python benchmarks/bench_study.py
+    --candidates``); every finite eigenvalue below 1e9 Pa matched one to one, to 1e-8
+    within 10 ranges of the shift (farther out an eigenvalue is rounded by about
+    ``eps |mu| (qbar - shift)^2``, as the module notes say)."""
     d = DEFLATIONS[index]
     shift = GRID[0] + at * SPAN
     got = shifted_candidates(d.A0, d.A1, shift, SPAN)

@@ -36,13 +36,14 @@ regular and ``R`` the rows of ``B1`` that are not zero, ``(B0 + qbar B1) x = 0``
 ``-(qbar - sigma) C^-1`` of ``B1 x``, which is zero outside ``R``). So every finite
 ``qbar`` is ``sigma - 1/mu`` for an eigenvalue ``mu != 0`` of ``N`` (77 x 77 for the
 bundled pitch channel), and the infinite ones are its zero eigenvalues. An LU of ``C``, one
-solve and LAPACK's ``dgeev`` cost about half of the reduced pencil's QZ with its QR
-(``python benchmarks/bench_study.py --sample-stages``). Where ``C`` is singular or nearly
-(the shift within :data:`SHIFT_RTOL` of the range of an eigenvalue, or the pencil singular
-for every ``qbar``), ``N`` has an eigenvalue that large, or one not finite, and the caller
-takes the QZ. The eigenvalues nearest the shift are the most accurate; across the
-range they agree with the full pencil's to 1.4e-10 of the range on 33 bundled and synthetic
-pencils (``tests/unit/test_stability_bialternate_shifted.py``).
+solve and LAPACK's ``dgeev`` cost about three fifths of the reduced pencil's QZ with its QR
+(``python benchmarks/bench_study.py --candidates``). Where ``C`` is singular or nearly (the
+shift within :data:`SHIFT_RTOL` of the range of an eigenvalue, or the pencil singular for
+every ``qbar``), ``N`` has an eigenvalue that large, or one not finite, and the caller takes
+the QZ. The eigenvalues nearest the shift are the most accurate; in the range they are the
+full pencil's to 1e-9 of it on the bundled and synthetic pencils
+(``tests/unit/test_stability_bialternate_shifted.py``), and to 1.2e-11 of it on 61 study
+samples' pitch pencils (the same command).
 """
 
 from __future__ import annotations
