@@ -58,6 +58,24 @@ def drawn(
     return np.asarray(canvas.buffer_rgba()).copy(), labels
 
 
+def drawn_as_run(figure: Any, once: bool) -> tuple[np.ndarray, list[list[str]]]:
+    """:func:`drawn` as ``plot.render.save`` draws (ticks in view, later ticks copied),
+    inside ``plot.draw_once.repeated_work_once`` when ``once``, else as matplotlib does."""
+    from servoelastic.plot.draw_once import repeated_work_once
+    from servoelastic.plot.ticks import copied_ticks, ticks_in_view
+
+    def draw(canvas: CachedTextCanvas) -> None:
+        ticks_in_view(figure)
+        copied_ticks(figure)
+        if once:
+            with repeated_work_once(figure):
+                canvas.draw()
+        else:
+            canvas.draw()
+
+    return drawn(figure, draw)
+
+
 def counting(monkeypatch: pytest.MonkeyPatch, owner: Any, name: str) -> list[int]:
     """Count the calls of ``owner.name`` (still calling it): the count is the list's item."""
     calls = [0]

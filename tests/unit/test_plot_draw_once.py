@@ -18,24 +18,10 @@ import numpy as np
 import pytest
 from matplotlib.figure import Figure
 
-from plot_fixtures import build_figure, counting, drawn, example_figure_jobs
+from plot_fixtures import build_figure, counting, drawn_as_run, example_figure_jobs
 from servoelastic.plot.agg_text import CachedTextCanvas
 from servoelastic.plot.draw_once import AXIS_METHOD, LEGEND_METHOD, repeated_work_once
 from servoelastic.plot.render import FigureJob
-from servoelastic.plot.ticks import copied_ticks, ticks_in_view
-
-
-def _drawn(figure: Any, once: bool) -> tuple[np.ndarray, list[list[str]]]:
-    def draw(canvas: Any) -> None:
-        ticks_in_view(figure)
-        copied_ticks(figure)
-        if once:
-            with repeated_work_once(figure):
-                canvas.draw()
-        else:
-            canvas.draw()
-
-    return drawn(figure, draw)
 
 
 @pytest.fixture(scope="module")
@@ -52,12 +38,12 @@ def test_every_run_figure_draws_the_same_pixels_doing_the_work_once(
     for job in jobs:
         figure = build_figure(job)
         updates[0] = searches[0] = 0
-        pixels, labels = _drawn(figure, once=False)
+        pixels, labels = drawn_as_run(figure, once=False)
         totals["updates"] += updates[0]
         totals["best"] += searches[0]
         figure = build_figure(job)
         updates[0] = searches[0] = 0
-        once, once_labels = _drawn(figure, once=True)
+        once, once_labels = drawn_as_run(figure, once=True)
         np.testing.assert_array_equal(once, pixels, err_msg=job.file)
         assert once_labels == labels, job.file
         axes = len(figure.axes)

@@ -18,10 +18,9 @@ import numpy as np
 import pytest
 from matplotlib.figure import Figure
 
-from plot_fixtures import build_figure, counting, drawn, example_figure_jobs
+from plot_fixtures import build_figure, counting, drawn_as_run, example_figure_jobs
 from servoelastic.plot.agg_text import CachedTextCanvas
 from servoelastic.plot.draw_once import BOX_METHODS, repeated_work_once
-from servoelastic.plot.ticks import copied_ticks, ticks_in_view
 
 MEASURED = (
     (moffsetbox.VPacker, "_get_bbox_and_child_offsets"),
@@ -48,16 +47,7 @@ def _boxes(figure: Any) -> list[Any]:
 
 
 def _draw(figure: Any, once: bool) -> np.ndarray:
-    def draw(canvas: Any) -> None:
-        ticks_in_view(figure)
-        copied_ticks(figure)
-        if once:
-            with repeated_work_once(figure):
-                canvas.draw()
-        else:
-            canvas.draw()
-
-    return drawn(figure, draw)[0]
+    return drawn_as_run(figure, once)[0]
 
 
 def _per_box(monkeypatch: pytest.MonkeyPatch) -> dict[int, int]:

@@ -142,7 +142,7 @@ def flutter_candidates(
     real = finite & (
         np.abs(candidates.imag) <= REAL_RTOL * np.maximum(np.abs(candidates.real), 1.0)
     )
-    margin = CANDIDATE_RTOL * max(abs(q_max - q_min), 1.0)
+    margin = CANDIDATE_RTOL * span
     mu = np.unique(candidates.real[real & (candidates.real >= q_min - margin)])
     return np.asarray(mu[mu <= q_max + margin])
 
