@@ -163,3 +163,27 @@ def test_pencil_roots_equal_the_scipy_path():
         mu, slope = pencil_roots(d.A0, d.A1)
         assert mu.size and np.array_equal(mu, values.real[real])
         assert np.any(simple) and np.array_equal(slope, want, equal_nan=True)
+
+
+def test_pencil_roots_within_a_range_are_the_full_ones_there():
+    """``within``: the eigenvalues in the closed range, the same bits as those of the whole
+    set, and their slopes to rounding (``A1 @ v`` on fewer columns: BLAS may sum in another
+    order); a slope is used for its sign (the onset's direction)."""
+    from servoelastic.stability.real_crossings import pencil_roots
+
+    subsets = 0
+    for modes in (2, 4, 6):
+        model = vehicle_like_model(modes)
+        d = deflate_structural(model.A0, model.A1)
+        mu, slope = pencil_roots(d.A0, d.A1)
+        ordered = np.sort(mu)
+        ranges = [(-np.inf, np.inf), (ordered[0], ordered[0]), (ordered[1], ordered[-1])]
+        ranges += [(ordered[-1] + 1.0, np.inf), (0.0, float(np.median(np.abs(mu))))]
+        for lo, hi in ranges:
+            inside = (mu >= lo) & (mu <= hi)
+            subsets += 0 < inside.sum() < mu.size
+            got_mu, got_slope = pencil_roots(d.A0, d.A1, within=(lo, hi))
+            assert np.array_equal(got_mu, mu[inside])
+            np.testing.assert_allclose(got_slope, slope[inside], rtol=1e-12, atol=0.0)
+            assert np.array_equal(np.isnan(got_slope), np.isnan(slope[inside]))
+    assert subsets >= 3  # strict, non-empty subsets among them

@@ -24,6 +24,30 @@ from servoelastic.margins.frequency_response import (
 from servoelastic.vehicle import FloatArray
 
 
+def _in_log_omega(function: Callable[[float], float]) -> Callable[[float], float]:
+    """``function`` of ``log omega`` (crossings are found in ``log omega``: the grid is
+    logarithmic and so is a root's scale), each value computed once."""
+    seen: dict[float, float] = {}  # a root is a point evaluated: its residual is kept
+
+    def f(log_w: float) -> float:
+        value = seen.get(log_w)
+        if value is None:
+            value = seen[log_w] = float(function(float(np.exp(log_w))))
+        return value
+
+    return f
+
+
+def _root_or_none(f: Callable[[float], float], root: float) -> float | None:
+    """``exp(root)`` (rad/s) where ``f`` is a root there (``|f| <= 1e-6``), not a
+    discontinuity (a zero or a pole of ``L`` on the axis, whose phase jumps by 180 deg
+    without passing through a crossover); None otherwise."""
+    residual = f(root)
+    if not np.isfinite(residual) or abs(residual) > 1e-6:
+        return None
+    return float(np.exp(root))
+
+
 def brent(function: Callable[[float], float], lo: float, hi: float) -> float | None:
     """The root (rad/s) of ``function`` between ``lo`` and ``hi``, or None when there is none.
 
@@ -32,19 +56,9 @@ def brent(function: Callable[[float], float], lo: float, hi: float) -> float | N
     right at a crossing that sits on a grid point, or at a zero of ``L`` on the axis, where
     the phase jumps by 180 deg). A bracket without a sign change of the exact function is not
     a crossing, and neither is a jump: the refined point must be a root of ``function``
-    (``|f| <= 1e-6``), not a discontinuity (a zero or a pole of ``L`` on the axis, whose
-    phase jumps by 180 deg without passing through a crossover).
+    (``|f| <= 1e-6``), not a discontinuity.
     """
-
-    seen: dict[float, float] = {}  # brentq's root is a point it evaluated: the residual
-
-    # crossings are found in log(omega): the grid is logarithmic and so is the root's scale
-    def f(log_w: float) -> float:
-        value = seen.get(log_w)
-        if value is None:
-            value = seen[log_w] = float(function(float(np.exp(log_w))))
-        return value
-
+    f = _in_log_omega(function)
     a, b = float(np.log(lo)), float(np.log(hi))
     fa, fb = f(a), f(b)
     if not (np.isfinite(fa) and np.isfinite(fb)) or fa * fb > 0.0:
@@ -53,10 +67,37 @@ def brent(function: Callable[[float], float], lo: float, hi: float) -> float | N
         root = a if fa == 0.0 else b
     else:
         root = float(scipy.optimize.brentq(f, a, b, xtol=1e-13))
-    residual = f(root)
-    if not np.isfinite(residual) or abs(residual) > 1e-6:
+    return _root_or_none(f, root)
+
+
+def interpolated(
+    function: Callable[[float], float], lo: float, hi: float, near: float
+) -> float | None:
+    """The root (rad/s) of ``function`` in a narrow bracket ``lo .. hi`` around a close
+    estimate ``near`` of it, by one linear interpolation in ``log omega``, or None where
+    there is none (as :func:`brent`).
+
+    The interpolation is across the half of the bracket, ``lo .. near`` or ``near .. hi``,
+    where ``function`` changes sign. Its error is at most ``|r - near| |r - end|
+    max|f''| / (2 min|f'|)`` for the root ``r`` and that half's far end: with ``near`` a
+    zero of the loop's odd part (about ``1e-14`` relative from the crossover) in a ``1e-8``
+    bracket (:func:`servoelastic.margins.phase_zeros.phase_crossovers`), about ``1e-22``
+    times ``|f''/f'|``. Four evaluations, ``near``'s shared with the caller: Brent's method
+    in the same bracket takes one or two more to reach its ``1e-13``. Where ``function`` is
+    not finite at ``near`` the whole bracket is interpolated.
+    """
+    f = _in_log_omega(function)
+    a, m, b = float(np.log(lo)), float(np.log(near)), float(np.log(hi))
+    fa, fm, fb = f(a), float(function(near)), f(b)  # at ``near`` itself, as the caller was
+    if not (np.isfinite(fa) and np.isfinite(fb)) or fa * fb > 0.0:
         return None
-    return float(np.exp(root))
+    if fa == 0.0 or fb == 0.0 or fm == 0.0:
+        root = a if fa == 0.0 else b if fb == 0.0 else m
+    else:
+        if np.isfinite(fm) and a < m < b:
+            a, fa, b, fb = (a, fa, m, fm) if fa * fm < 0.0 else (m, fm, b, fb)
+        root = a - fa * (b - a) / (fb - fa)
+    return _root_or_none(f, root)
 
 
 def side(values: np.ndarray) -> np.ndarray:
@@ -161,6 +202,7 @@ __all__ = [
     "brent",
     "gain_crossovers",
     "gain_margin_db",
+    "interpolated",
     "phase_crossovers",
     "side",
     "sin_phase_of",

@@ -16,17 +16,22 @@ powers of two as :class:`~servoelastic.margins.frequency_response.SchurLoop`; ``
 permutes but does not scale).
 
 The zeros near the imaginary axis in the range are only candidates: each is kept where the
-exact ``sin(phase)`` changes sign in a small bracket around it and Brent's method locates
-the crossing there (:func:`~servoelastic.margins.crossovers.brent`, as the grid's
-brackets are refined), with ``Re L < 0``. A zero of ``H`` that is not a crossing (a zero
-of ``L`` or a pole on the axis, where the phase jumps; a near-axis pair where ``Im L``
-touches zero without changing sign) fails that test. A pencil that is singular (``H``
-identically zero) is left to the grid (``None``).
+exact ``sin(phase)`` changes sign in a small bracket around it, with ``Re L < 0``. In
+the narrowest bracket (``1e-8`` of the zero either side; the QZ puts a crossover's zero
+within about ``1e-14`` of it) one linear interpolation locates the crossing to rounding
+(:func:`~servoelastic.margins.crossovers.interpolated`, between the zero and the end of
+the bracket across which the sign changes: four evaluations of ``L`` a crossover). In
+the wider ones, tried where the narrowest has no sign change, Brent's method does
+(:func:`~servoelastic.margins.crossovers.brent`, as the grid's brackets are refined). A
+zero of ``H`` that is not a crossing (a zero of ``L`` or a pole on the axis, where the
+phase jumps; a near-axis pair where ``Im L`` touches zero without changing sign) fails
+that test. A pencil that is singular (``H`` identically zero) is left to the grid
+(``None``).
 
 Used by a study's smallest ``|GM|`` (:func:`smallest_gain_margin_db`, docs/study.md).
 On 134 loops of the bundled example (pitch, yaw and roll at 41 dynamic pressures each, the
 spinning channel's loop at 11) the 350 crossovers are the grid's, the frequencies within
-2.8e-14 relative and the margins within 5.5e-11 dB (``python benchmarks/bench_study.py
+2.5e-14 relative and the margins within 5.5e-11 dB (``python benchmarks/bench_study.py
 --phase-zeros``; ``tests/unit/test_margins_phase_zeros.py`` holds them to 1e-12 and 1e-9
 dB); unlike the grid, which can step over two crossovers closer together than its
 spacing, the zeros find every one in the range.
@@ -37,7 +42,7 @@ from __future__ import annotations
 import numpy as np
 import scipy.linalg
 
-from servoelastic.margins.crossovers import brent, gain_margin_db, sin_phase_of
+from servoelastic.margins.crossovers import brent, gain_margin_db, interpolated, sin_phase_of
 from servoelastic.margins.frequency_response import (
     OpenLoop,
     SchurLoop,
@@ -57,7 +62,9 @@ AXIS_RTOL = 1e-4
 SINGULAR_EPS = 1e3
 
 #: Relative half-widths of the brackets tried around a candidate, narrowest first: the
-#: first with a sign change of ``sin(phase)`` is refined.
+#: first with a sign change of ``sin(phase)`` is refined, the narrowest by one linear
+#: interpolation (:func:`~servoelastic.margins.crossovers.interpolated`), the others by
+#: Brent's method.
 BRACKETS = (1e-8, 1e-5, 1e-3)
 
 
@@ -118,10 +125,12 @@ def phase_crossovers(
     for w0 in candidates:
         if not value_at(float(w0)).real < 0.0:
             continue  # a crossing of the positive real axis (or L infinite there)
-        for width in BRACKETS:
-            w = brent(sin_phase, w0 * (1.0 - width), w0 * (1.0 + width))
-            if w is not None:
-                break
+        w = interpolated(sin_phase, w0 * (1.0 - BRACKETS[0]), w0 * (1.0 + BRACKETS[0]), w0)
+        if w is None:
+            for width in BRACKETS[1:]:
+                w = brent(sin_phase, w0 * (1.0 - width), w0 * (1.0 + width))
+                if w is not None:
+                    break
         if w is None:
             continue
         # within the bracket of a crossing on the negative real axis (Re L < 0 at w0): the

@@ -84,11 +84,10 @@ def divergence_crossings(
 
     ``A0``, ``A1`` must be deflated of their structural zeros.
     """
-    mu, slope = pencil_roots(A0, A1)
-    inside = (mu >= q_min) & (mu <= q_max)
+    mu, slope = pencil_roots(A0, A1, within=(q_min, q_max))
     out = [
         ExactCrossing("divergence", float(m), 0.0, None if np.isnan(s) else bool(s > 0.0))
-        for m, s in zip(mu[inside], slope[inside], strict=True)
+        for m, s in zip(mu, slope, strict=True)
     ]
     return sorted(out, key=lambda c: c.dynamic_pressure)
 

@@ -52,11 +52,15 @@ class ExactRoot:
     onset: bool | None
 
 
-def pencil_roots(A0: FloatArray, A1: FloatArray) -> tuple[np.ndarray, np.ndarray]:
+def pencil_roots(
+    A0: FloatArray, A1: FloatArray, within: tuple[float, float] | None = None
+) -> tuple[np.ndarray, np.ndarray]:
     """Real finite generalised eigenvalues of ``(A0, -A1)`` (Pa) and the slope
     ``d lambda/d qbar`` (1/(s Pa)) of the root through zero at each (NaN where defective).
 
     One LAPACK call for the whole range; :func:`roots_in` then selects per bracket.
+    ``within = (q_min, q_max)`` (Pa): only the eigenvalues in that closed range, whose
+    eigenvectors alone are then unpacked and normalised for their slopes.
     """
     if A0.shape[0] == 0:
         return np.zeros(0), np.zeros(0)
@@ -67,6 +71,8 @@ def pencil_roots(A0: FloatArray, A1: FloatArray) -> tuple[np.ndarray, np.ndarray
     values = eigen.values
     finite = np.isfinite(values)
     real = finite & (np.abs(values.imag) <= REAL_RTOL * np.maximum(np.abs(values), 1.0))
+    if within is not None:
+        real &= (values.real >= within[0]) & (values.real <= within[1])
     mu = values.real[real]
     if not np.any(real):
         return mu, np.full(0, np.nan)

@@ -1,0 +1,122 @@
+"""One linear interpolation in a narrow bracket around a close estimate of a root
+(:func:`servoelastic.margins.crossovers.interpolated`, the phase crossovers from the odd
+part's zeros).
+
+Independent references: functions of ``x = log omega`` with a known root ``x_r``, linear
+(the interpolation is exact) and quadratic, ``f = (x - x_r) + c (x - x_r)^2``, whose
+interpolant across ``near .. end`` is off by ``c |x_r - near| |x_r - end| / |f'|``
+(1e-19 for the values below, far under rounding), while the interpolant across the whole
+bracket would be off by ``c h^2 / 4`` (1e-13): the tolerance tells the two apart.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from servoelastic.margins.crossovers import interpolated
+
+ROOT = 3.7  # rad/s
+HALF_WIDTH = 1e-8  # relative, phase_zeros.BRACKETS[0]
+
+
+def _bracket(near: float = ROOT * (1.0 + 1e-14)) -> tuple[float, float, float]:
+    return near * (1.0 - HALF_WIDTH), near * (1.0 + HALF_WIDTH), near
+
+
+def _quadratic(c: float, sign: float = 1.0):
+    x_r = math.log(ROOT)
+
+    def f(w: float) -> float:
+        x = math.log(w) - x_r
+        return sign * (x + c * x * x)
+
+    return f
+
+
+@pytest.mark.parametrize("sign", [1.0, -1.0])
+@pytest.mark.parametrize("near", [ROOT * (1.0 + 1e-14), ROOT * (1.0 - 3e-14)])
+def test_the_root_of_a_curved_function_to_rounding(sign: float, near: float) -> None:
+    lo, hi, near = _bracket(near)
+    root = interpolated(_quadratic(2e3, sign), lo, hi, near)
+    assert root is not None
+    assert root == pytest.approx(ROOT, rel=4e-16, abs=0.0)
+
+
+def test_a_linear_function_is_exact() -> None:
+    lo, hi, near = _bracket()
+    root = interpolated(lambda w: math.log(w) - math.log(ROOT), lo, hi, near)
+    assert root == pytest.approx(ROOT, rel=4e-16, abs=0.0)
+
+
+def test_four_evaluations() -> None:
+    """The bracket's ends, ``near`` (given to the function as it is, so that the caller's
+    value there is shared) and the root's residual."""
+    calls: list[float] = []
+    f = _quadratic(2e3)
+
+    def counted(w: float) -> float:
+        calls.append(w)
+        return f(w)
+
+    lo, hi, near = _bracket()
+    assert interpolated(counted, lo, hi, near) is not None
+    assert len(calls) == 4 and calls[1] == near
+
+
+def test_no_sign_change_is_no_root() -> None:
+    lo, hi, near = _bracket()
+    assert interpolated(lambda w: 1.0 + (w - ROOT) ** 2, lo, hi, near) is None
+
+
+def test_a_bracket_not_finite_at_an_end_is_no_root() -> None:
+    lo, hi, near = _bracket()
+    f = _quadratic(2e3)
+    assert interpolated(lambda w: np.nan if w > near else f(w), lo, hi, near) is None
+    assert interpolated(lambda w: np.nan if w < near else f(w), lo, hi, near) is None
+
+
+def test_a_jump_is_not_a_root() -> None:
+    """``sin(phase)`` jumps from -1 to +1 at a zero of ``L`` on the axis: the interpolated
+    point is not a root (its residual is about 1) and the crossing is refused."""
+    lo, hi, near = _bracket()
+    assert interpolated(lambda w: math.copysign(1.0, w - ROOT), lo, hi, near) is None
+
+
+def test_near_not_finite_interpolates_the_whole_bracket() -> None:
+    """Without ``f(near)`` the interpolation spans the bracket: the root of a linear
+    function is still exact, that of the curved one off by about ``c h^2 / 4``."""
+    lo, hi, near = _bracket()
+    linear = interpolated(
+        lambda w: np.nan if w == near else math.log(w) - math.log(ROOT), lo, hi, near
+    )
+    assert linear == pytest.approx(ROOT, rel=4e-16, abs=0.0)
+    f = _quadratic(2e3)
+    curved = interpolated(lambda w: np.nan if w == near else f(w), lo, hi, near)
+    assert curved is not None and abs(curved / ROOT - 1.0) > 1e-15
+
+
+@pytest.mark.parametrize("at", ["lo", "near", "hi"])
+def test_a_zero_at_a_point_evaluated_is_the_root(at: str) -> None:
+    lo, hi, near = _bracket()
+    point = {"lo": lo, "near": near, "hi": hi}[at]
+
+    def f(w: float) -> float:
+        return 0.0 if w == point else math.log(w) - math.log(point)
+
+    assert interpolated(f, lo, hi, near) == pytest.approx(point, rel=1e-15, abs=0.0)
+
+
+def test_the_half_with_the_sign_change_is_interpolated() -> None:
+    """Linear where the root is (``near .. hi``), kinked below ``near``: the line through
+    ``lo`` and ``near`` would put the root about ``|x_r - near|`` (3e-14) off."""
+    lo, hi, near = _bracket(ROOT * (1.0 - 3e-14))
+    x_r, x_near = math.log(ROOT), math.log(near)
+
+    def f(w: float) -> float:
+        x = math.log(w)
+        return x - x_r if x >= x_near else (x - x_r) - 50.0 * (x_near - x)
+
+    assert interpolated(f, lo, hi, near) == pytest.approx(ROOT, rel=4e-16, abs=0.0)
