@@ -8,7 +8,12 @@ from scipy import stats
 
 from servoelastic.case.study import StudySection
 from servoelastic.errors import CaseError
-from servoelastic.study.parameters import design_from_section, nominal_value, sample_overrides
+from servoelastic.study.parameters import (
+    design_from_section,
+    nominal_value,
+    sample_assignments,
+    sample_overrides,
+)
 from servoelastic.study.sampling import Design, GridAxis, Parameter, sample_values
 
 
@@ -95,6 +100,45 @@ def test_factor_scales_a_whole_table_and_values_are_exact() -> None:
     )
     with pytest.raises(CaseError, match="does not exist"):
         nominal_value(document, "structure.torsional_stiffness")
+
+
+def test_a_samples_parsed_overrides_give_the_document_of_its_text() -> None:
+    """``sample_assignments`` (what a sample applies) against ``sample_overrides`` (its
+    ``--set`` text, parsed as ``--set`` is): the same document, value for value and type
+    for type, over values whose ``repr`` is long (a float reads back exactly)."""
+    from servoelastic.case.load import apply_overrides
+
+    stiffness = (("mean", 1.0), ("std", 0.1))
+    document = {
+        "structure": {"bending_stiffness": [1.0, 2.0, 4.0]},
+        "control": {"pitch": {"gain": 0.1}},
+        "aerodynamics": {"fin_set": [{"span": 0.2}, {"span": 0.3}]},
+    }
+    design = Design(
+        20,
+        3,
+        parameters=(
+            Parameter("structure.bending_stiffness", "normal", stiffness, "factor"),
+            Parameter("control.pitch.gain", "uniform", (("low", 0.0), ("high", 1.0))),
+            Parameter("aerodynamics.fin_set.1.span", "uniform", (("low", 0.1), ("high", 0.5))),
+        ),
+    )
+    for i in range(design.samples):
+        values = sample_values(design, i)
+        parsed = apply_overrides(document, sample_assignments(design, document, values))
+        text = apply_overrides(document, sample_overrides(design, document, values))
+        assert repr(parsed) == repr(text)
+        assert parsed["aerodynamics"]["fin_set"][0] is document["aerodynamics"]["fin_set"][0]
+    assert document["aerodynamics"]["fin_set"][1]["span"] == 0.3  # never changed
+
+
+def test_a_parsed_override_on_a_missing_path_names_it() -> None:
+    from servoelastic.case.load import apply_overrides
+
+    with pytest.raises(CaseError, match=r"control\.pitch\.gain=0\.5.*is not a table"):
+        apply_overrides({"control": 1.0}, [(["control", "pitch", "gain"], 0.5)])
+    with pytest.raises(CaseError, match=r"index 3 does not exist"):
+        apply_overrides({"fin_set": [{}]}, [(["fin_set", 3], 0.5)])
 
 
 def test_section_checks_name_the_field() -> None:

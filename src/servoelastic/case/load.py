@@ -58,6 +58,12 @@ def read_toml(path: Path) -> dict[str, Any]:
         ) from None
 
 
+def override_path(key: str) -> list[str | int]:
+    """The parts of a dotted override key, integer parts as ``int`` (indices into arrays
+    of tables: ``aerodynamics.fin_set.0.span``)."""
+    return [int(p) if p.isdigit() else p for p in key.split(".")]
+
+
 def parse_override(text: str) -> tuple[list[str | int], Any]:
     """Parse ``dotted.key=value`` (value in TOML syntax, else a bare string).
 
@@ -73,14 +79,20 @@ def parse_override(text: str) -> tuple[list[str | int], Any]:
         value = raw.strip()
     except RecursionError:
         raise CaseError(f"--set {key!r}: the value is nested too deeply") from None
-    parts: list[str | int] = [int(p) if p.isdigit() else p for p in key.split(".")]
+    parts = override_path(key)
     if any(p == "" for p in parts):
         raise CaseError(f"--set {text!r}: empty part in the key {key!r}")
     return parts, value
 
 
-def apply_overrides(document: dict[str, Any], overrides: Iterable[str]) -> dict[str, Any]:
-    """A copy of ``document`` with each ``dotted.key=value`` override applied.
+#: An override: ``dotted.key=value`` text (``--set``), or a key's parts
+#: (:func:`override_path`) with its value already parsed, as a study's sample gives them.
+Override = str | tuple[Sequence[str | int], Any]
+
+
+def apply_overrides(document: dict[str, Any], overrides: Iterable[Override]) -> dict[str, Any]:
+    """A copy of ``document`` with each override applied (``dotted.key=value`` text, or
+    parsed: see :data:`Override`).
 
     ``document`` itself is never changed: the tables and arrays on an override's path are
     copied (one shallow copy each), the rest is shared with ``document`` (the schema only
@@ -89,8 +101,13 @@ def apply_overrides(document: dict[str, Any], overrides: Iterable[str]) -> dict[
     """
     doc = dict(document)
     copied = {id(doc)}  # the containers this call made: written in place
-    for text in overrides:
-        parts, value = parse_override(text)
+    for item in overrides:
+        if isinstance(item, str):
+            text = item
+            parts, value = parse_override(item)
+        else:
+            parts, value = list(item[0]), item[1]
+            text = f"{'.'.join(str(p) for p in parts)}={value!r}"
         node: Any = doc
         for depth, part in enumerate(parts[:-1]):
             where = ".".join(str(p) for p in parts[: depth + 1])
@@ -182,7 +199,7 @@ def _indexed(msg: str, loc: Sequence[int | str], path: str) -> str:
 def load_case_document(
     document: dict[str, Any],
     name: str = "case",
-    overrides: Iterable[str] = (),
+    overrides: Iterable[Override] = (),
     base_dir: Path | None = None,
 ) -> Vehicle:
     """Validate an already parsed case document and convert it to a :class:`Vehicle`.

@@ -22,7 +22,7 @@ from functools import cache, partial
 from typing import TYPE_CHECKING, Any
 
 from servoelastic.errors import CaseError
-from servoelastic.study.parameters import sample_overrides
+from servoelastic.study.parameters import sample_assignments
 from servoelastic.study.reuse import (
     Quantities,
     Reuse,
@@ -204,7 +204,7 @@ def evaluate_sample(spec: StudySpec, index: int, reuse: Reuse | None = None) -> 
     row: dict[str, Any] = {"sample": index, **dict(zip(spec.design.keys, values, strict=True))}
     empty = {f"{c}.{q}": None for c in spec.channels for q in QUANTITIES}
     try:
-        overrides = sample_overrides(spec.design, spec.document, values)
+        overrides = sample_assignments(spec.design, spec.document, values)
         vehicle = load_case_document(dict(spec.document), spec.name, overrides)
         quantities = channel_quantities(vehicle, reuse)
     except CaseError as exc:

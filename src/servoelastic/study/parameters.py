@@ -11,7 +11,7 @@ from __future__ import annotations
 from collections.abc import Mapping, Sequence
 from typing import Any
 
-from servoelastic.case.load import parse_override
+from servoelastic.case.load import override_path, parse_override
 from servoelastic.case.overrides import toml_value
 from servoelastic.case.study import DISTRIBUTION_FIELDS, StudySection
 from servoelastic.errors import CaseError, format_value
@@ -134,19 +134,35 @@ def check_factor_keys(design: Design, document: Mapping[str, Any]) -> None:
             _scaled(nominal_value(document, key), 1.0, key)
 
 
-def sample_overrides(
+def sample_assignments(
     design: Design, document: Mapping[str, Any], values: Sequence[float]
-) -> tuple[str, ...]:
-    """The ``dotted.key=value`` strings of one sample (``values`` from
-    :func:`~servoelastic.study.sampling.sample_values`)."""
+) -> tuple[tuple[list[str | int], Any], ...]:
+    """One sample's overrides, parsed (:data:`servoelastic.case.load.Override`): each
+    key's parts and its value (``values`` from
+    :func:`~servoelastic.study.sampling.sample_values`). The same document as
+    :func:`sample_overrides`' text gives (a float's ``repr`` reads back to the same
+    float), without formatting and parsing it for every sample."""
     out = []
     for key, applies, value in zip(design.keys, design.applies, values, strict=True):
         if applies == "factor":
             new = _scaled(nominal_value(document, key), value, key)
         else:
             new = float(value)
-        out.append(f"{key}={toml_value(new, key)}")
+        out.append((override_path(key), new))
     return tuple(out)
+
+
+def sample_overrides(
+    design: Design, document: Mapping[str, Any], values: Sequence[float]
+) -> tuple[str, ...]:
+    """The ``dotted.key=value`` strings of one sample (``values`` from
+    :func:`~servoelastic.study.sampling.sample_values`): ``servoelastic run --set`` of it."""
+    return tuple(
+        f"{key}={toml_value(new, key)}"
+        for key, (_, new) in zip(
+            design.keys, sample_assignments(design, document, values), strict=True
+        )
+    )
 
 
 def _scaled(nominal: Any, factor: float, key: str) -> Any:
@@ -170,5 +186,6 @@ __all__ = [
     "check_keys_exist",
     "design_from_section",
     "nominal_value",
+    "sample_assignments",
     "sample_overrides",
 ]
