@@ -81,7 +81,7 @@ def _scipy_newton(A0, A1, q, root):
             return None, lam, None
         step = lam.real / slope.real
         q -= step
-        if abs(step) <= 1e-15 * max(abs(q), 1.0):
+        if abs(step) <= exact.STEP_RTOL * max(abs(q), 1.0):
             break
     values, left, right = scipy.linalg.eig(A0 + q * A1, left=True, right=True)
     k = int(np.argmin(np.abs(values - lam)))

@@ -51,8 +51,15 @@ EXACT_MAX_STATES = 20
 #: Relative imaginary part below which a generalised eigenvalue counts as real.
 REAL_RTOL = 1e-7
 
-#: Newton steps polishing a flutter candidate (each one eigenproblem of size n).
+#: Newton steps polishing a flutter candidate (each one eigenproblem of size n), at most.
 NEWTON_STEPS = 3
+
+#: Newton's method stops after a step below this fraction of the dynamic pressure: it
+#: converges quadratically, so the error left is of the order of the step squared, and the
+#: steps after such a step are rounding (1e-14 to 5e-13 of the dynamic pressure on the
+#: bundled channels, where the candidates come within 1e-11 of their crossing and one
+#: step takes them there).
+STEP_RTOL = 1e-10
 
 
 @dataclass(frozen=True)
@@ -185,7 +192,7 @@ def _newton(
             return None, lam, None
         step = lam.real / slope.real
         q -= step
-        if abs(step) <= 1e-15 * max(abs(q), 1.0):
+        if abs(step) <= STEP_RTOL * max(abs(q), 1.0):
             break
     # dgeev's eigenvalues are the same with any eigenvectors asked for (the Schur form is
     # computed whenever one side is): the right ones only
