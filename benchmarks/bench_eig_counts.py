@@ -27,8 +27,13 @@ nothing). docs/fins.md quotes it ("Cost of the coupled run").
 docs/performance.md quotes it ("Envelope and sweeps, third pass"; "Item 2: the margins,
 third pass").
 
+``--newton``: only the eigenproblems of Newton's method on the flutter crossings
+(``stability.exact._newton``: each step's ``eig_lr``, left and right vectors, and the final
+eigenvalues) in one ``run_pipeline``, and how many Newton passes each local crossing of the
+envelope took (``flight.envelope_local.local_crossing_onset``, at most ``LOCAL_PASSES``).
+
 Run: ``python benchmarks/bench_eig_counts.py [--fin-plate] [--distinct] [--set K=V ...]
-[--sizes N ...] [--sizes-only] [--grow N]``
+[--sizes N ...] [--sizes-only] [--grow N] [--newton]``
 """
 
 from __future__ import annotations
@@ -55,6 +60,50 @@ STAGES = (
 )
 
 
+def newton_counts(sets: list[str]) -> None:
+    """Newton's eigenproblems in one run of the bundled example (``sets``: overrides), and
+    the Newton passes of each local crossing of the envelope."""
+    import servoelastic.flight.envelope_local as local
+    import servoelastic.stability.exact as exact
+    from servoelastic.case.load import load_case
+    from servoelastic.job.pipeline import run_pipeline
+
+    vehicle = load_case(None, sets)
+    run_pipeline(vehicle)  # warm-up: imports, caches
+    solves = [0]
+    passes: Counter[int] = Counter()
+    in_local = [0]
+    real_eig, real_newton = exact.eig_lr, exact._newton
+    real_local = local.local_crossing_onset
+
+    def eig_lr(matrix: Any, left: bool = True) -> Any:
+        solves[0] += 1
+        return real_eig(matrix, left=left)
+
+    def newton(*a: Any) -> Any:
+        in_local[0] += 1
+        return real_newton(*a)
+
+    def local_crossing(*a: Any) -> Any:
+        in_local[0] = 0
+        try:
+            return real_local(*a)
+        finally:
+            passes[in_local[0]] += 1
+
+    exact.eig_lr, exact._newton = eig_lr, newton  # type: ignore[assignment]
+    local.local_crossing_onset = local_crossing  # type: ignore[assignment]
+    try:
+        run_pipeline(vehicle)
+    finally:
+        exact.eig_lr, exact._newton = real_eig, real_newton  # type: ignore[assignment]
+        local.local_crossing_onset = real_local  # type: ignore[assignment]
+    case = " ".join(sets) or "the bundled example"
+    print(f"{case}: {solves[0]} eigenproblems in Newton's method (exact._newton)")
+    shown = ", ".join(f"{n} passes: {c}" for n, c in sorted(passes.items()))
+    print(f"  local crossings of the envelope by their Newton passes: {shown or 'none'}")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--fin-plate", action="store_true")
@@ -63,9 +112,13 @@ def main() -> None:
     parser.add_argument("--sizes", type=int, nargs="+", default=[31])
     parser.add_argument("--sizes-only", action="store_true", help="only the solve times of --sizes")
     parser.add_argument("--grow", type=int, default=None, help="states added to every matrix")
+    parser.add_argument("--newton", action="store_true", help="only Newton's eigenproblems")
     args = parser.parse_args()
     if args.sizes_only:
         solve_times(args.sizes)
+        return
+    if args.newton:
+        newton_counts(args.sets)
         return
 
     from servoelastic.case.load import load_case

@@ -300,3 +300,33 @@ def test_the_zero_band_is_measured_at_the_crossing(frequency, kept):
         assert found[0].frequency_hz == pytest.approx(frequency, rel=1e-12)
     else:
         assert found is None
+
+
+def test_a_local_crossing_stops_once_a_pass_moves_it_by_rounding(
+    spinning_at_mach_4_2, monkeypatch
+):
+    """Started 1 % away, each crossing converges in two or three Newton passes (the last
+    moving it by less than ``STEP_RTOL``: rounding), not the whole ``LOCAL_PASSES``, to the
+    sweep's crossing refined to 1e-10 (:func:`fixed_speed_crossings`)."""
+    from servoelastic.flight import envelope_local
+    from servoelastic.flight.matched import fixed_speed_crossings
+    from servoelastic.stability import exact
+
+    model, grid = spinning_at_mach_4_2
+    crossings = [c for c in fixed_speed_crossings(model, grid) if c.kind == "flutter"]
+    assert len(crossings) >= 2
+    passes = []
+    real = exact._newton
+
+    def counted(*args):
+        passes[-1] += 1
+        return real(*args)
+
+    monkeypatch.setattr(exact, "_newton", counted)
+    for c in crossings:
+        passes.append(0)
+        previous = replace(c, dynamic_pressure=1.01 * c.dynamic_pressure)
+        found = envelope_local.local_crossing_onset(model, previous)
+        assert found is not None
+        assert found[0].dynamic_pressure == pytest.approx(c.dynamic_pressure, rel=1e-10)
+    assert all(2 <= n <= 3 for n in passes) and envelope_local.LOCAL_PASSES == 4

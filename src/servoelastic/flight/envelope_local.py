@@ -30,8 +30,12 @@ if TYPE_CHECKING:
     from servoelastic.stability.crossings import Instability
     from servoelastic.stability.structural import Deflation
 
-#: Newton passes (each :data:`servoelastic.stability.exact.NEWTON_STEPS` steps) of a local
-#: flutter crossing; it stops earlier once the crossing moves by less than 1e-13 relative.
+#: Newton passes (each at most :data:`servoelastic.stability.exact.NEWTON_STEPS` steps) of
+#: a local flutter crossing; it stops earlier once a pass moves the crossing by less than
+#: :data:`~servoelastic.stability.exact.STEP_RTOL` (the pass before converged: this one
+#: moved it by rounding, 1e-14 to 5e-13 relative; under a threshold of 1e-13, 34 of the
+#: spinning example's 53 local crossings ran all four passes, against 2 now:
+#: ``python benchmarks/bench_eig_counts.py --newton --set flight.roll_rate=20``).
 LOCAL_PASSES = 4
 
 
@@ -148,7 +152,7 @@ def local_crossing_onset(
     (:func:`servoelastic.stability.real_crossings.pencil_roots`). The kind, direction
     flag and branch of the returned crossing are ``previous``'s.
     """
-    from servoelastic.stability.exact import _newton
+    from servoelastic.stability.exact import STEP_RTOL, _newton
     from servoelastic.stability.real_crossings import pencil_roots
     from servoelastic.stability.structural import ZERO_RTOL, deflate_structural
 
@@ -170,7 +174,7 @@ def local_crossing_onset(
         moved, root, slope = _newton(A0, A1, q, root)
         if moved is None or not np.isfinite(moved):
             return None
-        done = abs(moved - q) <= 1e-13 * max(abs(moved), 1.0)
+        done = abs(moved - q) <= STEP_RTOL * max(abs(moved), 1.0)
         q = moved
         if done:
             break
