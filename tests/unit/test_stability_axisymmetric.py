@@ -193,3 +193,79 @@ def test_deflated_half_with_right_null_vectors() -> None:
     eye = np.eye(6)
     nulls = eye[:, [2, 0]]
     assert deflated_half(names, A0, A1, eye[:, [1, 3, 4, 5]], nulls) is None
+
+
+@pytest.mark.parametrize("bending_modes", [2, 3, 5])
+def test_half_size_swept_onsets_are_the_real_ones(bending_modes, monkeypatch) -> None:
+    """``gain_study.swept_onsets(..., half)`` (the mode-convergence rows of a spinning
+    channel beyond the exact path's size) against the real pencil's: the same onsets, to
+    1e-9 relative (both refine each bracket on the real pencil; the tracked roots differ
+    by round-off only). The half-size form did run: the real solve saw the first point
+    alone."""
+    import importlib
+
+    # the module (the package exports a function of the same name)
+    gain_study = importlib.import_module("servoelastic.stability.gain_study")
+    vehicle = load_case().vehicle
+    modes = free_free_modes(vehicle.structure, bending_modes, 0)
+    aero = aerodynamics(vehicle.aerodynamics, vehicle.flight, modes.cg_station)
+    assert vehicle.flight is not None and vehicle.analysis.dynamic_pressure is not None
+    flight = Flight(vehicle.flight.mach, vehicle.flight.speed, 20.0)
+    model = build_pitch_yaw_model(modes, aero, flight, dict(vehicle.control))
+    d = deflate_structural(model.A0, model.A1)
+    half = model_half(model, d)
+    assert half is not None
+    grid = vehicle.analysis.dynamic_pressure.values()
+    real = gain_study.swept_onsets(d, grid)
+    points = []
+    solver = gain_study._block_solver
+
+    def counted(block, q):
+        solve, size, step = solver(block, q)
+
+        def solve_counted(start, stop):
+            points.append(stop - start)
+            return solve(start, stop)
+
+        return solve_counted, size, step
+
+    monkeypatch.setattr(gain_study, "_block_solver", counted)
+    halved = gain_study.swept_onsets(d, grid, half)
+    assert points == [1]
+    assert real[0] is not None  # a flutter onset on these channels
+    for r, h in zip(real, halved, strict=True):
+        assert (r is None) == (h is None)
+        if r is not None and h is not None:
+            assert h.dynamic_pressure == pytest.approx(r.dynamic_pressure, rel=1e-9)
+            assert abs(h.root.imag) == pytest.approx(abs(r.root.imag), rel=1e-9)
+
+
+def test_a_spinning_channels_mode_convergence_takes_the_half_size_form(monkeypatch) -> None:
+    """The mode-convergence row of a spinning channel beyond the exact path's size is
+    swept on the half-size form: the real pencil solved at the first point only."""
+    import importlib
+
+    from servoelastic.stability.convergence import mode_convergence
+    from servoelastic.stability.exact import EXACT_MAX_STATES
+
+    gain_study = importlib.import_module("servoelastic.stability.gain_study")
+    vehicle = load_case().vehicle
+    assert vehicle.flight is not None and vehicle.analysis.dynamic_pressure is not None
+    flight = Flight(vehicle.flight.mach, vehicle.flight.speed, 20.0)
+
+    def build(count: int):
+        modes = free_free_modes(vehicle.structure, count, 0)
+        aero = aerodynamics(vehicle.aerodynamics, vehicle.flight, modes.cg_station)
+        return build_pitch_yaw_model(modes, aero, flight, dict(vehicle.control))
+
+    assert deflate_structural(build(5).A0, build(5).A1).A0.shape[0] > EXACT_MAX_STATES
+    points = []
+    solver = gain_study._block_solver
+
+    def counted(block, q):
+        solve, size, step = solver(block, q)
+        return (lambda start, stop: points.append(stop - start) or solve(start, stop)), size, step
+
+    monkeypatch.setattr(gain_study, "_block_solver", counted)
+    rows = mode_convergence(build, [5], vehicle.analysis.dynamic_pressure.values()).rows
+    assert points == [1] and rows[0].flutter_dynamic_pressure is not None

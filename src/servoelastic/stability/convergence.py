@@ -13,6 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from servoelastic.model.channel import ChannelModel
+from servoelastic.stability.axisymmetric import model_half
 from servoelastic.stability.exact import EXACT_MAX_STATES, lowest_onsets
 from servoelastic.stability.gain_study import swept_onsets
 from servoelastic.stability.restrained import restrained_divergence
@@ -137,7 +138,8 @@ def _critical(
     """Lowest divergence onset (Pa), lowest flutter onset (Pa) and its frequency (Hz) on
     the grid's range: from the exact pencils (:mod:`.exact`) up to
     :data:`.exact.EXACT_MAX_STATES` deflated states, from the gain study's sweep path
-    (:func:`.gain_study.swept_onsets`) beyond."""
+    (:func:`.gain_study.swept_onsets`, on the half-size complex form of a spinning
+    axisymmetric channel: :func:`.axisymmetric.model_half`) beyond."""
     q = _grid(dynamic_pressure)
     deflation = deflate_structural(model.A0, model.A1)
     if deflation.A0.shape[0] <= EXACT_MAX_STATES:
@@ -148,8 +150,9 @@ def _critical(
             None if exact_flutter is None else exact_flutter.frequency / (2 * np.pi),
         )
     # beyond it the gain study's sweep path: eigenvalues only, streamed in blocks (a
-    # labelled sweep's eigenvectors cost time and memory the critical values do not need)
-    flutter, divergence = swept_onsets(deflation, q)
+    # labelled sweep's eigenvectors cost time and memory the critical values do not need),
+    # on the half-size complex form where a spinning channel has it
+    flutter, divergence = swept_onsets(deflation, q, model_half(model, deflation))
     return (
         None if divergence is None else divergence.dynamic_pressure,
         None if flutter is None else flutter.dynamic_pressure,

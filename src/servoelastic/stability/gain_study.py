@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import NDArray
@@ -18,6 +19,9 @@ from servoelastic.stability.structural import Deflation, deflate_structural
 from servoelastic.stability.sweep import TRACK_BYTES, _grid, start_labels, with_structural
 from servoelastic.stability.tracking import track_in_blocks
 from servoelastic.vehicle import FloatArray
+
+if TYPE_CHECKING:
+    from servoelastic.stability.axisymmetric import DeflatedHalf
 
 ProgressCallback = Callable[[int, int], None]
 
@@ -276,12 +280,32 @@ def _point(gain: float, flutter: Crossing | None, divergence: Crossing | None) -
     )
 
 
-def swept_onsets(deflation: Deflation, q: FloatArray) -> tuple[Crossing | None, Crossing | None]:
+def swept_onsets(
+    deflation: Deflation, q: FloatArray, half: DeflatedHalf | None = None
+) -> tuple[Crossing | None, Crossing | None]:
     """The lowest flutter onset and lowest divergence onset of a deflated pencil on the
     grid ``q`` (Pa) by the gain study's sweep path: eigenvalues only (no eigenvectors),
-    tracked by distance and prediction in blocks of bounded bytes, onsets refined."""
+    tracked by distance and prediction in blocks of bounded bytes, onsets refined.
+
+    ``half``: the pencil's half-size complex form (a spinning axisymmetric channel at its
+    own gains, :func:`.axisymmetric.model_half`), whose roots and their conjugates are the
+    pencil's: the grid after its first point is solved on it, each eigenproblem of half
+    the states (the first point on the real pencil, as :func:`.sweep.tracked_roots` does).
+    """
     with blas.one_thread():
-        return _block_onsets([deflation], q)[0]
+        if half is None or deflation.A0.shape[0] == 0:
+            return _block_onsets([deflation], q)[0]
+        real, _, step = _block_solver([deflation], q)
+
+        def first(start: int, stop: int) -> tuple[NDArray[np.complex128], None]:
+            return real(start, stop)[0][0], None
+
+        halved = half.after_first(first, q, False)
+
+        def solve(start: int, stop: int) -> tuple[NDArray[np.complex128], None]:
+            return halved(start, stop)[0][None], None
+
+        return prefix_onsets([deflation], q, solve, step)[0]
 
 
 __all__ = ["GainPoint", "GainStudy", "ProgressCallback", "gain_study", "swept_onsets"]
