@@ -302,9 +302,7 @@ def test_the_zero_band_is_measured_at_the_crossing(frequency, kept):
         assert found is None
 
 
-def test_a_local_crossing_stops_once_a_pass_moves_it_by_rounding(
-    spinning_at_mach_4_2, monkeypatch
-):
+def test_a_local_crossing_stops_once_a_pass_moves_it_by_rounding(spinning_at_mach_4_2, monkeypatch):
     """Started 1 % away, each crossing converges in two or three Newton passes (the last
     moving it by less than ``STEP_RTOL``: rounding), not the whole ``LOCAL_PASSES``, to the
     sweep's crossing refined to 1e-10 (:func:`fixed_speed_crossings`)."""

@@ -120,3 +120,37 @@ def test_the_half_with_the_sign_change_is_interpolated() -> None:
         return x - x_r if x >= x_near else (x - x_r) - 50.0 * (x_near - x)
 
     assert interpolated(f, lo, hi, near) == pytest.approx(ROOT, rel=4e-16, abs=0.0)
+
+
+@pytest.mark.parametrize("at", ["lo", "hi"])
+def test_brent_takes_a_zero_at_an_end_of_the_bracket(at: str) -> None:
+    """``crossovers.brent`` with the function exactly zero at an end (a crossing on a grid
+    point): that end is the root, not "no sign change"."""
+    from servoelastic.margins.crossovers import brent
+
+    lo, hi = 3.0, 4.0
+    end = lo if at == "lo" else hi
+
+    def f(w: float) -> float:
+        return 0.0 if abs(w - end) <= 1e-12 * end else math.log(w / end)
+
+    assert brent(f, lo, hi) == pytest.approx(end, rel=1e-12)
+    assert brent(lambda w: 1.0 + f(w) ** 2, lo, hi) is None  # touches without a root
+
+
+def test_a_zero_of_the_loop_on_the_axis_is_a_jump_of_sin_phase() -> None:
+    """``L = 2 (s^2 + 4) / (s + 1)^3`` is zero at ``s = 2j``: ``L(j w) = 2 (4 - w^2) (-11 +
+    2j) / 125`` near it, so ``sin(phase)`` jumps from ``2/sqrt(125)`` to its negative
+    (normalised by ``|L|``: ``Im L`` alone would pass through zero there). Neither
+    refinement takes the jump for a crossing."""
+    from servoelastic.margins.crossovers import brent, sin_phase_of
+    from servoelastic.margins.frequency_response import OpenLoop, SchurLoop
+
+    A = np.array([[0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [-1.0, -3.0, -3.0]])
+    loop = OpenLoop(A=A, B=np.array([0.0, 0.0, 1.0]), C=np.array([8.0, 0.0, 2.0]), gain=-1.0)
+    sin_phase, _ = sin_phase_of(SchurLoop.from_loop(loop).at)
+    jump = 2.0 / math.sqrt(125.0)
+    assert sin_phase(2.0 * (1.0 - 1e-6)) == pytest.approx(jump, rel=1e-4)
+    assert sin_phase(2.0 * (1.0 + 1e-6)) == pytest.approx(-jump, rel=1e-4)
+    assert brent(sin_phase, 2.0 * (1.0 - 1e-6), 2.0 * (1.0 + 1e-6)) is None
+    assert interpolated(sin_phase, 2.0 * (1.0 - 1e-8), 2.0 * (1.0 + 1e-8), 2.0) is None
