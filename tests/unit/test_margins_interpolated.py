@@ -1,6 +1,7 @@
 """One linear interpolation in a narrow bracket around a close estimate of a root
 (:func:`servoelastic.margins.crossovers.interpolated`, the phase crossovers from the odd
-part's zeros).
+part's zeros), and the checks around both refinements of :mod:`~servoelastic.margins.
+crossovers` (a zero at a bracket's end, a jump of the phase, the grid's bracket).
 
 Independent references: functions of ``x = log omega`` with a known root ``x_r``, linear
 (the interpolation is exact) and quadratic, ``f = (x - x_r) + c (x - x_r)^2``, whose
@@ -154,3 +155,24 @@ def test_a_zero_of_the_loop_on_the_axis_is_a_jump_of_sin_phase() -> None:
     assert sin_phase(2.0 * (1.0 + 1e-6)) == pytest.approx(-jump, rel=1e-4)
     assert brent(sin_phase, 2.0 * (1.0 - 1e-6), 2.0 * (1.0 + 1e-6)) is None
     assert interpolated(sin_phase, 2.0 * (1.0 - 1e-8), 2.0 * (1.0 + 1e-8), 2.0) is None
+
+
+def test_the_grids_bracket_needs_the_negative_real_axis_at_both_its_ends() -> None:
+    """``crossovers.phase_crossovers`` on a grid: ``L(j w) = exp(j theta(w))`` with
+    ``theta`` rising by 90 deg per rad/s from 45 deg at ``w = 1``: the point before the
+    bracket (``w = 1``) is right of the imaginary axis, the bracket ``2 .. 3`` on the left
+    at both ends, and the crossing at ``theta = 180 deg``, ``w = 2.5`` rad/s, where
+    ``|L| = 1`` (0 dB)."""
+    from servoelastic.margins.crossovers import gain_margin_db, phase_crossovers
+
+    def at(s: complex) -> complex:
+        theta = math.radians(45.0 + 90.0 * (s.imag - 1.0))
+        return complex(math.cos(theta), math.sin(theta))
+
+    omega = np.array([1.0, 2.0, 3.0])
+    response = np.array([at(1j * w) for w in omega])
+    assert response[0].real > 0.0 and response[1].real < 0.0 and response[2].real < 0.0
+    found = phase_crossovers(lambda s: at(complex(s)), omega, response)
+    assert len(found) == 1
+    assert found[0][0] == pytest.approx(2.5, rel=1e-12)
+    assert gain_margin_db(found[0][1]) == pytest.approx(0.0, abs=1e-9)
