@@ -29,8 +29,11 @@ third pass").
 
 ``--newton``: only the eigenproblems of Newton's method on the flutter crossings
 (``stability.exact._newton``: each step's ``eig_lr``, left and right vectors, and the final
-eigenvalues) in one ``run_pipeline``, and how many Newton passes each local crossing of the
-envelope took (``flight.envelope_local.local_crossing_onset``, at most ``LOCAL_PASSES``).
+eigenvalues) in one ``run_pipeline``, how many Newton passes each local crossing of the
+envelope took (``flight.envelope_local.local_crossing_onset``, at most ``LOCAL_PASSES``),
+and the steps each polish of a bialternate candidate in that run makes when every step of
+``NEWTON_STEPS`` is taken (replayed from the same starts without the early stop), relative
+to the dynamic pressure: the first step, and the ones after it.
 
 Run: ``python benchmarks/bench_eig_counts.py [--fin-plate] [--distinct] [--set K=V ...]
 [--sizes N ...] [--sizes-only] [--grow N] [--newton]``
@@ -80,16 +83,22 @@ def newton_counts(sets: list[str]) -> None:
         solves[0] += 1
         return real_eig(matrix, left=left)
 
+    starts: list[tuple[Any, ...]] = []  # the exact crossings' polishes, from their candidates
+    in_a_local = [False]
+
     def newton(*a: Any) -> Any:
         in_local[0] += 1
+        if not in_a_local[0]:
+            starts.append(a)
         return real_newton(*a)
 
     def local_crossing(*a: Any) -> Any:
-        in_local[0] = 0
+        in_local[0], in_a_local[0] = 0, True
         try:
             return real_local(*a)
         finally:
             passes[in_local[0]] += 1
+            in_a_local[0] = False
 
     exact.eig_lr, exact._newton = eig_lr, newton  # type: ignore[assignment]
     local.local_crossing_onset = local_crossing  # type: ignore[assignment]
@@ -102,6 +111,39 @@ def newton_counts(sets: list[str]) -> None:
     print(f"{case}: {solves[0]} eigenproblems in Newton's method (exact._newton)")
     shown = ", ".join(f"{n} passes: {c}" for n, c in sorted(passes.items()))
     print(f"  local crossings of the envelope by their Newton passes: {shown or 'none'}")
+    first, later = [], []
+    for steps in (_full_steps(*start) for start in starts):
+        first += steps[:1]
+        later += steps[1:]
+    if first:
+        print(
+            f"  a candidate's polish, every step taken ({len(first)} polishes): the first "
+            f"{min(first):.1e} .. {max(first):.1e} of the dynamic pressure, the later ones "
+            f"{min(later, default=0.0):.1e} .. {max(later, default=0.0):.1e}"
+        )
+
+
+def _full_steps(A0: Any, A1: Any, q: float, root: complex) -> list[float]:
+    """The relative steps of ``exact._newton``'s iteration from ``(q, root)`` with every
+    one of its ``NEWTON_STEPS + 1`` steps taken (no early stop)."""
+    import servoelastic.stability.exact as exact
+
+    lam, out = root, []
+    for _ in range(exact.NEWTON_STEPS + 1):
+        eigen = exact.eig_lr(A0 + q * A1)
+        k = int(np.argmin(np.abs(eigen.values - lam)))
+        lam = complex(eigen.values[k])
+        w, v = eigen.left(k), eigen.right(k)
+        overlap = complex(np.vdot(w, v))
+        if abs(overlap) <= 1e-8 * np.linalg.norm(w) * np.linalg.norm(v):
+            break
+        slope = complex(np.vdot(w, A1 @ v)) / overlap
+        if slope.real == 0.0:
+            break
+        step = lam.real / slope.real
+        q -= step
+        out.append(abs(step) / max(abs(q), 1.0))
+    return out
 
 
 def main() -> None:

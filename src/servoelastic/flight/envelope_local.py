@@ -32,9 +32,9 @@ if TYPE_CHECKING:
 
 #: Newton passes (each at most :data:`servoelastic.stability.exact.NEWTON_STEPS` steps) of
 #: a local flutter crossing; it stops earlier once a pass moves the crossing by less than
-#: :data:`~servoelastic.stability.exact.STEP_RTOL` (the pass before converged: this one
-#: moved it by rounding, 1e-14 to 5e-13 relative; under a threshold of 1e-13, 34 of the
-#: spinning example's 53 local crossings ran all four passes, against 2 now:
+#: :data:`~servoelastic.stability.exact.STEP_RTOL` (the pass before converged and this one
+#: moved it by rounding; under a threshold of 1e-13, below the rounding, 34 of the spinning
+#: example's 53 local crossings ran all four passes, against 2 now:
 #: ``python benchmarks/bench_eig_counts.py --newton --set flight.roll_rate=20``).
 LOCAL_PASSES = 4
 

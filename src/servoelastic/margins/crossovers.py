@@ -83,8 +83,10 @@ def interpolated(
     zero of the loop's odd part (about ``1e-14`` relative from the crossover) in a ``1e-8``
     bracket (:func:`servoelastic.margins.phase_zeros.phase_crossovers`), about ``1e-22``
     times ``|f''/f'|``. Four evaluations, ``near``'s shared with the caller: Brent's method
-    in the same bracket takes one or two more to reach its ``1e-13``. Where ``function`` is
-    not finite at ``near`` the whole bracket is interpolated.
+    in the same bracket took about one more to reach its ``1e-13`` (``python
+    benchmarks/bench_study.py --sample-stages``: 19.54 -> 16.35 evaluations of ``L`` a
+    study sample, 3.09 crossovers). Where ``function`` is not finite at ``near`` the whole
+    bracket is interpolated.
     """
     f = _in_log_omega(function)
     a, m, b = float(np.log(lo)), float(np.log(near)), float(np.log(hi))

@@ -55,10 +55,10 @@ REAL_RTOL = 1e-7
 NEWTON_STEPS = 3
 
 #: Newton's method stops after a step below this fraction of the dynamic pressure: it
-#: converges quadratically, so the error left is of the order of the step squared, and the
-#: steps after such a step are rounding (1e-14 to 5e-13 of the dynamic pressure on the
-#: bundled channels, where the candidates come within 1e-11 of their crossing and one
-#: step takes them there).
+#: converges quadratically, so the error left is of the order of the step squared. With
+#: every step taken, the bundled run's candidates move by 3.6e-13 to 4.0e-10 of the
+#: dynamic pressure at the first step and by at most 8.9e-13 after it, which is rounding
+#: (``python benchmarks/bench_eig_counts.py --newton``).
 STEP_RTOL = 1e-10
 
 
