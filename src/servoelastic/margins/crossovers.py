@@ -80,7 +80,7 @@ def interpolated(
     The interpolation is across the half of the bracket, ``lo .. near`` or ``near .. hi``,
     where ``function`` changes sign. Its error is at most ``|r - near| |r - end|
     max|f''| / (2 min|f'|)`` for the root ``r`` and that half's far end: with ``near`` a
-    zero of the loop's odd part (about ``1e-14`` relative from the crossover) in a ``1e-8``
+    zero of the loop's odd part (a few ``1e-14`` relative from the crossover) in a ``1e-8``
     bracket (:func:`servoelastic.margins.phase_zeros.phase_crossovers`), about ``1e-22``
     times ``|f''/f'|``. Four evaluations, ``near``'s shared with the caller: Brent's method
     in the same bracket took about one more to reach its ``1e-13`` (``python

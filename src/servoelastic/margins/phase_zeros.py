@@ -18,7 +18,7 @@ permutes but does not scale).
 The zeros near the imaginary axis in the range are only candidates: each is kept where the
 exact ``sin(phase)`` changes sign in a small bracket around it, with ``Re L < 0``. In
 the narrowest bracket (``1e-8`` of the zero either side; the QZ puts a crossover's zero
-within about ``1e-14`` of it) one linear interpolation locates the crossing to rounding
+within a few ``1e-14`` of it) one linear interpolation locates the crossing to rounding
 (:func:`~servoelastic.margins.crossovers.interpolated`, between the zero and the end of
 the bracket across which the sign changes: four evaluations of ``L`` a crossover). In
 the wider ones, tried where the narrowest has no sign change, Brent's method does
