@@ -102,20 +102,15 @@ def apply_overrides(document: dict[str, Any], overrides: Iterable[Override]) -> 
     doc = dict(document)
     copied = {id(doc)}  # the containers this call made: written in place
     for item in overrides:
-        if isinstance(item, str):
-            text = item
-            parts, value = parse_override(item)
-        else:
-            parts, value = list(item[0]), item[1]
-            text = f"{'.'.join(str(p) for p in parts)}={value!r}"
+        parts, value = parse_override(item) if isinstance(item, str) else (list(item[0]), item[1])
         node: Any = doc
         for depth, part in enumerate(parts[:-1]):
             where = ".".join(str(p) for p in parts[: depth + 1])
             if isinstance(part, int):
                 if not isinstance(node, list) or part >= len(node):
-                    raise CaseError(f"--set {text!r}: {where} does not exist in the case")
+                    raise CaseError(f"--set {_text(item)!r}: {where} does not exist in the case")
             elif not isinstance(node, dict):
-                raise CaseError(f"--set {text!r}: {where} is not a table")
+                raise CaseError(f"--set {_text(item)!r}: {where} is not a table")
             elif part not in node:
                 node[part] = {}
                 copied.add(id(node[part]))  # a new table: this call's own
@@ -128,13 +123,23 @@ def apply_overrides(document: dict[str, Any], overrides: Iterable[Override]) -> 
         last = parts[-1]
         if isinstance(last, int):
             if not isinstance(node, list) or last >= len(node):
-                raise CaseError(f"--set {text!r}: index {last} does not exist in the case")
+                raise CaseError(f"--set {_text(item)!r}: index {last} does not exist in the case")
             node[last] = value
         elif isinstance(node, dict):
             node[last] = value
         else:
-            raise CaseError(f"--set {text!r}: the parent of {last!r} is not a table")
+            raise CaseError(f"--set {_text(item)!r}: the parent of {last!r} is not a table")
     return doc
+
+
+def _text(item: Override) -> str:
+    """An override as its error messages name it: its ``--set`` text, or a parsed override
+    written as ``key=value`` (formatted only for a message: a study applies its sample's
+    parsed overrides on the hot path)."""
+    if isinstance(item, str):
+        return item
+    parts, value = item
+    return f"{'.'.join(str(p) for p in parts)}={value!r}"
 
 
 def _location(loc: Sequence[int | str]) -> str:

@@ -68,7 +68,9 @@ def nominal_value(document: Mapping[str, Any], key: str) -> Any:
     CaseError
         When the key does not exist.
     """
-    parts, _ = parse_override(f"{key}=0")
+    parts = override_path(key)
+    if any(p == "" for p in parts):
+        raise CaseError(f"study key {key!r}: empty part in the key")
     node: Any = document
     for depth, part in enumerate(parts):
         where = ".".join(str(p) for p in parts[: depth + 1])
