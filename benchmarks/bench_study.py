@@ -413,10 +413,27 @@ def phase_zeros_against_grid() -> None:
         for name, model in build_loop_models(vehicle).items():
             if channels is None or name in channels:
                 loops += [open_loop(model, float(q)) for q in np.linspace(0.0, top, points)]
-    compared = singular = 0
-    worst_w = worst_db = worst_axis = 0.0
-    t_grid = t_zeros = 0.0
+    from servoelastic.margins.frequency_response import _balancing, default_frequency_range
+
+    compared = singular = squared = 0
+    worst_w = worst_db = worst_axis = worst_zero = 0.0
+    t_grid = t_zeros = t_own = t_square = 0.0
     for loop in loops:
+        omega_min = default_frequency_range(loop)[0]
+        d = _balancing(loop)
+        if hasattr(phase_zeros, "SQUARED_RTOL"):  # the zeros of (A^2, B, C) and of the 2n form
+            start = time.process_time()
+            for _ in range(5):
+                phase_zeros.odd_part_zeros(loop, d)
+            t_own += (time.process_time() - start) / 5
+            start = time.process_time()
+            for _ in range(5):
+                phase_zeros.odd_part_zeros(loop, d, omega_min)
+            t_square += (time.process_time() - start) / 5
+            A2 = (loop.A * (d[None, :] / d[:, None])) @ (loop.A * (d[None, :] / d[:, None]))
+            squared += bool(
+                np.finfo(float).eps * np.linalg.norm(A2) <= phase_zeros.SQUARED_RTOL * omega_min**2
+            )
         start = time.process_time()
         response, evaluate = response_and_evaluator(loop)
         grid = crossovers.phase_crossovers(evaluate, response.omega, response.response)
@@ -430,7 +447,10 @@ def phase_zeros_against_grid() -> None:
         if len(found) != len(grid):
             print(f"  differ: {loop.channel} at {loop.dynamic_pressure:.6g} Pa: {found} {grid}")
             continue
-        zeros = phase_zeros.odd_part_zeros(loop)
+        try:  # the zeros phase_crossovers used
+            zeros = phase_zeros.odd_part_zeros(loop, d, omega_min)
+        except TypeError:  # a tree before the zeros of (A^2, B, C)
+            zeros = phase_zeros.odd_part_zeros(loop, d)
         assert zeros is not None
         for (w, value), (w_grid, value_grid) in zip(found, grid, strict=True):
             compared += 1
@@ -439,16 +459,25 @@ def phase_zeros_against_grid() -> None:
             worst_db = max(worst_db, abs(gm - gm_grid))
             z = zeros[np.argmin(np.abs(zeros - 1j * w))]
             worst_axis = max(worst_axis, abs(z.real) / abs(z))
+            worst_zero = max(worst_zero, abs(z.imag - w) / w)
     print(
         f"phase crossovers on {len(loops)} bundled loops: {compared} compared, {singular} loops "
         f"with a singular pencil (left to the grid); largest differences: frequency "
         f"{worst_w:.2g} relative, gain margin {worst_db:.2g} dB; the crossovers' zeros within "
-        f"{worst_axis:.2g} relative of the axis"
+        f"{worst_axis:.2g} relative of the axis and within {worst_zero:.2g} relative of the "
+        f"crossover in frequency"
     )
     print(
         f"  CPU per loop: the grid {t_grid / len(loops) * 1e3:.2f} ms (frequency response "
         f"and crossovers), the zeros {t_zeros / len(loops) * 1e3:.2f} ms"
     )
+    if hasattr(phase_zeros, "SQUARED_RTOL"):
+        print(
+            f"  {squared} of {len(loops)} loops on the n + 1 rows of (A^2, B, C), the others on "
+            f"the odd part's 2n + 1 (their range reaches too low); the zeros alone, CPU per "
+            f"loop, mean of 5: the 2n + 1 rows {t_own / len(loops) * 1e3:.3f} ms, as used "
+            f"{t_square / len(loops) * 1e3:.3f} ms"
+        )
 
 
 def candidates_on_samples(samples: int = 60, rounds: int = 5) -> None:

@@ -11,7 +11,11 @@ Independent references:
   from different brackets, so the frequencies agree to ``1e-12`` relative and the margins
   to ``1e-9`` dB (a bracket's end moves a root by at most its tolerance);
 - ``L = K / (s + 1)^3``: each pole gives -60 deg at ``omega = sqrt 3`` rad/s, where
-  ``|L| = K / 8``: ``GM = 20 log10(8 / K)`` dB exactly.
+  ``|L| = K / 8``: ``GM = 20 log10(8 / K)`` dB exactly; its odd part is
+  ``L(s) - L(-s) = -2 K s (s^2 + 3) / (1 - s^2)^3``, zeros ``0`` and ``+-j sqrt 3``;
+- the odd part's own ``2n``-state realisation ``(diag(A, -A), [B; B], [C, C])``, whose
+  Rosenbrock pencil's zeros :func:`~servoelastic.margins.phase_zeros.odd_part_zeros`
+  finds from the ``n``-state ``(A^2, B, C)`` instead.
 """
 
 from __future__ import annotations
@@ -24,7 +28,12 @@ import pytest
 from servoelastic.case.load import load_case
 from servoelastic.cli.margins import build_loop_models
 from servoelastic.margins import crossovers, phase_zeros
-from servoelastic.margins.frequency_response import OpenLoop, open_loop, response_and_evaluator
+from servoelastic.margins.frequency_response import (
+    OpenLoop,
+    default_frequency_range,
+    open_loop,
+    response_and_evaluator,
+)
 
 
 def _grid(loop: OpenLoop) -> list[tuple[float, complex]]:
@@ -91,6 +100,83 @@ def test_the_closed_form_crossover(K: float) -> None:
     assert value.real == pytest.approx(-K / 8.0, rel=1e-12)
     expected = 20.0 * math.log10(8.0 / K)
     assert phase_zeros.smallest_gain_margin_db(_cubic(K)) == pytest.approx(expected, rel=1e-12)
+
+
+def _pencil_rows(monkeypatch) -> list[int]:
+    rows: list[int] = []
+    real = phase_zeros.pencil_eigvals
+    monkeypatch.setattr(
+        phase_zeros, "pencil_eigvals", lambda M, N: rows.append(M.shape[0]) or real(M, N)
+    )
+    return rows
+
+
+@pytest.mark.parametrize("K", [0.5, 7.9])
+@pytest.mark.parametrize("omega_min", [0.0, 0.01])
+def test_the_odd_parts_zeros_in_closed_form(K: float, omega_min: float, monkeypatch) -> None:
+    """Both pencils (the odd part's own for ``omega_min = 0``, that of ``(A^2, B, C)`` for
+    the loop's range from 0.01 rad/s) give ``+-j sqrt 3`` and no other zero in the range
+    (the ``2n + 1`` rows also give round-off values of the infinite zeros and one at the
+    origin, outside it)."""
+    rows = _pencil_rows(monkeypatch)
+    zeros = phase_zeros.odd_part_zeros(_cubic(K), None, omega_min)
+    assert rows == [4 if omega_min else 7] and zeros is not None
+    lo, hi = default_frequency_range(_cubic(K))
+    in_range = np.sort_complex(zeros[(np.abs(zeros) >= lo) & (np.abs(zeros) <= hi)])
+    assert in_range.size == 2
+    assert np.max(np.abs(in_range - [-1j * math.sqrt(3.0), 1j * math.sqrt(3.0)])) < 1e-14
+
+
+def _odd_part_pencil_zeros(loop: OpenLoop) -> np.ndarray:
+    """The finite zeros of the odd part's own ``2n``-state realisation, unbalanced."""
+    import scipy.linalg
+
+    n = loop.n_states
+    M = np.zeros((2 * n + 1, 2 * n + 1))
+    M[:n, :n], M[n : 2 * n, n : 2 * n] = loop.A, -loop.A
+    M[:n, 2 * n] = M[n : 2 * n, 2 * n] = loop.B
+    M[2 * n, :n] = M[2 * n, n : 2 * n] = loop.C
+    N = np.diag([1.0] * (2 * n) + [0.0])
+    values = scipy.linalg.eigvals(M, N)
+    return values[np.isfinite(values) & (values != 0.0)]
+
+
+@pytest.mark.parametrize("q", [20e3, 40e3, 80e3])
+def test_the_squared_zeros_are_the_odd_parts_own(q: float, monkeypatch) -> None:
+    """On the bundled pitch loop (its range qualifies) the zeros in the range from the
+    ``n + 1`` rows of ``(A^2, B, C)`` are those of the ``2n + 1``-row pencil of the odd part
+    (both balanced): within the accuracy :data:`~servoelastic.margins.phase_zeros.
+    SQUARED_RTOL` promises at the range's bottom (relative, falling as ``1/w^2`` above it),
+    or 1e-12 (the rounding of either; measured: 8e-15)."""
+    loop = open_loop(build_loop_models(load_case(None))["pitch"], q)
+    lo, hi = default_frequency_range(loop)
+    rows = _pencil_rows(monkeypatch)
+    squared, own = phase_zeros.odd_part_zeros(loop, None, lo), phase_zeros.odd_part_zeros(loop)
+    assert rows == [loop.n_states + 1, 2 * loop.n_states + 1]
+    assert squared is not None and own is not None
+    in_range = [z[(np.abs(z) >= lo) & (np.abs(z) <= hi)] for z in (squared, own)]
+    assert in_range[0].size == in_range[1].size > 10
+    for values, others in (in_range, in_range[::-1]):
+        gap = np.min(np.abs(values[:, None] - others[None, :]), axis=1) / np.abs(values)
+        promised = np.maximum(phase_zeros.SQUARED_RTOL * (lo / np.abs(values)) ** 2, 1e-12)
+        assert np.all(gap <= promised), gap.max()
+    # the module's 2n + 1 rows are the pencil written again here (unbalanced: 3e-11)
+    unbalanced = _odd_part_pencil_zeros(loop)
+    gap = np.min(np.abs(unbalanced[:, None] - in_range[1][None, :]), axis=0)
+    assert np.all(gap <= 1e-9 * np.abs(in_range[1]))
+
+
+def test_a_range_reaching_too_low_takes_the_odd_parts_own_pencil(monkeypatch) -> None:
+    """``L = 1 / ((s + 1e-3)(s + 1)(s + 1e3))``: its range starts at 1e-5 rad/s, where the
+    zeros of ``(A^2, B, C)`` would be found to ``eps |A^2| / w^2`` (about 1e-4 relative), so
+    the ``2n + 1`` rows are used; its crossover is the grid's."""
+    p = np.array([1e-3, 1.0, 1e3])
+    A = np.diag(-p) + np.diag([1.0, 1.0], 1)  # a chain of three first-order lags
+    loop = OpenLoop(A=A, B=np.array([0.0, 0.0, 1.0]), C=np.array([1.0, 0.0, 0.0]), gain=-1.0)
+    rows = _pencil_rows(monkeypatch)
+    assert default_frequency_range(loop)[0] == pytest.approx(1e-5)
+    assert _same(loop) == (1, 0)
+    assert rows and set(rows) == {7}
 
 
 def test_a_zero_of_the_loop_on_the_axis_is_not_a_crossover() -> None:

@@ -141,6 +141,29 @@ def test_pencil_eig_lr_equals_scipy_eig_bit_for_bit(index):
         assert np.array_equal(eigen.right(chosen), right[:, chosen], equal_nan=True)
 
 
+@pytest.mark.parametrize("index", range(5))
+def test_pencil_eigvals_equal_scipy_eigvals_bit_for_bit(index):
+    from servoelastic.stability.eigen import pencil_eigvals
+
+    A, B = _pencils()[index]
+    alpha, beta = pencil_eigvals(A, B)
+    want_alpha, want_beta = scipy.linalg.eigvals(A, B, homogeneous_eigvals=True)
+    assert np.array_equal(alpha, want_alpha)
+    assert np.array_equal(beta, want_beta.real) and not np.any(want_beta.imag)
+    # a Rosenbrock pencil's identity block with a zero row, as the gain margin's
+    M = np.arange(49.0).reshape(7, 7) % 5 - 2.0
+    N = np.diag([1.0] * 6 + [0.0])
+    got, want = pencil_eigvals(M, N), scipy.linalg.eigvals(M, N, homogeneous_eigvals=True)
+    assert np.array_equal(got[0], want[0]) and np.array_equal(got[1], want[1].real)
+
+
+def test_pencil_eigvals_refuse_a_matrix_that_is_not_finite():
+    from servoelastic.stability.eigen import pencil_eigvals
+
+    with pytest.raises(ValueError, match="infs or NaNs"):
+        pencil_eigvals(np.array([[np.nan]]), np.eye(1))
+
+
 def test_pencil_roots_equal_the_scipy_path():
     # real_crossings.pencil_roots as it was written on scipy.linalg.eig
     from servoelastic.stability.real_crossings import DEFECTIVE_RTOL, REAL_RTOL, pencil_roots

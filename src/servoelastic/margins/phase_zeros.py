@@ -4,21 +4,33 @@ A phase crossover is where ``L(j omega)`` crosses the negative real axis: ``Im L
 changes sign with ``Re L < 0`` (:mod:`~servoelastic.margins.crossovers`). For a real loop
 ``L(-j w) = conj L(j w)``, so ``Im L(j w) = (L(j w) - L(-j w)) / 2j``: every crossover
 frequency is an imaginary-axis zero of the odd part ``H(s) = L(s) - L(-s)``. With
-``L(s) = -gain C (sI - A)^-1 B``::
+``L(s) = -gain C (sI - A)^-1 B`` and ``(sI - A)^-1 + (sI + A)^-1 = 2s (s^2 I - A^2)^-1``
+(the two factors commute)::
 
-    H(s) = -gain [C  C] (sI - diag(A, -A))^-1 [B; B],
+    H(s) = -2 gain s C (s^2 I - A^2)^-1 B = -2 gain s G(s^2),
 
-a state space of ``2n`` states, whose finite zeros are the finite generalised eigenvalues
-of its Rosenbrock pencil (``2n + 1`` rows): one QZ instead of the adaptive grid of
+so the zeros of ``H`` off the origin are the pairs ``+-sqrt(p)`` of the zeros ``p`` of
+``G(p) = C (pI - A^2)^-1 B``, an ``n``-state system: the finite generalised eigenvalues
+of its Rosenbrock pencil (``n + 1`` rows), and a crossover at ``w`` is a zero
+``p = -w^2`` on the negative real axis. One QZ instead of the adaptive grid of
 :func:`~servoelastic.margins.frequency_response.frequency_response` (hundreds of
-frequencies and its Schur form's substitutions). The loop is balanced first (the same
-powers of two as :class:`~servoelastic.margins.frequency_response.SchurLoop`; ``ggev``
-permutes but does not scale).
+frequencies and its Schur form's substitutions), and of half the rows of the odd part's
+own ``2n``-state pencil (``diag(A, -A)``, ``[B; B]``, ``[C, C]``; its QZ costs about three
+times as much on the bundled pitch loop, ``python benchmarks/bench_study.py
+--phase-zeros``).
+The loop is balanced first (the same powers of two as
+:class:`~servoelastic.margins.frequency_response.SchurLoop`; ``ggev`` permutes but does
+not scale): ``A^2`` of the balanced ``A`` is the balanced ``A^2``. Squaring costs accuracy
+at low frequency: a zero ``p`` is found to about ``eps |A^2|``, so ``w`` to about
+``eps |A^2| / (2 w^2)`` relative (the odd part's own pencil: ``eps |A| / w``). Where the
+range reaches down to where that exceeds :data:`SQUARED_RTOL`, the odd part's own pencil
+is used instead (:func:`odd_part_zeros`).
 
 The zeros near the imaginary axis in the range are only candidates: each is kept where the
 exact ``sin(phase)`` changes sign in a small bracket around it, with ``Re L < 0``. In
 the narrowest bracket (``1e-8`` of the zero either side; the QZ puts a crossover's zero
-within a few ``1e-14`` of it) one linear interpolation locates the crossing to rounding
+of the bundled loops within a few ``1e-14`` of it, ``--phase-zeros``) one linear
+interpolation locates the crossing to rounding
 (:func:`~servoelastic.margins.crossovers.interpolated`, between the zero and the end of
 the bracket across which the sign changes: four evaluations of ``L`` a crossover). In
 the wider ones, tried where the narrowest has no sign change, Brent's method does
@@ -40,7 +52,6 @@ spacing, the zeros find every one in the range.
 from __future__ import annotations
 
 import numpy as np
-import scipy.linalg
 
 from servoelastic.margins.crossovers import brent, gain_margin_db, interpolated, sin_phase_of
 from servoelastic.margins.frequency_response import (
@@ -50,6 +61,7 @@ from servoelastic.margins.frequency_response import (
     check_frequency_range,
     default_frequency_range,
 )
+from servoelastic.stability.eigen import pencil_eigvals
 
 #: A zero ``z`` of the odd part is a candidate crossover where ``|Re z| <= AXIS_RTOL |z|``
 #: (the QZ puts the crossovers' zeros of the bundled loops within 2.9e-14 relative of the
@@ -67,29 +79,60 @@ SINGULAR_EPS = 1e3
 #: Brent's method.
 BRACKETS = (1e-8, 1e-5, 1e-3)
 
+#: Largest relative error of a zero ``p = -w^2`` of ``(A^2, B, C)`` at the bottom of the
+#: frequency range for which its pencil is used (:func:`odd_part_zeros`): a zero is found
+#: to about ``eps |A^2|``, relative ``eps |A^2| / w^2``, so ``w`` to half that, inside the
+#: second bracket (``1e-5``) with a margin of 20 at the range's bottom and inside the
+#: first (``1e-8``) a decade and a half above it. The bundled pitch loop (``|A^2|`` about
+#: 2.6e5 1/s^2 balanced, range from 0.05 rad/s) qualifies; its roll loop (3.2e6, from
+#: 0.006 rad/s) does not.
+SQUARED_RTOL = 1e-6
 
-def odd_part_zeros(loop: OpenLoop, d: np.ndarray | None = None) -> np.ndarray | None:
-    """Finite zeros (1/s) of ``H(s) = L(s) - L(-s)`` (module notes); ``None`` where its
-    Rosenbrock pencil is singular (``H`` identically zero). ``d``: the loop's balancing
-    (``frequency_response._balancing``), when already computed."""
+EPS = float(np.finfo(float).eps)
+
+
+def odd_part_zeros(
+    loop: OpenLoop, d: np.ndarray | None = None, omega_min: float = 0.0
+) -> np.ndarray | None:
+    """Finite zeros (1/s) of ``H(s) = L(s) - L(-s)`` off the origin, in pairs ``+-z``
+    (module notes); ``None`` where the Rosenbrock pencil is singular (``H`` identically
+    zero). ``d``: the loop's balancing (``frequency_response._balancing``), when already
+    computed.
+
+    Above ``omega_min`` (rad/s) the zeros on the axis are located to :data:`SQUARED_RTOL`
+    or better: from the ``n + 1`` rows of ``(A^2, B, C)`` where squaring allows
+    (``eps |A^2| <= SQUARED_RTOL omega_min^2``), else from the odd part's own ``2n + 1``
+    (the default ``omega_min = 0`` always takes the latter).
+    """
     n = loop.n_states
     d = _balancing(loop) if d is None else d
     A = loop.A * (d[None, :] / d[:, None])
     b, c = loop.B / d, loop.C * d
-    M = np.zeros((2 * n + 1, 2 * n + 1))
-    M[:n, :n], M[n : 2 * n, n : 2 * n] = A, -A
-    M[:n, 2 * n] = M[n : 2 * n, 2 * n] = b
-    M[2 * n, :n] = M[2 * n, n : 2 * n] = c
+    square = A @ A
+    squared = EPS * float(np.linalg.norm(square)) <= SQUARED_RTOL * omega_min**2
+    if squared:
+        M = np.zeros((n + 1, n + 1))
+        M[:n, :n], M[:n, n], M[n, :n] = square, b, c
+    else:
+        M = np.zeros((2 * n + 1, 2 * n + 1))
+        M[:n, :n], M[n : 2 * n, n : 2 * n] = A, -A
+        M[:n, 2 * n] = M[n : 2 * n, 2 * n] = b
+        M[2 * n, :n] = M[2 * n, n : 2 * n] = c
+    rows = M.shape[0] - 1
     N = np.zeros_like(M)
-    N[np.arange(2 * n), np.arange(2 * n)] = 1.0
-    alpha, beta = scipy.linalg.eigvals(M, N, homogeneous_eigvals=True)
-    tiny = SINGULAR_EPS * np.finfo(float).eps
+    N[np.arange(rows), np.arange(rows)] = 1.0
+    alpha, beta = pencil_eigvals(M, N)  # scipy.linalg.eigvals(M, N, homogeneous), to the bit
+    tiny = SINGULAR_EPS * EPS
     if np.any(
         (np.abs(alpha) <= tiny * max(float(np.max(np.abs(M))), 1.0)) & (np.abs(beta) <= tiny)
     ):
         return None  # 0/0: a singular pencil, its eigenvalues are not the zeros
-    finite = np.abs(beta) > np.finfo(float).eps * np.abs(alpha)
-    return np.asarray(alpha[finite] / beta[finite])
+    finite = np.abs(beta) > EPS * np.abs(alpha)
+    zeros = np.asarray(alpha[finite] / beta[finite], dtype=complex)
+    if not squared:
+        return zeros[zeros != 0.0]
+    z = np.sqrt(zeros)
+    return np.concatenate([z, -z])
 
 
 def phase_crossovers(
@@ -109,7 +152,7 @@ def phase_crossovers(
     omega_max = hi if omega_max is None else float(omega_max)
     check_frequency_range(omega_min, omega_max)
     d = _balancing(loop)
-    zeros = odd_part_zeros(loop, d)
+    zeros = odd_part_zeros(loop, d, omega_min)
     if zeros is None:
         return None
     near = (
@@ -159,6 +202,7 @@ __all__ = [
     "AXIS_RTOL",
     "BRACKETS",
     "SINGULAR_EPS",
+    "SQUARED_RTOL",
     "odd_part_zeros",
     "phase_crossovers",
     "smallest_gain_margin_db",

@@ -11,7 +11,8 @@ workspace and unpacks only the columns asked for, the way scipy unpacks them, so
 and vectors are scipy's bit for bit (``tests/unit/test_stability_eigen.py``). A complex
 matrix (a spinning channel's half-size form, :mod:`servoelastic.stability.axisymmetric`)
 goes to ``zgeev``, whose vectors need no unpacking.
-:func:`svd_full` does the same for the structural deflation's SVDs.
+:func:`svd_full` does the same for the structural deflation's SVDs, and
+:func:`pencil_eigvals` for the generalised eigenvalues alone (a study's gain margin).
 """
 
 from __future__ import annotations
@@ -190,6 +191,35 @@ def pencil_eig_lr(A: FloatArray, B: FloatArray) -> PencilEigen:
 
 
 @cache
+def _ggev_lwork(n: int) -> int:
+    # scipy's workspace for eigvals(a, b): the query with both vectors (the wrapper's
+    # defaults), truncated to an integer, which depends on the size alone
+    zeros = np.zeros((n, n))
+    query = _GGEV(zeros, zeros, lwork=-1)
+    return int(query[-2][0].real)
+
+
+def pencil_eigvals(A: FloatArray, B: FloatArray) -> tuple[np.ndarray, FloatArray]:
+    """``alpha, beta = scipy.linalg.eigvals(A, B, homogeneous_eigvals=True)`` of a real
+    pencil (``alpha`` complex, ``beta`` real) by the same ``dggev`` call and workspace, to
+    the bit (``tests/unit/test_stability_eigen.py``), without scipy's per-call overhead
+    (its validation, batching wrapper and workspace query: 230 us against 100 us for 17
+    rows, one BLAS thread, ``python benchmarks/bench_study.py --phase-zeros``).
+
+    Raises
+    ------
+    ValueError
+        For matrices that are not finite, or when ``dggev`` fails.
+    """
+    a = np.asarray_chkfinite(A, dtype=float)
+    b = np.asarray_chkfinite(B, dtype=float)
+    alphar, alphai, beta, _, _, _, info = _GGEV(a, b, 0, 0, _ggev_lwork(a.shape[0]), 0, 0)
+    if info != 0:
+        raise ValueError(f"generalized eig algorithm (ggev) failed (info={info})")
+    return alphar + 1j * alphai, beta
+
+
+@cache
 def _svd_lwork(m: int, n: int) -> int:
     work, info = _GESDD_LWORK(m, n, compute_uv=1, full_matrices=1)
     if info != 0:  # pragma: no cover - LAPACK refuses only a negative size
@@ -239,4 +269,4 @@ def _column(values: np.ndarray, packed: FloatArray, k: int) -> np.ndarray:
     return out
 
 
-__all__ = ["Eigen", "PencilEigen", "eig_lr", "pencil_eig_lr", "svd_full"]
+__all__ = ["Eigen", "PencilEigen", "eig_lr", "pencil_eig_lr", "pencil_eigvals", "svd_full"]
