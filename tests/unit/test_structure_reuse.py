@@ -114,3 +114,21 @@ def test_equal_data_in_other_bytes_is_still_bending_only(solved) -> None:
     assert bending_only_change(structure, signed)
     assert stiffness_factor(structure, signed) == pytest.approx(2.0)
     assert bending_only_change(structure, replace(structure))
+
+
+def test_same_data_walks_what_does_not_pickle_or_pickles_otherwise() -> None:
+    """``same_data`` compares pickles first; data that does not pickle (a read-only mapping)
+    and equal data in other bytes are walked field by field, and a difference anywhere is
+    found either way."""
+    from types import MappingProxyType
+
+    from servoelastic.structure.reuse import same_data
+    from servoelastic.vehicle import PointMass
+
+    a = PointMass(station=1.0, mass=2.0, pitch_inertia=0.0, roll_inertia=0.1)
+    assert same_data(a, replace(a))
+    assert same_data(a, replace(a, pitch_inertia=-0.0))  # other bytes, equal data
+    assert not same_data(a, replace(a, mass=2.5))
+    unpicklable = (MappingProxyType({"k": 1.0}), np.array([0.0, 1.0]))
+    assert same_data(unpicklable, (unpicklable[0], np.array([-0.0, 1.0])))
+    assert not same_data(unpicklable, (unpicklable[0], np.array([0.0, 2.0])))

@@ -41,9 +41,7 @@ def bending_only_change(old: Structure, new: Structure) -> bool:
     blank = np.zeros(0)
     a = replace(old, bending_stiffness=blank, bending_damping_ratio=0.0)
     b = replace(new, bending_stiffness=blank, bending_damping_ratio=0.0)
-    # equal pickles are equal data (50 us against 200 us for the field-by-field walk of a
-    # study's structure); unequal ones may still hold equal data (-0.0 and 0.0): walked
-    return pickle.dumps(a) == pickle.dumps(b) or same_data(a, b)
+    return same_data(a, b)
 
 
 def stiffness_factor(old: Structure, new: Structure) -> float | None:
@@ -113,16 +111,29 @@ def modes_from_solved(
 
 def same_data(a: object, b: object) -> bool:
     """Structural equality of frozen data holding arrays (dataclasses, tuples, arrays)."""
+    # equal pickles are equal data (50 us against 200 us for the field-by-field walk of a
+    # study's structure, 48 against 128 us for a control loop); unequal ones may still hold
+    # equal data (-0.0 and 0.0, 1 and 1.0), and some data does not pickle: walked
+    try:
+        if pickle.dumps(a) == pickle.dumps(b):
+            return True
+    except (TypeError, pickle.PicklingError):
+        pass
+    return _walked_equal(a, b)
+
+
+def _walked_equal(a: object, b: object) -> bool:
+    """:func:`same_data`, field by field."""
     from dataclasses import fields, is_dataclass
 
     if is_dataclass(a) and is_dataclass(b) and not isinstance(a, type):
         return type(a) is type(b) and all(
-            same_data(getattr(a, f.name), getattr(b, f.name)) for f in fields(a)
+            _walked_equal(getattr(a, f.name), getattr(b, f.name)) for f in fields(a)
         )
     if isinstance(a, np.ndarray) or isinstance(b, np.ndarray):
         return bool(np.array_equal(np.asarray(a), np.asarray(b)))
     if isinstance(a, tuple) and isinstance(b, tuple):
-        return len(a) == len(b) and all(same_data(x, y) for x, y in zip(a, b, strict=True))
+        return len(a) == len(b) and all(_walked_equal(x, y) for x, y in zip(a, b, strict=True))
     return bool(a == b)
 
 
