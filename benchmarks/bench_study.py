@@ -216,7 +216,9 @@ SAMPLE_STAGES = (
     ("servoelastic.margins.phase_zeros", "odd_part_zeros", "  the odd part's zeros (QZ)"),
     ("servoelastic.margins.phase_zeros", "brent", "  the candidates' brackets (Brent)"),
     ("servoelastic.margins.frequency_response", "SchurLoop.at", "  L(j w) at one frequency"),
+    ("servoelastic.margins.phase_zeros", "loop_at", "  L's evaluator by LU (set-up)"),
     ("servoelastic.stability.structural", "_null_space", "  a null space (one SVD)"),
+    ("servoelastic.study.reuse", "yaw_mirrors_pitch", "whether yaw mirrors pitch"),
 )
 
 
@@ -397,6 +399,13 @@ def throughput(samples: int) -> None:
         print(f"load average after the runs: {os.getloadavg()[0]:.1f}")
 
 
+def _cpu_of(call: Callable[[], Any], number: int) -> float:
+    start = time.process_time()
+    for _ in range(number):
+        call()
+    return (time.process_time() - start) / number
+
+
 def phase_zeros_against_grid() -> None:
     """The odd part's zeros against the frequency grid on the bundled loops (``--phase-zeros``)."""
     from servoelastic.cli.margins import build_loop_models
@@ -471,6 +480,25 @@ def phase_zeros_against_grid() -> None:
         f"  CPU per loop: the grid {t_grid / len(loops) * 1e3:.2f} ms (frequency response "
         f"and crossovers), the zeros {t_zeros / len(loops) * 1e3:.2f} ms"
     )
+    if hasattr(phase_zeros, "pencil_eigvals"):
+        import scipy.linalg
+
+        loop = next(lp for lp in loops if lp.channel == "pitch" and lp.dynamic_pressure > 0)
+        n = loop.n_states
+        M = np.zeros((n + 1, n + 1))
+        M[:n, :n], M[:n, n], M[n, :n] = loop.A @ loop.A, loop.B, loop.C
+        N = np.diag([1.0] * n + [0.0])
+        cpu = {}
+        for name, call in (
+            ("scipy.linalg.eigvals", lambda: scipy.linalg.eigvals(M, N, homogeneous_eigvals=True)),
+            ("stability.eigen.pencil_eigvals", lambda: phase_zeros.pencil_eigvals(M, N)),
+        ):
+            cpu[name] = min(_cpu_of(call, 200) for _ in range(3))
+        print(
+            "  one QZ of "
+            + f"{n + 1} rows (the pitch loop's (A^2, B, C)), CPU per call, best of 3 x 200: "
+            + ", ".join(f"{k} {v * 1e6:.0f} us" for k, v in cpu.items())
+        )
     if hasattr(phase_zeros, "SQUARED_RTOL"):
         print(
             f"  {squared} of {len(loops)} loops on the n + 1 rows of (A^2, B, C), the others on "

@@ -13,6 +13,8 @@ Independent references:
 - ``L = K / (s + 1)^3``: each pole gives -60 deg at ``omega = sqrt 3`` rad/s, where
   ``|L| = K / 8``: ``GM = 20 log10(8 / K)`` dB exactly; its odd part is
   ``L(s) - L(-s) = -2 K s (s^2 + 3) / (1 - s^2)^3``, zeros ``0`` and ``+-j sqrt 3``;
+- ``L(j w)`` by Gaussian elimination with partial pivoting in 80-bit extended precision
+  (``numpy.clongdouble``, written here), for the loop evaluator ``loop_at``;
 - the odd part's own ``2n``-state realisation ``(diag(A, -A), [B; B], [C, C])``, whose
   Rosenbrock pencil's zeros :func:`~servoelastic.margins.phase_zeros.odd_part_zeros`
   finds from the ``n``-state ``(A^2, B, C)`` instead.
@@ -224,3 +226,47 @@ def test_the_schur_form_is_the_grids() -> None:
     for name in ("T", "b", "c"):
         np.testing.assert_array_equal(getattr(mine, name), getattr(theirs, name))
     assert mine.gain == theirs.gain
+
+
+def _extended_precision_L(loop: OpenLoop, s: complex) -> complex:
+    """``L(s)`` by Gaussian elimination with partial pivoting in ``numpy.clongdouble``
+    (64-bit mantissa on x86: rounding 5e-20), unbalanced."""
+    n = loop.n_states
+    M = s * np.eye(n, dtype=np.clongdouble) - loop.A.astype(np.clongdouble)
+    x = loop.B.astype(np.clongdouble)
+    for k in range(n):
+        p = k + int(np.argmax(np.abs(M[k:, k])))
+        M[[k, p]], x[[k, p]] = M[[p, k]], x[[p, k]]
+        f = M[k + 1 :, k] / M[k, k]
+        M[k + 1 :, k:] -= f[:, None] * M[k, k:]
+        x[k + 1 :] -= f * x[k]
+    for k in range(n - 1, -1, -1):
+        x[k] = (x[k] - M[k, k + 1 :] @ x[k + 1 :]) / M[k, k]
+    return complex(-np.longdouble(loop.gain) * (loop.C.astype(np.clongdouble) @ x))
+
+
+@pytest.mark.skipif(np.finfo(np.longdouble).eps > 1e-18, reason="no extended precision")
+@pytest.mark.parametrize(
+    ("overrides", "channel", "q", "w"),
+    [
+        ([], "pitch", 60e3, 29.99),  # near the bundled pitch loop's first crossover
+        ([], "roll", 40e3, 56.0),
+        (["flight.roll_rate=20"], "pitch_yaw", 60e3, 30.0),
+        (["flight.roll_rate=20"], "pitch_yaw", 10e3, 0.01),  # the Schur form: 1.6e-8 off
+        (["flight.roll_rate=20"], "pitch_yaw", 50e3, 0.01),  # and 1.3e-8
+    ],
+)
+def test_the_loop_evaluator_against_extended_precision(overrides, channel, q, w) -> None:
+    """``loop_at``'s LU solve is within 1e-13 of ``L(j w)`` in extended precision (measured:
+    2e-16 to 5e-15) at crossovers' frequencies and at 0.01 rad/s on the spinning loop, where
+    the Schur form's substitution is 1.6e-8 off."""
+    loop = open_loop(build_loop_models(load_case(None, overrides))[channel], q)
+    reference = _extended_precision_L(loop, 1j * w)
+    got = phase_zeros.loop_at(loop)(1j * w)
+    assert abs(got - reference) <= 1e-13 * abs(reference)
+
+
+def test_the_loop_evaluator_on_a_pole_is_nan() -> None:
+    loop = _cubic(2.0)
+    assert math.isnan(phase_zeros.loop_at(loop)(-1.0 + 0j).real)
+    assert phase_zeros.loop_at(loop)(1j * math.sqrt(3.0)) == pytest.approx(-2.0 / 8.0)

@@ -53,10 +53,13 @@ from __future__ import annotations
 
 import numpy as np
 
+from collections.abc import Callable
+
+from scipy.linalg import lapack
+
 from servoelastic.margins.crossovers import brent, gain_margin_db, interpolated, sin_phase_of
 from servoelastic.margins.frequency_response import (
     OpenLoop,
-    SchurLoop,
     _balancing,
     check_frequency_range,
     default_frequency_range,
@@ -135,6 +138,38 @@ def odd_part_zeros(
     return np.concatenate([z, -z])
 
 
+_ZGESV = lapack.get_lapack_funcs("gesv", dtype=complex)
+
+
+def loop_at(loop: OpenLoop, d: np.ndarray | None = None) -> Callable[[complex], complex]:
+    """``at(s) = L(s)`` of ``loop`` (balanced by ``d``, :func:`_balancing` by default) by
+    one LU solve of ``(sI - A) x = B`` per ``s`` (LAPACK ``zgesv``; ``nan`` where ``sI - A``
+    is exactly singular, on a pole).
+
+    The study's crossovers take a few evaluations a loop (four a crossover), for which
+    :class:`~servoelastic.margins.frequency_response.SchurLoop`'s Schur form costs more
+    than it saves: both are backward stable, and on the bundled loops they agree to
+    rounding (``tests/unit/test_margins_phase_zeros.py``).
+    """
+    d = _balancing(loop) if d is None else d
+    n = loop.n_states
+    minus_A = np.asfortranarray(-(loop.A * (d[None, :] / d[:, None])), dtype=complex)
+    b = np.asarray(loop.B / d, dtype=complex)
+    c = np.asarray(loop.C * d, dtype=float)
+    diagonal = np.arange(n) * (n + 1)
+    gain = float(loop.gain)
+
+    def at(s: complex) -> complex:
+        M = minus_A.copy(order="F")
+        M.flat[diagonal] += s  # the diagonal's flat indices are the same in either order
+        _, _, x, info = _ZGESV(M, b, overwrite_a=1)
+        if info != 0:
+            return complex(np.nan, np.nan)
+        return complex(-gain * (c @ x))
+
+    return at
+
+
 def phase_crossovers(
     loop: OpenLoop, omega_min: float | None = None, omega_max: float | None = None
 ) -> list[tuple[float, complex]] | None:
@@ -163,7 +198,7 @@ def phase_crossovers(
     candidates = np.unique(zeros.imag[near])
     if candidates.size == 0:
         return []
-    sin_phase, value_at = sin_phase_of(SchurLoop.from_loop(loop, d).at)
+    sin_phase, value_at = sin_phase_of(loop_at(loop, d))
     out: list[tuple[float, complex]] = []
     for w0 in candidates:
         if not value_at(float(w0)).real < 0.0:
@@ -203,6 +238,7 @@ __all__ = [
     "BRACKETS",
     "SINGULAR_EPS",
     "SQUARED_RTOL",
+    "loop_at",
     "odd_part_zeros",
     "phase_crossovers",
     "smallest_gain_margin_db",

@@ -203,8 +203,9 @@ def pencil_eigvals(A: FloatArray, B: FloatArray) -> tuple[np.ndarray, FloatArray
     """``alpha, beta = scipy.linalg.eigvals(A, B, homogeneous_eigvals=True)`` of a real
     pencil (``alpha`` complex, ``beta`` real) by the same ``dggev`` call and workspace, to
     the bit (``tests/unit/test_stability_eigen.py``), without scipy's per-call overhead
-    (its validation, batching wrapper and workspace query: 230 us against 100 us for 17
-    rows, one BLAS thread, ``python benchmarks/bench_study.py --phase-zeros``).
+    (its validation, batching wrapper and workspace query): less than half of
+    ``scipy.linalg.eigvals``'s CPU for 17 rows (``python benchmarks/bench_study.py
+    --phase-zeros`` times both).
 
     Raises
     ------

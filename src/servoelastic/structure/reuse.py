@@ -112,9 +112,10 @@ def modes_from_solved(
 def same_data(a: object, b: object) -> bool:
     """Structural equality of frozen data holding arrays (dataclasses, tuples, arrays)."""
     # equal pickles are equal data (50 us against 200 us for the field-by-field walk of a
-    # study's structure, 48 against 128 us for a control loop; a NaN is then equal to
-    # itself, as the same input should be); unequal ones may still hold equal data (-0.0
-    # and 0.0, 1 and 1.0), and some data does not pickle: walked
+    # study's structure; a control loop's in a study sample: `python
+    # benchmarks/bench_study.py --sample-stages`, "whether yaw mirrors pitch"; a NaN is
+    # then equal to itself, as the same input should be); unequal ones may still hold
+    # equal data (-0.0 and 0.0, 1 and 1.0), and some data does not pickle: walked
     try:
         if pickle.dumps(a) == pickle.dumps(b):
             return True
