@@ -399,6 +399,50 @@ def throughput(samples: int) -> None:
         print(f"load average after the runs: {os.getloadavg()[0]:.1f}")
 
 
+def _extended_precision_l(loop: Any, s: complex) -> complex:
+    """``L(s)`` by Gaussian elimination with partial pivoting in ``numpy.clongdouble``
+    (the reference of ``tests/unit/test_margins_phase_zeros.py``)."""
+    n = loop.n_states
+    M = s * np.eye(n, dtype=np.clongdouble) - loop.A.astype(np.clongdouble)
+    x = loop.B.astype(np.clongdouble)
+    for k in range(n):
+        p = k + int(np.argmax(np.abs(M[k:, k])))
+        M[[k, p]], x[[k, p]] = M[[p, k]], x[[p, k]]
+        f = M[k + 1 :, k] / M[k, k]
+        M[k + 1 :, k:] -= f[:, None] * M[k, k:]
+        x[k + 1 :] -= f * x[k]
+    for k in range(n - 1, -1, -1):
+        x[k] = (x[k] - M[k, k + 1 :] @ x[k + 1 :]) / M[k, k]
+    return complex(-np.longdouble(loop.gain) * (loop.C.astype(np.clongdouble) @ x))
+
+
+def _evaluators_against_extended_precision() -> None:
+    """``L(j w)`` by ``phase_zeros.loop_at`` (LU) and by ``SchurLoop`` against extended
+    precision, at the test's points (a crossover of each loop, 0.01 rad/s spinning)."""
+    from servoelastic.cli.margins import build_loop_models
+    from servoelastic.margins import phase_zeros
+    from servoelastic.margins.frequency_response import SchurLoop, open_loop
+
+    points = (
+        ([], "pitch", 60e3, 29.99),
+        ([], "roll", 40e3, 56.0),
+        (["flight.roll_rate=20"], "pitch_yaw", 60e3, 30.0),
+        (["flight.roll_rate=20"], "pitch_yaw", 10e3, 0.01),
+        (["flight.roll_rate=20"], "pitch_yaw", 50e3, 0.01),
+    )
+    print("  L(j w) against extended precision (relative error: LU, Schur form):")
+    for overrides, channel, q, w in points:
+        loop = open_loop(build_loop_models(load_case(None, overrides))[channel], q)
+        reference = _extended_precision_l(loop, 1j * w)
+        lu = phase_zeros.loop_at(loop)(1j * w)
+        schur = SchurLoop.from_loop(loop).at(1j * w)
+        print(
+            f"    {channel} {'spinning ' if overrides else ''}at {q / 1e3:g} kPa, {w:g} rad/s: "
+            f"{abs(lu - reference) / abs(reference):.1e}, "
+            f"{abs(schur - reference) / abs(reference):.1e}"
+        )
+
+
 def _cpu_of(call: Callable[[], Any], number: int) -> float:
     start = time.process_time()
     for _ in range(number):
@@ -499,6 +543,8 @@ def phase_zeros_against_grid() -> None:
             + f"{n + 1} rows (the pitch loop's (A^2, B, C)), CPU per call, best of 3 x 200: "
             + ", ".join(f"{k} {v * 1e6:.0f} us" for k, v in cpu.items())
         )
+    if hasattr(phase_zeros, "loop_at"):
+        _evaluators_against_extended_precision()
     if hasattr(phase_zeros, "SQUARED_RTOL"):
         print(
             f"  {squared} of {len(loops)} loops on the n + 1 rows of (A^2, B, C), the others on "

@@ -51,10 +51,9 @@ spacing, the zeros find every one in the range.
 
 from __future__ import annotations
 
-import numpy as np
-
 from collections.abc import Callable
 
+import numpy as np
 from scipy.linalg import lapack
 
 from servoelastic.margins.crossovers import brent, gain_margin_db, interpolated, sin_phase_of
