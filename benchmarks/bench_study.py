@@ -470,6 +470,7 @@ def phase_zeros_against_grid() -> None:
 
     compared = singular = squared = 0
     worst_w = worst_db = worst_axis = worst_zero = 0.0
+    lowest, highest = np.inf, 0.0
     t_grid = t_zeros = t_own = t_square = 0.0
     for loop in loops:
         omega_min = default_frequency_range(loop)[0]
@@ -507,6 +508,7 @@ def phase_zeros_against_grid() -> None:
         assert zeros is not None
         for (w, value), (w_grid, value_grid) in zip(found, grid, strict=True):
             compared += 1
+            lowest, highest = min(lowest, w), max(highest, w)
             worst_w = max(worst_w, abs(w - w_grid) / w_grid)
             gm, gm_grid = crossovers.gain_margin_db(value), crossovers.gain_margin_db(value_grid)
             worst_db = max(worst_db, abs(gm - gm_grid))
@@ -518,7 +520,7 @@ def phase_zeros_against_grid() -> None:
         f"with a singular pencil (left to the grid); largest differences: frequency "
         f"{worst_w:.2g} relative, gain margin {worst_db:.2g} dB; the crossovers' zeros within "
         f"{worst_axis:.2g} relative of the axis and within {worst_zero:.2g} relative of the "
-        f"crossover in frequency"
+        f"crossover in frequency; the crossovers from {lowest:.4g} to {highest:.4g} rad/s"
     )
     print(
         f"  CPU per loop: the grid {t_grid / len(loops) * 1e3:.2f} ms (frequency response "

@@ -38,12 +38,12 @@ the wider ones, tried where the narrowest has no sign change, Brent's method doe
 zero of ``H`` that is not a crossing (a zero of ``L`` or a pole on the axis, where the
 phase jumps; a near-axis pair where ``Im L`` touches zero without changing sign) fails
 that test. A pencil that is singular (``H`` identically zero) is left to the grid
-(``None``).
+(``None``). ``L`` is evaluated by one LU solve per frequency (:func:`loop_at`).
 
 Used by a study's smallest ``|GM|`` (:func:`smallest_gain_margin_db`, docs/study.md).
 On 134 loops of the bundled example (pitch, yaw and roll at 41 dynamic pressures each, the
 spinning channel's loop at 11) the 350 crossovers are the grid's, the frequencies within
-2.5e-14 relative and the margins within 5.5e-11 dB (``python benchmarks/bench_study.py
+2.5e-14 relative and the margins within 1.6e-11 dB (``python benchmarks/bench_study.py
 --phase-zeros``; ``tests/unit/test_margins_phase_zeros.py`` holds them to 1e-12 and 1e-9
 dB); unlike the grid, which can step over two crossovers closer together than its
 spacing, the zeros find every one in the range.
