@@ -471,6 +471,8 @@ def phase_zeros_against_grid() -> None:
     compared = singular = squared = 0
     worst_w = worst_db = worst_axis = worst_zero = 0.0
     lowest, highest = np.inf, 0.0
+    forms: dict[str, list[int]] = {}  # per channel: loops on the n + 1 rows, loops
+    floor, norm_a2 = np.inf, 0.0
     t_grid = t_zeros = t_own = t_square = 0.0
     for loop in loops:
         omega_min = default_frequency_range(loop)[0]
@@ -485,9 +487,14 @@ def phase_zeros_against_grid() -> None:
                 phase_zeros.odd_part_zeros(loop, d, omega_min)
             t_square += (time.process_time() - start) / 5
             A2 = (loop.A * (d[None, :] / d[:, None])) @ (loop.A * (d[None, :] / d[:, None]))
-            squared += bool(
+            used = (
                 np.finfo(float).eps * np.linalg.norm(A2) <= phase_zeros.SQUARED_RTOL * omega_min**2
             )
+            squared += bool(used)
+            forms.setdefault(loop.channel, [0, 0])[0] += bool(used)
+            forms[loop.channel][1] += 1
+            floor = min(floor, omega_min)
+            norm_a2 = max(norm_a2, float(np.linalg.norm(A2)))
         start = time.process_time()
         response, evaluate = response_and_evaluator(loop)
         grid = crossovers.phase_crossovers(evaluate, response.omega, response.response)
@@ -553,6 +560,12 @@ def phase_zeros_against_grid() -> None:
             f"the odd part's 2n + 1 (their range reaches too low); the zeros alone, CPU per "
             f"loop, mean of 5: the 2n + 1 rows {t_own / len(loops) * 1e3:.3f} ms, as used "
             f"{t_square / len(loops) * 1e3:.3f} ms"
+        )
+        print(
+            "  on the n + 1 rows, per channel: "
+            + ", ".join(f"{k} {u} of {n}" for k, (u, n) in forms.items())
+            + f"; the ranges' lowest bottom {floor:.3g} rad/s, the largest |A^2| (balanced, "
+            f"Frobenius) {norm_a2:.3g} 1/s^2"
         )
 
 

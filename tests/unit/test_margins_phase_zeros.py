@@ -149,7 +149,7 @@ def test_the_squared_zeros_are_the_odd_parts_own(q: float, monkeypatch) -> None:
     ``n + 1`` rows of ``(A^2, B, C)`` are those of the ``2n + 1``-row pencil of the odd part
     (both balanced): within the accuracy :data:`~servoelastic.margins.phase_zeros.
     SQUARED_RTOL` promises at the range's bottom (relative, falling as ``1/w^2`` above it),
-    or 1e-12 (the rounding of either; measured: 8e-15)."""
+    or 1e-12 (the rounding of either)."""
     loop = open_loop(build_loop_models(load_case(None))["pitch"], q)
     lo, hi = default_frequency_range(loop)
     rows = _pencil_rows(monkeypatch)
@@ -162,7 +162,7 @@ def test_the_squared_zeros_are_the_odd_parts_own(q: float, monkeypatch) -> None:
         gap = np.min(np.abs(values[:, None] - others[None, :]), axis=1) / np.abs(values)
         promised = np.maximum(phase_zeros.SQUARED_RTOL * (lo / np.abs(values)) ** 2, 1e-12)
         assert np.all(gap <= promised), gap.max()
-    # the module's 2n + 1 rows are the pencil written again here (unbalanced: 3e-11)
+    # the module's 2n + 1 rows are the pencil written again here (unbalanced)
     unbalanced = _odd_part_pencil_zeros(loop)
     gap = np.min(np.abs(unbalanced[:, None] - in_range[1][None, :]), axis=0)
     assert np.all(gap <= 1e-9 * np.abs(in_range[1]))
@@ -257,9 +257,10 @@ def _extended_precision_L(loop: OpenLoop, s: complex) -> complex:
     ],
 )
 def test_the_loop_evaluator_against_extended_precision(overrides, channel, q, w) -> None:
-    """``loop_at``'s LU solve is within 1e-13 of ``L(j w)`` in extended precision (measured:
-    2e-16 to 5e-15) at crossovers' frequencies and at 0.01 rad/s on the spinning loop, where
-    the Schur form's substitution is 1.6e-8 off."""
+    """``loop_at``'s LU solve is within 1e-13 of ``L(j w)`` in extended precision near
+    crossovers and at 0.01 rad/s on the spinning loop, where the Schur form's substitution
+    is 1.6e-8 off (``python benchmarks/bench_study.py --phase-zeros`` prints both errors:
+    the LU solve's 2e-16 to 5e-15)."""
     loop = open_loop(build_loop_models(load_case(None, overrides))[channel], q)
     reference = _extended_precision_L(loop, 1j * w)
     got = phase_zeros.loop_at(loop)(1j * w)

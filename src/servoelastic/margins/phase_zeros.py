@@ -85,9 +85,9 @@ BRACKETS = (1e-8, 1e-5, 1e-3)
 #: frequency range for which its pencil is used (:func:`odd_part_zeros`): a zero is found
 #: to about ``eps |A^2|``, relative ``eps |A^2| / w^2``, so ``w`` to half that, inside the
 #: second bracket (``1e-5``) with a margin of 20 at the range's bottom and inside the
-#: first (``1e-8``) a decade and a half above it. The bundled pitch loop (``|A^2|`` about
-#: 2.6e5 1/s^2 balanced, range from 0.05 rad/s) qualifies; its roll loop (3.2e6, from
-#: 0.006 rad/s) does not.
+#: first (``1e-8``) a decade and a half above it. Of the bundled example's loops every
+#: pitch and yaw loop qualifies, 28 of 41 roll loops and 8 of 11 spinning ones
+#: (``python benchmarks/bench_study.py --phase-zeros``).
 SQUARED_RTOL = 1e-6
 
 EPS = float(np.finfo(float).eps)
