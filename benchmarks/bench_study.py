@@ -24,8 +24,10 @@ Run: ``python benchmarks/bench_study.py`` (``--samples 48 --repeats 3`` by defau
 ``--phase-zeros``: only the smallest ``|GM|`` by the odd part's zeros
 (``margins.phase_zeros``) against the grid's on the bundled loops (pitch, yaw and roll at
 41 dynamic pressures, the spinning channel's loop at 11): the crossovers compared, the
-loops left to the grid, the largest differences, the zeros' distance from the axis, and
-the CPU of each method per loop; ``--candidates``: only the flutter candidates of 60
+loops left to the grid, the largest differences, the zeros' distance from the axis and
+from the crossovers, the CPU of each method per loop, the loops on the ``n + 1`` rows of
+``(A^2, B, C)``, one QZ by scipy and by ``pencil_eigvals``, and ``L(j w)`` by LU and by the
+Schur form against extended precision; ``--candidates``: only the flutter candidates of 60
 samples' pitch pencils by the full pencil's QZ, the reduced pencil's QZ and the standard
 eigenproblem about a shift that a sample uses, interleaved, five rounds.
 BLAS is limited to one thread, as in the study's workers.
