@@ -21,7 +21,7 @@ from dataclasses import dataclass
 from functools import cache
 
 import numpy as np
-from scipy.linalg import lapack
+from scipy.linalg import blas, lapack
 
 from servoelastic.vehicle import FloatArray
 
@@ -105,6 +105,9 @@ def eig_lr(A: np.ndarray, left: bool = True) -> Eigen:
 
 
 _GGEV = lapack.get_lapack_funcs("ggev", (np.zeros((1, 1)),))
+# scipy.linalg.norm's BLAS routine for a vector (its lookup costs more than the norm)
+_NRM2_REAL = blas.get_blas_funcs("nrm2", dtype=np.float64, ilp64="preferred")
+_NRM2_COMPLEX = blas.get_blas_funcs("nrm2", dtype=np.complex128, ilp64="preferred")
 
 
 @dataclass(frozen=True)
@@ -135,30 +138,31 @@ class PencilEigen:
 
 
 def _chosen(values: np.ndarray, packed: FloatArray, chosen: np.ndarray) -> np.ndarray:
-    import scipy.linalg
-
-    vectors = _unpacked(values, packed)
-    for k in np.flatnonzero(chosen):
-        # scipy's own in-place division of the column by its BLAS 2-norm
-        vectors[:, k] /= scipy.linalg.norm(vectors[:, k])
-    return vectors[:, chosen]
-
-
-def _unpacked(values: np.ndarray, packed: FloatArray) -> np.ndarray:
-    """scipy's ``_make_complex_eigvecs(values, packed)`` (every column at once): LAPACK's
+    """The chosen columns of scipy's ``_make_complex_eigvecs(values, packed)`` (LAPACK's
     real vectors when every eigenvalue is real, else complex, a pair ``j, j + 1`` being
-    ``packed[:, j] +- 1j packed[:, j + 1]``; the same layout (``np.array`` keeps Fortran)."""
+    ``packed[:, j] +- 1j packed[:, j + 1]``), each divided by its BLAS 2-norm (scipy's
+    normalisation): only those columns unpacked and normalised, the same numbers, laid out
+    as scipy's (a boolean index of the Fortran-ordered vectors)."""
+    columns = np.flatnonzero(chosen)
     imag = values.imag
     if np.all(imag == 0.0):
-        return np.array(packed)
-    start = (imag > 0.0) | np.append(imag[1:] < 0.0, False)  # scipy's mask
-    if np.any(start[:-1] & start[1:]):  # pragma: no cover - not LAPACK's order
-        raise ValueError("eigenvalues not in conjugate pairs")
-    pairs = np.flatnonzero(start)
-    out = np.array(packed, dtype=complex)
-    out.imag[:, pairs] = packed[:, pairs + 1]
-    out[:, pairs + 1] = np.conj(out[:, pairs])
-    return out
+        vectors = packed[:, chosen]
+    else:
+        start = (imag > 0.0) | np.append(imag[1:] < 0.0, False)  # scipy's mask
+        if np.any(start[:-1] & start[1:]):  # pragma: no cover - not LAPACK's order
+            raise ValueError("eigenvalues not in conjugate pairs")
+        vectors = np.array(packed[:, chosen], dtype=complex)
+        for j, k in enumerate(columns):
+            if start[k]:  # the first of a pair: packed[:, k] + 1j packed[:, k + 1]
+                vectors.imag[:, j] = packed[:, k + 1]
+            elif k > 0 and start[k - 1]:  # the second: the first's conjugate
+                vectors.real[:, j] = packed[:, k - 1]
+                vectors.imag[:, j] = -packed[:, k]
+    nrm2 = _NRM2_COMPLEX if np.iscomplexobj(vectors) else _NRM2_REAL
+    for j in range(columns.size):
+        # scipy's own in-place division of the column by its BLAS 2-norm
+        vectors[:, j] /= nrm2(vectors[:, j])
+    return vectors
 
 
 def pencil_eig_lr(A: FloatArray, B: FloatArray) -> PencilEigen:
