@@ -147,8 +147,9 @@ def loop_at(loop: OpenLoop, d: np.ndarray | None = None) -> Callable[[complex], 
 
     The study's crossovers take a few evaluations a loop (four a crossover), for which
     :class:`~servoelastic.margins.frequency_response.SchurLoop`'s Schur form costs more
-    than it saves: both are backward stable, and on the bundled loops they agree to
-    rounding (``tests/unit/test_margins_phase_zeros.py``).
+    than it saves. The LU solve is also the more accurate at low frequency: within 1e-13
+    of extended precision where the Schur form's substitution is 1.6e-8 off (the spinning
+    loop at 0.01 rad/s; ``tests/unit/test_margins_phase_zeros.py``, docs/margins.md).
     """
     d = _balancing(loop) if d is None else d
     n = loop.n_states
