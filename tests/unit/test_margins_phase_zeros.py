@@ -170,8 +170,9 @@ def test_the_squared_zeros_are_the_odd_parts_own(q: float, monkeypatch) -> None:
 
 def test_a_range_reaching_too_low_takes_the_odd_parts_own_pencil(monkeypatch) -> None:
     """``L = 1 / ((s + 1e-3)(s + 1)(s + 1e3))``: its range starts at 1e-5 rad/s, where the
-    zeros of ``(A^2, B, C)`` would be found to ``eps |A^2| / w^2`` (about 1e-4 relative), so
-    the ``2n + 1`` rows are used; its crossover is the grid's."""
+    zeros of ``(A^2, B, C)`` would be found to ``eps |A^2| / w^2`` relative (``|A^2|`` about
+    1e6 1/s^2: of order one there), so the ``2n + 1`` rows are used; its crossover is the
+    grid's."""
     p = np.array([1e-3, 1.0, 1e3])
     A = np.diag(-p) + np.diag([1.0, 1.0], 1)  # a chain of three first-order lags
     loop = OpenLoop(A=A, B=np.array([0.0, 0.0, 1.0]), C=np.array([1.0, 0.0, 0.0]), gain=-1.0)
