@@ -401,29 +401,18 @@ def throughput(samples: int) -> None:
         print(f"load average after the runs: {os.getloadavg()[0]:.1f}")
 
 
-def _extended_precision_l(loop: Any, s: complex) -> complex:
-    """``L(s)`` by Gaussian elimination with partial pivoting in ``numpy.clongdouble``
-    (the reference of ``tests/unit/test_margins_phase_zeros.py``)."""
-    n = loop.n_states
-    M = s * np.eye(n, dtype=np.clongdouble) - loop.A.astype(np.clongdouble)
-    x = loop.B.astype(np.clongdouble)
-    for k in range(n):
-        p = k + int(np.argmax(np.abs(M[k:, k])))
-        M[[k, p]], x[[k, p]] = M[[p, k]], x[[p, k]]
-        f = M[k + 1 :, k] / M[k, k]
-        M[k + 1 :, k:] -= f[:, None] * M[k, k:]
-        x[k + 1 :] -= f * x[k]
-    for k in range(n - 1, -1, -1):
-        x[k] = (x[k] - M[k, k + 1 :] @ x[k + 1 :]) / M[k, k]
-    return complex(-np.longdouble(loop.gain) * (loop.C.astype(np.clongdouble) @ x))
-
-
 def _evaluators_against_extended_precision() -> None:
     """``L(j w)`` by ``phase_zeros.loop_at`` (LU) and by ``SchurLoop`` against extended
     precision, at the test's points (a crossover of each loop, 0.01 rad/s spinning)."""
+    import sys
+
     from servoelastic.cli.margins import build_loop_models
     from servoelastic.margins import phase_zeros
     from servoelastic.margins.frequency_response import SchurLoop, open_loop
+
+    # the test's reference (tests/extended_precision.py)
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
+    from extended_precision import extended_precision_L
 
     points = (
         ([], "pitch", 60e3, 29.99),
@@ -435,7 +424,7 @@ def _evaluators_against_extended_precision() -> None:
     print("  L(j w) against extended precision (relative error: LU, Schur form):")
     for overrides, channel, q, w in points:
         loop = open_loop(build_loop_models(load_case(None, overrides))[channel], q)
-        reference = _extended_precision_l(loop, 1j * w)
+        reference = extended_precision_L(loop, 1j * w)
         lu = phase_zeros.loop_at(loop)(1j * w)
         schur = SchurLoop.from_loop(loop).at(1j * w)
         print(
@@ -443,13 +432,6 @@ def _evaluators_against_extended_precision() -> None:
             f"{abs(lu - reference) / abs(reference):.1e}, "
             f"{abs(schur - reference) / abs(reference):.1e}"
         )
-
-
-def _cpu_of(call: Callable[[], Any], number: int) -> float:
-    start = time.process_time()
-    for _ in range(number):
-        call()
-    return (time.process_time() - start) / number
 
 
 def phase_zeros_against_grid() -> None:
@@ -548,7 +530,7 @@ def phase_zeros_against_grid() -> None:
             ("scipy.linalg.eigvals", lambda: scipy.linalg.eigvals(M, N, homogeneous_eigvals=True)),
             ("stability.eigen.pencil_eigvals", lambda: phase_zeros.pencil_eigvals(M, N)),
         ):
-            cpu[name] = min(_cpu_of(call, 200) for _ in range(3))
+            cpu[name] = _cpu(lambda call=call: [call() for _ in range(200)], 3)[0] / 200
         print(
             "  one QZ of "
             + f"{n + 1} rows (the pitch loop's (A^2, B, C)), CPU per call, best of 3 x 200: "

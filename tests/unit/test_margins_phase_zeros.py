@@ -14,7 +14,8 @@ Independent references:
   ``|L| = K / 8``: ``GM = 20 log10(8 / K)`` dB exactly; its odd part is
   ``L(s) - L(-s) = -2 K s (s^2 + 3) / (1 - s^2)^3``, zeros ``0`` and ``+-j sqrt 3``;
 - ``L(j w)`` by Gaussian elimination with partial pivoting in 80-bit extended precision
-  (``numpy.clongdouble``, written here), for the loop evaluator ``loop_at``;
+  (``numpy.clongdouble``, ``tests/extended_precision.py``), for the loop evaluator
+  ``loop_at``;
 - the odd part's own ``2n``-state realisation ``(diag(A, -A), [B; B], [C, C])``, whose
   Rosenbrock pencil's zeros :func:`~servoelastic.margins.phase_zeros.odd_part_zeros`
   finds from the ``n``-state ``(A^2, B, C)`` instead.
@@ -27,6 +28,7 @@ import math
 import numpy as np
 import pytest
 
+from extended_precision import extended_precision_L
 from servoelastic.case.load import load_case
 from servoelastic.cli.margins import build_loop_models
 from servoelastic.margins import crossovers, phase_zeros
@@ -229,23 +231,6 @@ def test_the_schur_form_is_the_grids() -> None:
     assert mine.gain == theirs.gain
 
 
-def _extended_precision_L(loop: OpenLoop, s: complex) -> complex:
-    """``L(s)`` by Gaussian elimination with partial pivoting in ``numpy.clongdouble``
-    (64-bit mantissa on x86: rounding 5e-20), unbalanced."""
-    n = loop.n_states
-    M = s * np.eye(n, dtype=np.clongdouble) - loop.A.astype(np.clongdouble)
-    x = loop.B.astype(np.clongdouble)
-    for k in range(n):
-        p = k + int(np.argmax(np.abs(M[k:, k])))
-        M[[k, p]], x[[k, p]] = M[[p, k]], x[[p, k]]
-        f = M[k + 1 :, k] / M[k, k]
-        M[k + 1 :, k:] -= f[:, None] * M[k, k:]
-        x[k + 1 :] -= f * x[k]
-    for k in range(n - 1, -1, -1):
-        x[k] = (x[k] - M[k, k + 1 :] @ x[k + 1 :]) / M[k, k]
-    return complex(-np.longdouble(loop.gain) * (loop.C.astype(np.clongdouble) @ x))
-
-
 @pytest.mark.skipif(np.finfo(np.longdouble).eps > 1e-18, reason="no extended precision")
 @pytest.mark.parametrize(
     ("overrides", "channel", "q", "w"),
@@ -263,7 +248,7 @@ def test_the_loop_evaluator_against_extended_precision(overrides, channel, q, w)
     is 1.6e-8 off (``python benchmarks/bench_study.py --phase-zeros`` prints both errors:
     the LU solve's 2e-16 to 5e-15)."""
     loop = open_loop(build_loop_models(load_case(None, overrides))[channel], q)
-    reference = _extended_precision_L(loop, 1j * w)
+    reference = extended_precision_L(loop, 1j * w)
     got = phase_zeros.loop_at(loop)(1j * w)
     assert abs(got - reference) <= 1e-13 * abs(reference)
 

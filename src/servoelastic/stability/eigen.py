@@ -167,7 +167,7 @@ def _chosen(values: np.ndarray, packed: FloatArray, chosen: np.ndarray) -> np.nd
 
 def pencil_eig_lr(A: FloatArray, B: FloatArray) -> PencilEigen:
     """``scipy.linalg.eig(A, B, left=True, right=True)`` of a real pencil by the same
-    ``dggev`` call and workspace query, the eigenvectors unpacked and normalised only for
+    ``dggev`` call and workspace, the eigenvectors unpacked and normalised only for
     the columns asked for (scipy normalises every column in a Python loop: 0.41 ms against
     0.04 ms for ``dggev`` at 15 states), to the bit (``tests/unit/test_stability_eigen.py``).
 
@@ -176,14 +176,7 @@ def pencil_eig_lr(A: FloatArray, B: FloatArray) -> PencilEigen:
     ValueError
         For matrices that are not finite, or when ``dggev`` fails.
     """
-    a = np.asarray_chkfinite(A, dtype=float)
-    b = np.asarray_chkfinite(B, dtype=float)
-    query = _GGEV(a, b, lwork=-1)
-    lwork = query[-2][0].real.astype(np.int_)
-    alphar, alphai, beta, vl, vr, _, info = _GGEV(a, b, 1, 1, lwork, 0, 0)
-    if info != 0:
-        raise ValueError(f"generalized eig algorithm (ggev) failed (info={info})")
-    alpha = alphar + 1j * alphai
+    alpha, beta, vl, vr = _ggev(A, B, vectors=True)
     # scipy's _make_eigvals: alpha / beta, inf where beta = 0, nan where both are
     values = np.empty_like(alpha)
     alpha_zero, beta_zero = alpha == 0, beta == 0
@@ -196,8 +189,8 @@ def pencil_eig_lr(A: FloatArray, B: FloatArray) -> PencilEigen:
 
 @cache
 def _ggev_lwork(n: int) -> int:
-    # scipy's workspace for eigvals(a, b): the query with both vectors (the wrapper's
-    # defaults), truncated to an integer, which depends on the size alone
+    # scipy's workspace for eig(a, b) and eigvals(a, b): the query with both vectors (the
+    # wrapper's defaults), truncated to an integer, which depends on the size alone
     zeros = np.zeros((n, n))
     query = _GGEV(zeros, zeros, lwork=-1)
     return int(query[-2][0].real)
@@ -216,12 +209,23 @@ def pencil_eigvals(A: FloatArray, B: FloatArray) -> tuple[np.ndarray, FloatArray
     ValueError
         For matrices that are not finite, or when ``dggev`` fails.
     """
+    alpha, beta, _, _ = _ggev(A, B, vectors=False)
+    return alpha, beta
+
+
+def _ggev(
+    A: FloatArray, B: FloatArray, vectors: bool
+) -> tuple[np.ndarray, FloatArray, FloatArray, FloatArray]:
+    """``dggev`` of a real pencil as scipy calls it (finite inputs, its workspace):
+    ``alpha`` (complex), ``beta``, and the packed left and right vectors (with
+    ``vectors``)."""
     a = np.asarray_chkfinite(A, dtype=float)
     b = np.asarray_chkfinite(B, dtype=float)
-    alphar, alphai, beta, _, _, _, info = _GGEV(a, b, 0, 0, _ggev_lwork(a.shape[0]), 0, 0)
+    v = int(vectors)
+    alphar, alphai, beta, vl, vr, _, info = _GGEV(a, b, v, v, _ggev_lwork(a.shape[0]), 0, 0)
     if info != 0:
         raise ValueError(f"generalized eig algorithm (ggev) failed (info={info})")
-    return alphar + 1j * alphai, beta
+    return alphar + 1j * alphai, beta, vl, vr
 
 
 @cache
