@@ -85,16 +85,27 @@ def child_cpu(args: list[str]) -> tuple[float, float]:
     return cpu, wall
 
 
-def child_usage(args: list[str]) -> tuple[float, float, int]:
+def child_usage(
+    args: list[str], blas_threads: int | None = None, module: str = "servoelastic"
+) -> tuple[float, float, int]:
     """:func:`child_cpu` and the voluntary context switches of the process tree (each a
-    wait: for I/O, a lock, a child; preemption by other work is involuntary)."""
+    wait: for I/O, a lock, a child; preemption by other work is involuntary).
+
+    ``blas_threads`` sets ``OPENBLAS_NUM_THREADS`` for the child; ``None`` leaves every
+    BLAS thread variable unset (the command's own default). ``module`` is run with
+    ``python -m``, or, when it has a space, as ``python -c``'s code."""
+    from servoelastic.cli.entry import BLAS_THREAD_VARIABLES
+
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     start = time.perf_counter()
-    env = dict(os.environ)
+    env = {k: v for k, v in os.environ.items() if k not in BLAS_THREAD_VARIABLES}
+    if blas_threads is not None:
+        env["OPENBLAS_NUM_THREADS"] = str(blas_threads)
     src = str(Path(__file__).resolve().parents[1] / "src")
     env["PYTHONPATH"] = src + os.pathsep + env.get("PYTHONPATH", "")
+    command = ["-c", module] if " " in module else ["-m", module, *args]
     subprocess.run(
-        [sys.executable, "-m", "servoelastic", *args],
+        [sys.executable, *command],
         check=True,
         env=env,
         stdout=subprocess.DEVNULL,
@@ -124,7 +135,16 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=2)
     parser.add_argument("--spin", action=argparse.BooleanOptionalAction, default=True)
+    parser.add_argument(
+        "--blas",
+        action="store_true",
+        help="only the BLAS threads' figure: numpy's and scipy's import and `run --no-plots` "
+        "with OPENBLAS_NUM_THREADS at the CPU count against the command's default (one)",
+    )
     parsed = parser.parse_args()
+    if parsed.blas:
+        blas(max(parsed.repeats, BLAS_PAIRS))
+        return
     repeats = parsed.repeats
     variants = [("run", [])]
     options = run_options()
@@ -154,6 +174,38 @@ def main() -> None:
         emit("run_no_plots_cpu_ratio", cpus["run --no-plots"] / ref, "x reference", None)
     if parsed.spin and "run --no-plots" in cpus:
         spin(repeats)
+
+
+#: Pairs of :func:`blas`, at least.
+BLAS_PAIRS = 4
+
+
+def blas(pairs: int) -> None:
+    """What the command's one BLAS thread saves (:func:`servoelastic.cli.entry.
+    one_blas_thread_by_default`): in pairs, back to back, the CPU of ``import numpy,
+    scipy.linalg`` and of ``run --no-plots`` with ``OPENBLAS_NUM_THREADS`` at the CPU count
+    (OpenBLAS's own default: a pool of that many threads, started at import) and with the
+    variable unset (the command sets it to one; the bare import gets OpenBLAS's default,
+    so it is run with one explicitly). The medians and each pair's difference."""
+    threads = os.cpu_count() or 1
+    print(f"load average: {' '.join(f'{x:.2f}' for x in os.getloadavg())}; {threads} CPUs")
+    imports: tuple[list[float], list[float]] = ([], [])
+    runs: tuple[list[float], list[float]] = ([], [])
+    code = "import numpy, scipy.linalg"
+    for _ in range(pairs):
+        imports[0].append(child_usage([], threads, code)[0])
+        imports[1].append(child_usage([], 1, code)[0])
+        with tempfile.TemporaryDirectory() as tmp:
+            out = ["run", "--no-plots", "--out", str(Path(tmp) / "out")]
+            runs[0].append(child_usage(out, threads)[0])
+        with tempfile.TemporaryDirectory() as tmp:
+            runs[1].append(child_usage(["run", "--no-plots", "--out", str(Path(tmp) / "out")])[0])
+    for what, (many, one) in (("import numpy, scipy.linalg", imports), ("run --no-plots", runs)):
+        print(
+            f"{what}: {threads} BLAS threads {np.median(many):.3f} s CPU, one "
+            f"{np.median(one):.3f} s (medians of {pairs} pairs; the differences "
+            f"{', '.join(f'{a - b:.3f}' for a, b in zip(many, one, strict=True))} s)"
+        )
 
 
 #: Pairs (the plain run, then the spinning one) of :func:`spin`, at least.

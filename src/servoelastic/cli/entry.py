@@ -1,19 +1,61 @@
-"""The console-script entry point: signal handlers first, then the command table.
+"""The console-script entry point: signal handlers first, one BLAS thread, then the
+command table.
 
 Kept apart from :mod:`servoelastic.cli.app` so nothing heavy (typer, rich, numpy) is
-imported before the handlers are installed.
+imported before the handlers are installed and the BLAS thread count is chosen.
 """
 
 from __future__ import annotations
 
+import os
 import sys
+from collections.abc import MutableMapping
 
 from servoelastic.report import signals
+
+#: The variables OpenBLAS reads for its thread count (in its order of precedence), and
+#: MKL's. Where the user has set any of them, the command leaves the choice to them.
+BLAS_THREAD_VARIABLES = (
+    "OPENBLAS_NUM_THREADS",
+    "GOTO_NUM_THREADS",
+    "OMP_NUM_THREADS",
+    "MKL_NUM_THREADS",
+)
+
+
+def one_blas_thread_by_default(environ: MutableMapping[str, str] = os.environ) -> bool:
+    """Set ``OPENBLAS_NUM_THREADS=1`` unless a BLAS thread count is already chosen.
+
+    Every stage of the analysis runs its BLAS on one thread already
+    (:mod:`servoelastic.stability.blas`, ``threadpoolctl``): its problems are many small
+    dense ones, and on two cores a second BLAS thread made eigenvalue work several times
+    slower (docs/performance.md). But numpy and scipy each load their own OpenBLAS, whose
+    pool starts its threads at import and lets them spin: about 0.1 s of CPU in a run's
+    process that buys nothing (``benchmarks/bench_run.py --blas``). Read only when the
+    libraries load, so it must be set before numpy is imported; the figure and study
+    worker processes inherit it.
+
+    Parameters
+    ----------
+    environ : mutable mapping, optional
+        The environment to edit (the process's, by default).
+
+    Returns
+    -------
+    bool
+        True where it set the variable, False where one of
+        :data:`BLAS_THREAD_VARIABLES` was already set.
+    """
+    if any(name in environ for name in BLAS_THREAD_VARIABLES):
+        return False
+    environ["OPENBLAS_NUM_THREADS"] = "1"
+    return True
 
 
 def main() -> None:
     """Run the ``servoelastic`` command; a SIGINT/SIGTERM at any moment exits 130/143."""
     signals.install()
+    one_blas_thread_by_default()
     try:
         from servoelastic.cli.app import run_app
 
@@ -39,4 +81,4 @@ def main() -> None:
         sys.exit(signals.exit_interrupted(signals.Interrupted(signum)))
 
 
-__all__ = ["main"]
+__all__ = ["BLAS_THREAD_VARIABLES", "main", "one_blas_thread_by_default"]

@@ -1,0 +1,80 @@
+"""The command runs its BLAS on one thread unless the user chose a count
+(:func:`servoelastic.cli.entry.one_blas_thread_by_default`)."""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+
+import pytest
+
+from servoelastic.cli import entry
+from servoelastic.cli.entry import BLAS_THREAD_VARIABLES, one_blas_thread_by_default
+
+
+def test_sets_one_openblas_thread_where_none_is_chosen() -> None:
+    environ = {"PATH": "/bin"}
+    assert one_blas_thread_by_default(environ) is True
+    assert environ == {"PATH": "/bin", "OPENBLAS_NUM_THREADS": "1"}
+
+
+@pytest.mark.parametrize("name", BLAS_THREAD_VARIABLES)
+def test_leaves_a_chosen_count_alone(name: str) -> None:
+    environ = {name: "4"}
+    assert one_blas_thread_by_default(environ) is False
+    assert environ == {name: "4"}
+
+
+def test_main_sets_it_before_the_command_table_is_imported(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    for name in BLAS_THREAD_VARIABLES:  # set, then removed: restored after the test
+        monkeypatch.setenv(name, "0")
+        monkeypatch.delenv(name)
+    seen: list[str | None] = []
+
+    def run_app() -> None:
+        seen.append(os.environ.get("OPENBLAS_NUM_THREADS"))
+        raise SystemExit(0)
+
+    import servoelastic.cli.app as app
+
+    monkeypatch.setattr(app, "run_app", run_app)
+    # the test process keeps its own signal handlers
+    monkeypatch.setattr(entry.signals, "install", lambda: None)
+    monkeypatch.setattr(entry.signals, "ignore", lambda: None)
+    with pytest.raises(SystemExit):
+        entry.main()
+    assert seen == ["1"]
+
+
+def test_numpy_and_scipy_pools_load_with_one_thread() -> None:
+    """The variable works on the installed libraries: set before numpy's import, every
+    OpenBLAS pool (numpy's and scipy's own) has one thread; unset, OpenBLAS starts one per
+    CPU (so the test could fail: on a one-CPU machine both are one, and it is skipped)."""
+    if (os.cpu_count() or 1) < 2:
+        pytest.skip("one CPU: OpenBLAS's default is one thread too")
+    code = (
+        "import json, sys\n"
+        "from servoelastic.cli.entry import one_blas_thread_by_default\n"
+        "if sys.argv[1] == 'set': one_blas_thread_by_default()\n"
+        "import numpy, scipy.linalg\n"
+        "from threadpoolctl import threadpool_info\n"
+        "print(json.dumps([p['num_threads'] for p in threadpool_info()"
+        " if p['internal_api'] == 'openblas']))\n"
+    )
+    env = {k: v for k, v in os.environ.items() if k not in BLAS_THREAD_VARIABLES}
+
+    def pools(mode: str) -> list[int]:
+        out = subprocess.run(
+            [sys.executable, "-c", code, mode], env=env, capture_output=True, text=True, check=True
+        )
+        return list(json.loads(out.stdout))
+
+    one, default = pools("set"), pools("unset")
+    if not default:
+        pytest.skip("no OpenBLAS in this numpy/scipy build")
+    assert len(one) >= 1 and set(one) == {1}
+    assert max(default) > 1
