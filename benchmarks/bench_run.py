@@ -12,10 +12,7 @@ Prints (no assertions, not a test):
 - the CPU time of a fixed reference workload measured in the same run: ``np.linalg.eigvals``
   on a seeded random (20 000, 18, 18) stack with BLAS limited to one thread;
 - their ratio, the machine-independent figure: on a loaded or slower machine both grow
-  together, so the ratio moves much less than either time;
-- where ``PYTHONDONTWRITEBYTECODE`` is set (as on the project's CI machines, so every run
-  compiles the package from source), also the run with its bytecode cached, for the
-  reader (:func:`cached`; the goal's figure is the run above).
+  together, so the ratio moves much less than either time.
 
 With ``--spin`` (on by default; ``--no-spin`` skips it) also ``run --no-plots --set
 flight.roll_rate=20`` (a spinning vehicle: the coupled pitch-yaw channel) against the plain
@@ -81,29 +78,22 @@ def reap_orphans() -> None:
             return
 
 
-def child_cpu(args: list[str], pycache: str | None = None) -> tuple[float, float]:
+def child_cpu(args: list[str]) -> tuple[float, float]:
     """CPU time (s, user + system, whole process tree) and wall time (s) of
-    ``python -m servoelastic ARGS`` as a child process (``pycache``: see
-    :func:`child_usage`)."""
-    cpu, wall, _ = child_usage(args, pycache=pycache)
+    ``python -m servoelastic ARGS`` as a child process."""
+    cpu, wall, _ = child_usage(args)
     return cpu, wall
 
 
 def child_usage(
-    args: list[str],
-    blas_threads: int | None = None,
-    module: str = "servoelastic",
-    pycache: str | None = None,
+    args: list[str], blas_threads: int | None = None, module: str = "servoelastic"
 ) -> tuple[float, float, int]:
     """:func:`child_cpu` and the voluntary context switches of the process tree (each a
     wait: for I/O, a lock, a child; preemption by other work is involuntary).
 
     ``blas_threads`` sets ``OPENBLAS_NUM_THREADS`` for the child; ``None`` leaves every
     BLAS thread variable unset (the command's own default). ``module`` is run with
-    ``python -m``, or, when it has a space, as ``python -c``'s code. ``pycache``: a folder
-    where the child reads and writes its bytecode (``PYTHONPYCACHEPREFIX``, with
-    ``PYTHONDONTWRITEBYTECODE`` unset), as an installed package or a second run on a
-    machine without that variable has it."""
+    ``python -m``, or, when it has a space, as ``python -c``'s code."""
     from servoelastic.cli.entry import BLAS_THREAD_VARIABLES
 
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
@@ -111,9 +101,6 @@ def child_usage(
     env = {k: v for k, v in os.environ.items() if k not in BLAS_THREAD_VARIABLES}
     if blas_threads is not None:
         env["OPENBLAS_NUM_THREADS"] = str(blas_threads)
-    if pycache is not None:
-        env.pop("PYTHONDONTWRITEBYTECODE", None)
-        env["PYTHONPYCACHEPREFIX"] = pycache
     src = str(Path(__file__).resolve().parents[1] / "src")
     env["PYTHONPATH"] = src + os.pathsep + env.get("PYTHONPATH", "")
     command = ["-c", module] if " " in module else ["-m", module, *args]
@@ -182,32 +169,11 @@ def main() -> None:
             f"servoelastic {name}: {best:.2f} s CPU (process tree), ratio to reference "
             f"{best / ref:.2f}; wall {fastest:.2f} s"
         )
-    if os.environ.get("PYTHONDONTWRITEBYTECODE"):
-        cached(repeats, ref)
     emit("run_cpu_ratio", cpus["run"] / ref, "x reference", 3.0, "run with figures, CPU")
     if "run --no-plots" in cpus:
         emit("run_no_plots_cpu_ratio", cpus["run --no-plots"] / ref, "x reference", None)
     if parsed.spin and "run --no-plots" in cpus:
         spin(repeats)
-
-
-def cached(repeats: int, ref: float) -> None:
-    """``run`` with the bytecode of every module cached (:func:`child_usage`'s ``pycache``;
-    one run first writes it), printed beside the figures above, which on a machine with
-    ``PYTHONDONTWRITEBYTECODE`` set include compiling the package's sources on every run.
-    For the reader only: the goal's figure stays the run as this machine runs it."""
-    with tempfile.TemporaryDirectory() as pycache:
-        with tempfile.TemporaryDirectory() as tmp:
-            child_cpu(["run", "--out", str(Path(tmp) / "out")], pycache)
-        best = np.inf
-        for _ in range(repeats):
-            with tempfile.TemporaryDirectory() as tmp:
-                best = min(best, child_cpu(["run", "--out", str(Path(tmp) / "out")], pycache)[0])
-    print(
-        f"servoelastic run, bytecode cached (not compiled from source on each run, as "
-        f"PYTHONDONTWRITEBYTECODE makes it here): {best:.2f} s CPU, ratio to reference "
-        f"{best / ref:.2f}"
-    )
 
 
 #: Pairs of :func:`blas`, at least.
