@@ -47,6 +47,11 @@ from bench_result import emit
 
 REFERENCE_STACK = (20_000, 18, 18)
 
+#: The BLAS thread-count variables a child runs without (those of
+#: ``servoelastic.cli.entry.BLAS_THREAD_VARIABLES``, written out so that this script does
+#: not import the package it measures).
+BLAS_VARIABLES = ("OPENBLAS_NUM_THREADS", "GOTO_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")
+
 
 def reference_cpu() -> float:
     """CPU time (s) of the fixed reference workload, BLAS on one thread."""
@@ -94,11 +99,9 @@ def child_usage(
     ``blas_threads`` sets ``OPENBLAS_NUM_THREADS`` for the child; ``None`` leaves every
     BLAS thread variable unset (the command's own default). ``module`` is run with
     ``python -m``, or, when it has a space, as ``python -c``'s code."""
-    from servoelastic.cli.entry import BLAS_THREAD_VARIABLES
-
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     start = time.perf_counter()
-    env = {k: v for k, v in os.environ.items() if k not in BLAS_THREAD_VARIABLES}
+    env = {k: v for k, v in os.environ.items() if k not in BLAS_VARIABLES}
     if blas_threads is not None:
         env["OPENBLAS_NUM_THREADS"] = str(blas_threads)
     src = str(Path(__file__).resolve().parents[1] / "src")

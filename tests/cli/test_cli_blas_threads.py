@@ -78,3 +78,16 @@ def test_numpy_and_scipy_pools_load_with_one_thread() -> None:
         pytest.skip("no OpenBLAS in this numpy/scipy build")
     assert len(one) >= 1 and set(one) == {1}
     assert max(default) > 1
+
+
+def test_bench_run_unsets_the_same_variables() -> None:
+    """``benchmarks/bench_run.py`` writes the names out (it does not import the package it
+    measures); they must stay the command's."""
+    from pathlib import Path
+
+    sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "benchmarks"))
+    try:
+        import bench_run
+    finally:
+        sys.path.pop(0)
+    assert bench_run.BLAS_VARIABLES == BLAS_THREAD_VARIABLES

@@ -30,10 +30,10 @@ def one_blas_thread_by_default(environ: MutableMapping[str, str] = os.environ) -
     (:mod:`servoelastic.stability.blas`, ``threadpoolctl``): its problems are many small
     dense ones, and on two cores a second BLAS thread made eigenvalue work several times
     slower (docs/performance.md). But numpy and scipy each load their own OpenBLAS, whose
-    pool starts its threads at import and lets them spin: about 0.1 s of CPU in a run's
-    process that buys nothing (``benchmarks/bench_run.py --blas``). Read only when the
-    libraries load, so it must be set before numpy is imported; the figure and study
-    worker processes inherit it.
+    pool starts its threads at import and lets them spin: about 0.2 s of CPU at import and
+    0.2-0.35 s over a bundled ``run --no-plots`` that buy nothing (``python
+    benchmarks/bench_run.py --blas``). OpenBLAS reads it only when it loads, so it is set
+    before numpy is imported; the figure and study worker processes inherit it.
 
     Parameters
     ----------
