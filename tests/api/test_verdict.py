@@ -120,6 +120,15 @@ def test_an_envelope_onset_below_the_required_ratio_fails(baseline) -> None:
     assert any(
         r.startswith("envelope: flutter onset of bending-1 at Mach 3") for r in judged.reasons
     )
+    assert not any("did not converge" in r for r in judged.reasons)
+    # an unconverged fixed point is judged where it stopped, and said to be near
+    stopped = replace(envelope.points[0], channels={"pitch": (replace(low, converged=False),)})
+    near = verdict(replace(run, envelope=replace(envelope, points=(stopped,))))["pitch"]
+    assert any(
+        r.startswith("envelope: flutter onset of bending-1 at Mach 3, near ")
+        and r.endswith("; its fixed point did not converge")
+        for r in near.reasons
+    ), near.reasons
     clean = verdict(replace(run, envelope=replace(envelope, points=envelope.points[1:])))["pitch"]
     assert clean.envelope_flutter == high
     assert not any(r.startswith("envelope:") for r in clean.reasons)

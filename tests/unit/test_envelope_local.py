@@ -173,8 +173,9 @@ def test_local_fixed_points_on_one_crossing_end_on_sweeps(overrides, mach, monke
     """The spinning coupled channel where, on the real pencil, a bending-1 backward
     seed's local iteration goes over to the bending-1 forward onset another seed
     continues (the two local fixed points on one crossing, named differently; the full
-    method names both forward): those end on sweeps (``_shared``) and the crossings equal
-    the full method's. Without that rule the names differ (checked), so the case needs it.
+    method keeps the backward seed unconverged on its own branch, which has no onset at
+    its matched speed): those end on sweeps (``_shared``) and the crossings equal the full
+    method's. Without that rule the names differ (checked), so the case needs it.
 
     By default the half-size form is used where a start is clear of the other form's
     roots (at Mach 5.1 the backward seed's: its Newton iteration stays on its own form's

@@ -32,7 +32,10 @@ The seeds themselves, the crossings of the first fixed-speed model, come from th
 pencils (:func:`exact_seeds`) up to
 :data:`~servoelastic.stability.exact.EXACT_MAX_STATES` deflated states: the crossings a
 sweep reports, without the sweep. They are unnamed; the fixed point's sweep names each,
-and a seed no sweep matched takes the name the first speed's sweep gives it.
+and a seed no sweep matched takes the name the first speed's sweep gives it. Two whose
+fixed points end on one crossing are named so and run again (:func:`_repeated`): one of
+them had taken another branch's crossing, which a named seed never does
+(:func:`~servoelastic.flight.envelope_sweeps.nearest`; docs/envelope.md, point 5).
 
 The sweeps of one channel at one Mach are shared by speed and cut short where that cannot
 change an answer (:mod:`servoelastic.flight.envelope_sweeps`): the fixed points run
@@ -43,7 +46,7 @@ expected crossing.
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import replace
 from typing import TYPE_CHECKING
 
@@ -94,8 +97,8 @@ def matched_crossings(
     """
     sweeps = SpeedSweeps(build, grid)
     exact = exact_seeds(first, grid)
-    seeds = sweeps.crossings(first, grid.size) if exact is None else exact
-    swept: tuple[Instability, ...] | None = None if exact is not None else seeds
+    seeds = list(sweeps.crossings(first, grid.size) if exact is None else exact)
+    swept: tuple[Instability, ...] | None = None if exact is not None else tuple(seeds)
     # each fixed point's local start, then its sweeps, the longest first: a shorter sweep
     # at a speed already swept is read off the longer one (the same numbers)
     locals_ = [local_start(sweeps.model, seed, mach, grid, temperature_offset) for seed in seeds]
@@ -113,6 +116,18 @@ def matched_crossings(
         # a local fixed point on another one's crossing (its Newton iteration went over to
         # a root another seed continues): the sweeps decide, as without the local ones
         swept_here = _shared(found, kept)
+    repeated = _repeated(seeds, found)
+    if repeated:
+        # unnamed seeds (the exact pencils') whose fixed points end on one crossing: one of
+        # them took another branch's crossing at its matched speed. Named as the first
+        # speed's sweep names them (as swept seeds are), each runs again on its own branch,
+        # and one whose branch has no such crossing there stops, unconverged
+        swept = sweeps.crossings(first, grid.size) if swept is None else swept
+        for i in repeated:
+            named = nearest(swept, seeds[i])
+            if named is not None and named.branch:
+                seeds[i] = replace(seeds[i], branch=named.branch)
+                found[i] = _fixed_point(sweeps, seeds[i], starts[i], mach, temperature_offset)
     out = []
     for seed, crossing in zip(seeds, found, strict=True):
         assert crossing is not None
@@ -142,6 +157,26 @@ def _shared(found: list[MatchedCrossing | None], kept: list[bool]) -> list[int]:
                 j != i
                 and b is not None
                 and (a.kind, a.onset) == (b.kind, b.onset)
+                and abs(a.dynamic_pressure - b.dynamic_pressure)
+                <= SAME_RTOL * max(abs(a.dynamic_pressure), abs(b.dynamic_pressure))
+            ):
+                out.append(i)
+                break
+    return out
+
+
+def _repeated(seeds: Sequence[Instability], found: list[MatchedCrossing | None]) -> list[int]:
+    """The unnamed seeds whose fixed points end on the same crossing as another seed's
+    (kind, direction and branch, ``qbar`` within :data:`SAME_RTOL` relative)."""
+    out = []
+    for i, a in enumerate(found):
+        if seeds[i].branch or a is None:
+            continue
+        for j, b in enumerate(found):
+            if (
+                j != i
+                and b is not None
+                and (a.kind, a.onset, a.branch) == (b.kind, b.onset, b.branch)
                 and abs(a.dynamic_pressure - b.dynamic_pressure)
                 <= SAME_RTOL * max(abs(a.dynamic_pressure), abs(b.dynamic_pressure))
             ):
@@ -210,6 +245,11 @@ def _fixed_point(
         history.append((trial, residual))
         trial = crossing.dynamic_pressure
         trial = secant_trial(history, trial, grid)
+    if not converged:
+        # where the iteration stopped depends on its path (the local start's trial, the
+        # last step): reported at the matched point of the crossing it keeps, so that the
+        # row's qbar, altitude and speed are one point of the matched line
+        point = matched_point(mach, crossing.dynamic_pressure, temperature_offset)
     return MatchedCrossing(
         kind=crossing.kind,
         onset=crossing.onset,
@@ -240,7 +280,8 @@ def _crossing_at_speed(
     stop = _stop(grid, previous)
     match = nearest_at_speed(sweeps, model, stop, previous, expected)
     if match is None and stop < grid.size:
-        match = nearest(sweeps.crossings(model, grid.size), previous)
+        crossings, names = sweeps.crossings_and_names(model, grid.size)
+        match = nearest(crossings, previous, names)
     return match
 
 

@@ -16,7 +16,7 @@ and the fixed point ask for the same speed several times where the speed does no
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Collection
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -131,19 +131,48 @@ class SpeedSweeps:
 
     def crossings(self, model: ChannelModel, stop: int) -> tuple[Instability, ...]:
         """The crossings of ``model`` (at its speed) over the first ``stop`` grid points."""
+        return self.crossings_and_names(model, stop)[0]
+
+    def crossings_and_names(
+        self, model: ChannelModel, stop: int
+    ) -> tuple[tuple[Instability, ...], frozenset[str]]:
+        """:meth:`crossings`, and the names of the sweep's branches (:func:`branch_names`)."""
         from servoelastic.stability.crossings import find_instabilities
 
-        return find_instabilities(model, self.sweep(model, stop))
+        sweep = self.sweep(model, stop)
+        return find_instabilities(model, sweep), branch_names(sweep)
 
 
-def nearest(candidates: tuple[Instability, ...], previous: Instability) -> Instability | None:
+def branch_names(sweep: RootSweep) -> frozenset[str]:
+    """The names of a sweep's branches, a pair's two members under one name
+    (:func:`~servoelastic.stability.names.mode_name`): the names its crossings carry."""
+    from servoelastic.stability.names import mode_name
+
+    return frozenset(mode_name(label) for label in sweep.branch_labels)
+
+
+def nearest(
+    candidates: tuple[Instability, ...],
+    previous: Instability,
+    names: Collection[str] = frozenset(),
+) -> Instability | None:
     """The crossing of ``candidates`` that continues ``previous``: of its kind and direction,
     of its branch if any is, nearest its dynamic pressure (Pa); ``None`` if none is of its
-    kind and direction."""
+    kind and direction.
+
+    ``names``: the branch names of the sweep the candidates come from
+    (:func:`branch_names`). Where one of them is ``previous``'s branch and none of the
+    candidates is of it, that branch has no such crossing in the range at this speed: the
+    crossing left the range (``None``), and the nearest crossing of another branch is not
+    taken for it (it would report that branch's crossing twice, under another seed). A
+    crossing of another branch is taken only where no branch bears ``previous``'s name
+    (an unnamed seed, or names that changed with the speed)."""
     same = [c for c in candidates if c.kind == previous.kind and c.onset == previous.onset]
-    labelled = [c for c in same if c.branch == previous.branch] or same
+    labelled = [c for c in same if c.branch == previous.branch]
+    if not labelled and previous.branch and previous.branch in names:
+        return None
     return min(
-        labelled,
+        labelled or same,
         key=lambda c: abs(c.dynamic_pressure - previous.dynamic_pressure),
         default=None,
     )
@@ -189,10 +218,11 @@ def nearest_at_speed(
             from servoelastic.stability.crossings import find_instabilities
 
             sweep = sweeps.sweep(model, short)
-            match = nearest(find_instabilities(model, sweep), previous)
+            match = nearest(find_instabilities(model, sweep), previous, branch_names(sweep))
             if match is not None and _settled(model, sweep, previous, match):
                 return match
-    return nearest(sweeps.crossings(model, stop), previous)
+    crossings, names = sweeps.crossings_and_names(model, stop)
+    return nearest(crossings, previous, names)
 
 
 def _settled(
@@ -207,7 +237,6 @@ def _settled(
     prefers ``previous``'s branch only where this one does (``match`` is of it, or no
     branch of the sweep has its name)."""
     from servoelastic.stability.structural import deflate_structural
-    from servoelastic.stability.sweep import mode_name
 
     q = sweep.dynamic_pressure
     q0 = previous.dynamic_pressure
@@ -218,8 +247,7 @@ def _settled(
     moving = ~sweep.structural
     if not np.all(np.abs(sweep.roots[-1, moving].real) > sweep.zero_tolerance[-1]):
         return False
-    names = {mode_name(label) for label in sweep.branch_labels}
-    return match.branch == previous.branch or previous.branch not in names
+    return match.branch == previous.branch or previous.branch not in branch_names(sweep)
 
 
 def _same(a: ChannelModel, b: ChannelModel) -> bool:
@@ -239,6 +267,7 @@ __all__ = [
     "SHORT_MARGIN",
     "SHORT_REACH",
     "SpeedSweeps",
+    "branch_names",
     "nearest",
     "nearest_at_speed",
     "prefix_sweep",

@@ -298,11 +298,15 @@ def channel_verdict(
                     if crossing.point.below_sea_level or crossing.point.altitude is None
                     else f"at {crossing.point.altitude / 1e3:.3g} km"
                 )
+                # an unconverged fixed point (docs/envelope.md) is judged where it stopped,
+                # and said to be near, not exact
+                near = "" if crossing.converged else "near "
+                unconverged = "" if crossing.converged else "; its fixed point did not converge"
                 reasons.append(
                     f"envelope: {kind} onset of {crossing.branch} at Mach {mach:.3g}, "
-                    f"{crossing.dynamic_pressure / 1e3:.4g} kPa ({where}) = "
+                    f"{near}{crossing.dynamic_pressure / 1e3:.4g} kPa ({where}) = "
                     f"{crossing.dynamic_pressure / limit:.3g} x limit, at or below the "
-                    f"required {factor:.4g} x limit ({required / 1e3:.4g} kPa)"
+                    f"required {factor:.4g} x limit ({required / 1e3:.4g} kPa){unconverged}"
                 )
         start = sweep.unstable_at_start
         if start:
