@@ -105,3 +105,43 @@ def test_not_analysed_is_not_judged(tail) -> None:
     judged = fin_set_verdict(still, requirements(8e4))
     assert judged.passed is None and judged.reasons == ()
     assert judged.notes and "not analysed" in judged.notes[0]
+
+
+def test_an_unconverged_envelope_onset_is_judged_and_said_near(tail) -> None:
+    """A fin set's lowest envelope onset whose fixed point did not converge is judged where
+    it stopped, and the reason says so; a converged one reads as exact."""
+    from servoelastic.flight.envelope import Envelope, EnvelopeMach, MatchedCrossing, MatchedPoint
+
+    onset = MatchedCrossing(
+        kind="flutter",
+        onset=True,
+        dynamic_pressure=2e4,
+        frequency_hz=90.0,
+        branch="tail-bending-1",
+        point=MatchedPoint(altitude=2e4, speed=700.0, below_sea_level=False, above_model_top=False),
+        iterations=1,
+        converged=False,
+    )
+
+    def reasons(crossing: MatchedCrossing) -> tuple[str, ...]:
+        point = EnvelopeMach(
+            mach=2.4,
+            aero=None,  # type: ignore[arg-type]  # not read by the verdict
+            dynamic_pressure=np.array([0.0, 1e5]),
+            channels={},
+            fins={"tail": (crossing,)},
+        )
+        low = requirements(1e5)
+        return tuple(
+            r
+            for r in fin_set_verdict(tail, low, None, Envelope(points=(point,))).reasons
+            if "envelope" in r
+        )
+
+    (stopped,) = reasons(onset)
+    assert stopped.startswith(
+        "fin set 'tail': envelope flutter of tail-bending-1 at Mach 2.4, near 20 kPa"
+    )
+    assert stopped.endswith("; its fixed point did not converge")
+    (exact,) = reasons(replace(onset, converged=True))
+    assert ", 20 kPa" in exact and "near" not in exact and "converge" not in exact

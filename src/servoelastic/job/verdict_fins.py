@@ -217,9 +217,12 @@ def _reasons(
         found = lowest.get(kind)
         if found is not None and found[1].dynamic_pressure <= required:
             mach, crossing = found
+            # as a channel's (job.verdict): an unconverged fixed point judged where it stopped
+            near = "" if crossing.converged else "near "
+            unconverged = "" if crossing.converged else "; its fixed point did not converge"
             reasons.append(
                 f"{label}: envelope {kind} of {crossing.branch} at Mach {mach:.3g}, "
-                f"{_kpa(crossing.dynamic_pressure)}, at or below {against}"
+                f"{near}{_kpa(crossing.dynamic_pressure)}, at or below {against}{unconverged}"
             )
     return reasons
 
