@@ -63,6 +63,12 @@ def test_spinning_example_at_mach_2_4_reports_each_crossing_once() -> None:
     onsets = [c for c in found if c.onset and c.branch == "bending-1 forward"]
     assert len(onsets) == 1 and not onsets[0].converged
     assert np.isclose(onsets[0].dynamic_pressure, 21685.0, rtol=1e-3)
+    # at the speed matched to it the branch is stable over the whole grid: no onset to find
+    from servoelastic.stability.sweep import sweep_roots
+
+    sweep = sweep_roots(build(onsets[0].point.speed), grid, half_size=True)
+    whirl = [j for j, label in enumerate(sweep.branch_labels) if "bending-1 forward" in label]
+    assert whirl and np.all(sweep.roots[:, whirl].real < 0.0)
     nutation = [c for c in found if c.onset and c.branch == "nutation"]
     assert len(nutation) == 1 and nutation[0].converged
 
