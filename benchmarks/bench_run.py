@@ -198,11 +198,10 @@ def blas(pairs: int) -> None:
     for _ in range(pairs):
         imports[0].append(child_usage([], threads, code)[0])
         imports[1].append(child_usage([], 1, code)[0])
-        with tempfile.TemporaryDirectory() as tmp:
-            out = ["run", "--no-plots", "--out", str(Path(tmp) / "out")]
-            runs[0].append(child_usage(out, threads)[0])
-        with tempfile.TemporaryDirectory() as tmp:
-            runs[1].append(child_usage(["run", "--no-plots", "--out", str(Path(tmp) / "out")])[0])
+        for many_or_one, count in ((runs[0], threads), (runs[1], None)):
+            with tempfile.TemporaryDirectory() as tmp:
+                out = ["run", "--no-plots", "--out", str(Path(tmp) / "out")]
+                many_or_one.append(child_usage(out, count)[0])
     for what, (many, one) in (("import numpy, scipy.linalg", imports), ("run --no-plots", runs)):
         print(
             f"{what}: {threads} BLAS threads {np.median(many):.3f} s CPU, one "

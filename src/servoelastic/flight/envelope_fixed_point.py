@@ -116,27 +116,30 @@ def matched_crossings(
         # a local fixed point on another one's crossing (its Newton iteration went over to
         # a root another seed continues): the sweeps decide, as without the local ones
         swept_here = _shared(found, kept)
-    repeated = _repeated(seeds, found)
-    if repeated:
+
+    def first_name(seed: Instability) -> str:
+        # the name the first speed's sweep gives a seed (its crossing there), as when the
+        # seeds are that sweep's; the sweep solved once, where a name is asked for
+        nonlocal swept
+        swept = sweeps.crossings(first, grid.size) if swept is None else swept
+        named = nearest(swept, seed)
+        return "" if named is None else named.branch
+
+    for i in _repeated(seeds, found):
         # unnamed seeds (the exact pencils') whose fixed points end on one crossing: one of
         # them took another branch's crossing at its matched speed. Named as the first
         # speed's sweep names them (as swept seeds are), each runs again on its own branch,
         # and one whose branch has no such crossing there stops, unconverged
-        swept = sweeps.crossings(first, grid.size) if swept is None else swept
-        for i in repeated:
-            named = nearest(swept, seeds[i])
-            if named is not None and named.branch:
-                seeds[i] = replace(seeds[i], branch=named.branch)
-                found[i] = _fixed_point(sweeps, seeds[i], starts[i], mach, temperature_offset)
+        name = first_name(seeds[i])
+        if name:
+            seeds[i] = replace(seeds[i], branch=name)
+            found[i] = _fixed_point(sweeps, seeds[i], starts[i], mach, temperature_offset)
     out = []
     for seed, crossing in zip(seeds, found, strict=True):
         assert crossing is not None
         if not crossing.branch:
-            # no sweep matched it (the fixed point left the range at once): the name a
-            # sweep at the first speed gives it, as when the seeds were that sweep's
-            swept = sweeps.crossings(first, grid.size) if swept is None else swept
-            named = nearest(swept, seed)
-            crossing = replace(crossing, branch="" if named is None else named.branch)
+            # no sweep matched it (the fixed point left the range at once)
+            crossing = replace(crossing, branch=first_name(seed))
         out.append(crossing)
     return tuple(sorted(out, key=lambda c: (c.dynamic_pressure, c.branch)))
 
@@ -148,41 +151,34 @@ SAME_RTOL = 1e-8
 def _shared(found: list[MatchedCrossing | None], kept: list[bool]) -> list[int]:
     """The local fixed points (``kept``) on the same crossing as another of ``found``: of
     its kind and direction, ``qbar`` within :data:`SAME_RTOL` relative."""
-    out = []
-    for i, a in enumerate(found):
-        if not kept[i] or a is None:
-            continue
-        for j, b in enumerate(found):
-            if (
-                j != i
-                and b is not None
-                and (a.kind, a.onset) == (b.kind, b.onset)
-                and abs(a.dynamic_pressure - b.dynamic_pressure)
-                <= SAME_RTOL * max(abs(a.dynamic_pressure), abs(b.dynamic_pressure))
-            ):
-                out.append(i)
-                break
-    return out
+    return [i for i in range(len(found)) if kept[i] and _on_another(found, i, by_branch=False)]
 
 
 def _repeated(seeds: Sequence[Instability], found: list[MatchedCrossing | None]) -> list[int]:
     """The unnamed seeds whose fixed points end on the same crossing as another seed's
     (kind, direction and branch, ``qbar`` within :data:`SAME_RTOL` relative)."""
-    out = []
-    for i, a in enumerate(found):
-        if seeds[i].branch or a is None:
-            continue
-        for j, b in enumerate(found):
-            if (
-                j != i
-                and b is not None
-                and (a.kind, a.onset, a.branch) == (b.kind, b.onset, b.branch)
-                and abs(a.dynamic_pressure - b.dynamic_pressure)
-                <= SAME_RTOL * max(abs(a.dynamic_pressure), abs(b.dynamic_pressure))
-            ):
-                out.append(i)
-                break
-    return out
+    return [
+        i
+        for i, seed in enumerate(seeds)
+        if not seed.branch and _on_another(found, i, by_branch=True)
+    ]
+
+
+def _on_another(found: list[MatchedCrossing | None], i: int, *, by_branch: bool) -> bool:
+    """``found[i]`` is the crossing of another of ``found``: of its kind and direction (and
+    branch, ``by_branch``), ``qbar`` within :data:`SAME_RTOL` relative."""
+    a = found[i]
+    if a is None:
+        return False
+    return any(
+        j != i
+        and b is not None
+        and (a.kind, a.onset) == (b.kind, b.onset)
+        and (not by_branch or a.branch == b.branch)
+        and abs(a.dynamic_pressure - b.dynamic_pressure)
+        <= SAME_RTOL * max(abs(a.dynamic_pressure), abs(b.dynamic_pressure))
+        for j, b in enumerate(found)
+    )
 
 
 def exact_seeds(model: ChannelModel, grid: FloatArray) -> tuple[Instability, ...] | None:

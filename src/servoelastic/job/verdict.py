@@ -48,7 +48,7 @@ import numpy as np
 from servoelastic.flight.envelope import Envelope, MatchedCrossing
 from servoelastic.flight.trajectory_result import TrajectoryResult
 from servoelastic.job.pipeline import ChannelRun, RunResult
-from servoelastic.job.verdict_fins import FinSetVerdict, fin_set_verdict
+from servoelastic.job.verdict_fins import FinSetVerdict, fin_set_verdict, stopped_words
 from servoelastic.job.verdict_loads import LoadsVerdict, loads_verdict
 from servoelastic.job.verdict_trajectory import (
     TrajectoryChannelVerdict,
@@ -298,10 +298,7 @@ def channel_verdict(
                     if crossing.point.below_sea_level or crossing.point.altitude is None
                     else f"at {crossing.point.altitude / 1e3:.3g} km"
                 )
-                # an unconverged fixed point (docs/envelope.md) is judged where it stopped,
-                # and said to be near, not exact
-                near = "" if crossing.converged else "near "
-                unconverged = "" if crossing.converged else "; its fixed point did not converge"
+                near, unconverged = stopped_words(crossing)
                 reasons.append(
                     f"envelope: {kind} onset of {crossing.branch} at Mach {mach:.3g}, "
                     f"{near}{crossing.dynamic_pressure / 1e3:.4g} kPa ({where}) = "

@@ -127,6 +127,16 @@ def _matched(found: tuple[float, MatchedCrossing] | None) -> dict[str, Any] | No
     return None if found is None else {**found[1].to_dict(), "mach": found[0]}
 
 
+def stopped_words(crossing: MatchedCrossing) -> tuple[str, str]:
+    """What a verdict's reason says of an envelope crossing whose fixed point did not
+    converge (judged where it stopped, docs/envelope.md): ``"near "`` before its ``qbar``
+    and ``"; its fixed point did not converge"`` after the reason; empty for a converged
+    one."""
+    if crossing.converged:
+        return "", ""
+    return "near ", "; its fixed point did not converge"
+
+
 def _kpa(value: float) -> str:
     return f"{value / 1e3:.4g} kPa"
 
@@ -217,9 +227,7 @@ def _reasons(
         found = lowest.get(kind)
         if found is not None and found[1].dynamic_pressure <= required:
             mach, crossing = found
-            # as a channel's (job.verdict): an unconverged fixed point judged where it stopped
-            near = "" if crossing.converged else "near "
-            unconverged = "" if crossing.converged else "; its fixed point did not converge"
+            near, unconverged = stopped_words(crossing)
             reasons.append(
                 f"{label}: envelope {kind} of {crossing.branch} at Mach {mach:.3g}, "
                 f"{near}{_kpa(crossing.dynamic_pressure)}, at or below {against}{unconverged}"
@@ -239,4 +247,4 @@ def _envelope_lowest(envelope: Envelope, name: str) -> dict[str, tuple[float, Ma
     return lowest
 
 
-__all__ = ["FinSetVerdict", "fin_set_verdict"]
+__all__ = ["FinSetVerdict", "fin_set_verdict", "stopped_words"]
