@@ -1,16 +1,22 @@
-"""Benchmark: the garbage collector's share of ``servoelastic run``, and what pausing it
-while the command and the case load would save.
+"""Benchmark: the garbage collector's share of ``servoelastic run``: as the command sets
+the collector, with Python's thresholds, and with it paused while the command and the case
+load.
 
-Prints (no assertions, not a test), for ``--repeats`` alternating pairs of child processes
-running ``servoelastic run --quiet`` on the bundled example:
+Prints (no assertions, not a test), for ``--repeats`` rounds of child processes running
+``servoelastic run --quiet`` on the bundled example (the modes in turn, their order
+rotated each round):
 
-- ``as it is``: the collections made (``gc.callbacks``), their CPU time and the process's;
-- ``paused``: the same with the automatic collections off while the ``run`` command's
-  module is imported and the case is loaded, and everything alive then frozen
+- ``command``: the collections made (``gc.callbacks``; full ones apart), their CPU time and
+  the process's, with the thresholds the command sets
+  (:func:`servoelastic.cli.entry.fewer_full_collections`);
+- ``default``: the same with Python's thresholds (that call made a no-op);
+- ``paused``: Python's thresholds, the automatic collections off while the ``run``
+  command's module is imported and the case is loaded, and everything alive then frozen
   (``gc.freeze``) before the pipeline starts, the collector back on (the experiment of
   docs/performance.md, "Sixth pass"; not what ``servoelastic run`` does).
 
-Run: ``python benchmarks/bench_gc.py [--repeats N]``.
+Run: ``python benchmarks/bench_gc.py [--repeats N] [--plain]`` (``--plain``: the command's
+and Python's thresholds only).
 """
 
 from __future__ import annotations
@@ -24,16 +30,25 @@ import tempfile
 
 CHILD = """
 import gc, json, runpy, sys, time
-made, spent, start = [0], [0.0], [0.0]
+made, full, spent, start = [0], [0], [0.0], [0.0]
 
 def timed(phase, info):
     if phase == "start":
         start[0] = time.process_time()
     else:
         made[0] += 1
+        full[0] += info["generation"] == 2
         spent[0] += time.process_time() - start[0]
 
 gc.callbacks.append(timed)
+if sys.argv[1] in ("default", "paused"):
+    try:
+        import servoelastic.cli.entry as entry
+    except ImportError:  # an older tree
+        pass
+    else:
+        if hasattr(entry, "fewer_full_collections"):
+            entry.fewer_full_collections = lambda: False
 if sys.argv[1] == "paused":
     gc.disable()
     import servoelastic.job.pipeline as pipeline
@@ -51,12 +66,13 @@ try:
     runpy.run_module("servoelastic", run_name="__main__")
 except SystemExit:
     pass
-print(json.dumps([made[0], spent[0], time.process_time()]), file=sys.stderr)
+print(json.dumps([made[0], full[0], spent[0], time.process_time()]), file=sys.stderr)
 """
 
 
-def sample(mode: str) -> tuple[int, float, float]:
-    """Collections, their CPU (s) and the process's CPU (s) of one run in ``mode``."""
+def sample(mode: str) -> tuple[int, int, float, float]:
+    """Collections, the full ones, their CPU (s) and the process's CPU (s) of one run in
+    ``mode``."""
     with tempfile.TemporaryDirectory() as tmp:
         out = subprocess.run(
             [sys.executable, "-c", CHILD, mode, tmp + "/out"],
@@ -64,25 +80,28 @@ def sample(mode: str) -> tuple[int, float, float]:
             text=True,
             check=True,
         )
-    made, spent, cpu = json.loads(out.stderr.strip().splitlines()[-1])
-    return int(made), float(spent), float(cpu)
+    made, full, spent, cpu = json.loads(out.stderr.strip().splitlines()[-1])
+    return int(made), int(full), float(spent), float(cpu)
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=5)
+    parser.add_argument("--plain", action="store_true", help="no paused mode")
     args = parser.parse_args()
-    runs: dict[str, list[tuple[int, float, float]]] = {"as it is": [], "paused": []}
+    modes = ["command", "default"] if args.plain else ["command", "default", "paused"]
+    runs: dict[str, list[tuple[int, int, float, float]]] = {mode: [] for mode in modes}
     for i in range(args.repeats):
-        for mode in ("as it is", "paused") if i % 2 == 0 else ("paused", "as it is"):
-            runs[mode].append(sample("paused" if mode == "paused" else "plain"))
+        for mode in modes[i % len(modes) :] + modes[: i % len(modes)]:
+            runs[mode].append(sample(mode))
     for mode, values in runs.items():
         made = statistics.median(v[0] for v in values)
-        spent = statistics.median(v[1] for v in values)
-        cpu = [v[2] for v in values]
+        full = statistics.median(v[1] for v in values)
+        spent = statistics.median(v[2] for v in values)
+        cpu = [v[3] for v in values]
         print(
-            f"{mode:9s}: {made:.0f} collections, {spent:.3f} s CPU in them (median); "
-            f"the run {statistics.median(cpu):.2f} s CPU median, "
+            f"{mode:8s}: {made:.0f} collections ({full:.0f} full), {spent:.3f} s CPU in them "
+            f"(median); the run {statistics.median(cpu):.2f} s CPU median, "
             f"{' '.join(f'{c:.2f}' for c in cpu)}"
         )
 

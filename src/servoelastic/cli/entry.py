@@ -1,5 +1,5 @@
-"""The console-script entry point: signal handlers first, one BLAS thread, then the
-command table.
+"""The console-script entry point: signal handlers first, one BLAS thread, fewer full
+garbage collections, then the command table.
 
 Kept apart from :mod:`servoelastic.cli.app` so nothing heavy (typer, rich, numpy) is
 imported before the handlers are installed and the BLAS thread count is chosen.
@@ -7,6 +7,7 @@ imported before the handlers are installed and the BLAS thread count is chosen.
 
 from __future__ import annotations
 
+import gc
 import os
 import sys
 from collections.abc import MutableMapping
@@ -52,10 +53,45 @@ def one_blas_thread_by_default(environ: MutableMapping[str, str] = os.environ) -
     return True
 
 
+#: Generation-1 collections between two automatic full collections in the command's
+#: process (Python's default is 10; see :func:`fewer_full_collections`).
+FULL_COLLECTION_EVERY = 100
+
+
+def fewer_full_collections() -> bool:
+    """Make the collector's automatic full collections ten times rarer, for this process.
+
+    A command imports numpy, scipy, the case schema and matplotlib: over a hundred
+    thousand objects that stay alive until it exits (about 113,000 before the bundled
+    run's figures). Every automatic full collection traverses them all and frees almost
+    nothing. With Python's thresholds (a full collection after 10 generation-1
+    collections, once the long-lived objects have grown by a quarter) the bundled
+    ``servoelastic run`` made two, one while the case loaded and one around matplotlib's
+    import, of 0.04-0.05 s each (``python benchmarks/bench_gc.py``: about 0.2 s in all its
+    collections, 0.1 s with this). Young objects are collected as before (generations 0
+    and 1 keep their thresholds), the figures still collect after each one
+    (:mod:`servoelastic.plot.render`), and a long study still makes a full collection
+    every :data:`FULL_COLLECTION_EVERY` generation-1 collections. ``import servoelastic``
+    in a user's own Python changes nothing.
+
+    Returns
+    -------
+    bool
+        True where it raised the threshold, False where it was already at least
+        :data:`FULL_COLLECTION_EVERY` (or automatic collection is off: threshold 0).
+    """
+    young, middle, full = gc.get_threshold()
+    if young == 0 or full >= FULL_COLLECTION_EVERY:
+        return False
+    gc.set_threshold(young, middle, FULL_COLLECTION_EVERY)
+    return True
+
+
 def main() -> None:
     """Run the ``servoelastic`` command; a SIGINT/SIGTERM at any moment exits 130/143."""
     signals.install()
     one_blas_thread_by_default()
+    fewer_full_collections()
     try:
         from servoelastic.cli.app import run_app
 
@@ -81,4 +117,10 @@ def main() -> None:
         sys.exit(signals.exit_interrupted(signals.Interrupted(signum)))
 
 
-__all__ = ["BLAS_THREAD_VARIABLES", "main", "one_blas_thread_by_default"]
+__all__ = [
+    "BLAS_THREAD_VARIABLES",
+    "FULL_COLLECTION_EVERY",
+    "fewer_full_collections",
+    "main",
+    "one_blas_thread_by_default",
+]
