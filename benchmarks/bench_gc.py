@@ -15,6 +15,10 @@ rotated each round):
   (``gc.freeze``) before the pipeline starts, the collector back on (the experiment of
   docs/performance.md, "Sixth pass"; not what ``servoelastic run`` does).
 
+Each mode's line is followed by where the full collections of its first run ran (the
+innermost function of the package on the stack; those of ``plot.render._render_here`` are
+its own, one after each figure) and their CPU.
+
 Run: ``python benchmarks/bench_gc.py [--repeats N] [--plain]`` (``--plain``: the command's
 and Python's thresholds only).
 """
@@ -30,15 +34,30 @@ import tempfile
 
 CHILD = """
 import gc, json, runpy, sys, time
-made, full, spent, start = [0], [0], [0.0], [0.0]
+made, full, spent, start, where = [0], [0], [0.0], [0.0], []
+
+def caller():
+    # the innermost frame of the package that was running: "module:function"
+    try:
+        frame = sys._getframe(2)
+    except ValueError:  # a collection with no Python caller
+        return "?"
+    while frame is not None:
+        name = frame.f_globals.get("__name__", "")
+        if name.startswith("servoelastic"):
+            return f"{name}:{frame.f_code.co_name}"
+        frame = frame.f_back
+    return "?"
 
 def timed(phase, info):
     if phase == "start":
         start[0] = time.process_time()
     else:
         made[0] += 1
-        full[0] += info["generation"] == 2
         spent[0] += time.process_time() - start[0]
+        if info["generation"] == 2:
+            full[0] += 1
+            where.append([caller(), time.process_time() - start[0]])
 
 gc.callbacks.append(timed)
 if sys.argv[1] in ("default", "paused"):
@@ -66,13 +85,19 @@ try:
     runpy.run_module("servoelastic", run_name="__main__")
 except SystemExit:
     pass
-print(json.dumps([made[0], full[0], spent[0], time.process_time()]), file=sys.stderr)
+gc.callbacks.remove(timed)
+alive = len(gc.get_objects())
+print(json.dumps([made[0], full[0], spent[0], time.process_time(), where, alive]), file=sys.stderr)
 """
 
 
-def sample(mode: str) -> tuple[int, int, float, float]:
+Sample = tuple[int, int, float, float, list[list[object]], int]
+
+
+def sample(mode: str) -> Sample:
     """Collections, the full ones, their CPU (s) and the process's CPU (s) of one run in
-    ``mode``."""
+    ``mode``; where each full collection ran (the innermost function of the package on the
+    stack, and its CPU, s), and the objects the collector tracks at the end."""
     with tempfile.TemporaryDirectory() as tmp:
         out = subprocess.run(
             [sys.executable, "-c", CHILD, mode, tmp + "/out"],
@@ -80,8 +105,8 @@ def sample(mode: str) -> tuple[int, int, float, float]:
             text=True,
             check=True,
         )
-    made, full, spent, cpu = json.loads(out.stderr.strip().splitlines()[-1])
-    return int(made), int(full), float(spent), float(cpu)
+    made, full, spent, cpu, where, alive = json.loads(out.stderr.strip().splitlines()[-1])
+    return int(made), int(full), float(spent), float(cpu), where, int(alive)
 
 
 def main() -> None:
@@ -90,7 +115,7 @@ def main() -> None:
     parser.add_argument("--plain", action="store_true", help="no paused mode")
     args = parser.parse_args()
     modes = ["command", "default"] if args.plain else ["command", "default", "paused"]
-    runs: dict[str, list[tuple[int, int, float, float]]] = {mode: [] for mode in modes}
+    runs: dict[str, list[Sample]] = {mode: [] for mode in modes}
     for i in range(args.repeats):
         for mode in modes[i % len(modes) :] + modes[: i % len(modes)]:
             runs[mode].append(sample(mode))
@@ -102,7 +127,16 @@ def main() -> None:
         print(
             f"{mode:8s}: {made:.0f} collections ({full:.0f} full), {spent:.3f} s CPU in them "
             f"(median); the run {statistics.median(cpu):.2f} s CPU median, "
-            f"{' '.join(f'{c:.2f}' for c in cpu)}"
+            f"{' '.join(f'{c:.2f}' for c in cpu)}; {values[0][5]} objects tracked at the end"
+        )
+        by_caller: dict[str, list[float]] = {}
+        for name, cpu_in in values[0][4]:  # in the order they ran
+            by_caller.setdefault(str(name), []).append(float(cpu_in))  # type: ignore[arg-type]
+        print(
+            f"  full collections of its first run: {len(values[0][4])}; "
+            + "; ".join(
+                f"{name} {len(times)} ({sum(times):.3f} s)" for name, times in by_caller.items()
+            )
         )
 
 

@@ -144,9 +144,21 @@ def main() -> None:
         help="only the BLAS threads' figure: numpy's and scipy's import and `run --no-plots` "
         "with OPENBLAS_NUM_THREADS at the CPU count against the command's default (one)",
     )
+    parser.add_argument(
+        "--bracketed",
+        type=int,
+        default=0,
+        metavar="N",
+        help="only N rounds of the reference, the run with figures and the reference again: "
+        "each run's ratio to the mean of the two references around it (the spread of the "
+        "ratio when the machine's speed drifts; not the goal's figure)",
+    )
     parsed = parser.parse_args()
     if parsed.blas:
         blas(max(parsed.repeats, BLAS_PAIRS))
+        return
+    if parsed.bracketed:
+        bracketed(parsed.bracketed)
         return
     repeats = parsed.repeats
     variants = [("run", [])]
@@ -177,6 +189,30 @@ def main() -> None:
         emit("run_no_plots_cpu_ratio", cpus["run --no-plots"] / ref, "x reference", None)
     if parsed.spin and "run --no-plots" in cpus:
         spin(repeats)
+
+
+def bracketed(rounds: int) -> None:
+    """The run with figures between two references, ``rounds`` times: each round's
+    references (s CPU), the run's CPU (s) and its ratio to their mean, then the ratios'
+    median and range. The goal's figure (``run_cpu_ratio``) stays the fastest run over
+    the fastest reference; this shows how far one reading can move on this machine."""
+    print(f"load average: {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
+    ratios = []
+    for i in range(rounds):
+        before = reference_cpu()
+        with tempfile.TemporaryDirectory() as tmp:
+            cpu, _ = child_cpu(["run", "--out", str(Path(tmp) / "out")])
+        after = reference_cpu()
+        ratios.append(cpu / (0.5 * (before + after)))
+        print(
+            f"round {i + 1}: reference {before:.2f} s, run {cpu:.2f} s, reference {after:.2f} s;"
+            f" ratio {ratios[-1]:.2f}"
+        )
+    print(
+        f"run with figures over the references around it: median {np.median(ratios):.2f} x, "
+        f"{min(ratios):.2f} to {max(ratios):.2f} x over {rounds} rounds; load average "
+        f"{os.getloadavg()[0]:.2f}"
+    )
 
 
 #: Pairs of :func:`blas`, at least.

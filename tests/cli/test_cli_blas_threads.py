@@ -42,8 +42,9 @@ def test_main_sets_it_before_the_command_table_is_imported(
     import servoelastic.cli.app as app
 
     monkeypatch.setattr(app, "run_app", run_app)
-    # the test process keeps its own signal handlers
+    # the test process keeps its own signal handlers and collector thresholds
     monkeypatch.setattr(entry.signals, "install", lambda: None)
+    monkeypatch.setattr(entry, "fewer_full_collections", lambda: False)
     monkeypatch.setattr(entry.signals, "ignore", lambda: None)
     with pytest.raises(SystemExit):
         entry.main()

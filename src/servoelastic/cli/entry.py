@@ -62,17 +62,17 @@ def fewer_full_collections() -> bool:
     """Make the collector's automatic full collections ten times rarer, for this process.
 
     A command imports numpy, scipy, the case schema and matplotlib: over a hundred
-    thousand objects that stay alive until it exits (about 113,000 before the bundled
-    run's figures). Every automatic full collection traverses them all and frees almost
+    thousand objects that stay alive until it exits (about 114,000 tracked at the end of
+    the bundled run). Every automatic full collection traverses them all and frees almost
     nothing. With Python's thresholds (a full collection after 10 generation-1
     collections, once the long-lived objects have grown by a quarter) the bundled
-    ``servoelastic run`` made two, one while the case loaded and one around matplotlib's
-    import, of 0.04-0.05 s each (``python benchmarks/bench_gc.py``: about 0.2 s in all its
-    collections, 0.1 s with this). Young objects are collected as before (generations 0
-    and 1 keep their thresholds), the figures still collect after each one
-    (:mod:`servoelastic.plot.render`), and a long study still makes a full collection
-    every :data:`FULL_COLLECTION_EVERY` generation-1 collections. ``import servoelastic``
-    in a user's own Python changes nothing.
+    ``servoelastic run`` made two, one during the package's imports and one during
+    matplotlib's, of 0.03-0.09 s each (two runs of ``python benchmarks/bench_gc.py``: 0.21
+    and 0.27 s in all its collections, 0.11 and 0.14 s with this). Young objects are
+    collected as before (generations 0 and 1 keep their thresholds), the figures still
+    collect after each one (:mod:`servoelastic.plot.render`), and a long study still
+    makes a full collection every :data:`FULL_COLLECTION_EVERY` generation-1 collections.
+    ``import servoelastic`` in a user's own Python changes nothing.
 
     Returns
     -------
