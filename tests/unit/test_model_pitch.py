@@ -207,3 +207,18 @@ def test_positive_gain_is_stabilising_rate_feedback_for_a_tail_surface() -> None
         return float(-pair[0].real / abs(pair[0]))
 
     assert short_period_damping(0.1) > short_period_damping(0.0) > short_period_damping(-0.1)
+
+
+def test_ready_feedback_realisations_are_named_feedback_and_labelled_sensor() -> None:
+    """``close_loop(..., feedback=[...])`` (a realisation of the sensor and compensators
+    given ready, to compare realisations) names its states ``feedback_1..`` and labels them
+    as the sensor's."""
+    modes = uniform_vehicle(1)
+    loop = seed_loop()
+    frame = pitch_airframe(modes, None, FLIGHT.speed, sensor_station=1.0)
+    sensor = realise(loop.sensor)
+    model = close_loop(frame, loop, feedback=[sensor])
+    first, order = frame.A0.shape[0] + realise(loop.actuator).order, sensor.order
+    assert model.state_names[first:] == tuple(f"feedback_{k + 1}" for k in range(order))
+    assert model.state_labels[first:] == ("sensor",) * order
+    assert order >= 1

@@ -88,3 +88,33 @@ def test_roll_rate_feedback_sign() -> None:
         model = build_roll_model(modes, aero, FLIGHT, seed_loop("roll", gain=gain))
         roots = np.linalg.eigvals(model.state_matrix(2e5))
         assert bool(np.any(roots.real > 1e-6)) is unstable
+
+
+def test_restrained_stiffness_is_the_one_the_torsion_rows_use() -> None:
+    """The restrained problem's stiffness (``elastic_stiffness``, exported by ``servoelastic
+    model``) is each torsion mode's ``J W^2``, the stiffness of the airframe's own rows
+    ``gamma_dot' = -W^2 gamma + ...``: ``-J A0[gamma_dot, gamma]``. Exact to rounding."""
+    modes = uniform_vehicle(0, torsion_modes=3)
+    frame = roll_airframe(modes, tail_aero(modes.cg_station), FLIGHT.speed)
+    n = modes.n_torsion
+    J = np.asarray(modes.torsion_generalized_inertia)
+    W = np.asarray(modes.torsion_frequency)
+    np.testing.assert_allclose(frame.elastic_stiffness, np.diag(J * W**2), rtol=1e-14)
+    rows = -J[:, None] * frame.A0[1 + n :, 1 : 1 + n]
+    np.testing.assert_allclose(frame.elastic_stiffness, rows, rtol=1e-12, atol=0.0)
+    assert np.all(np.diag(frame.elastic_stiffness) > 0.0)
+
+
+def test_roll_states_are_named_and_labelled_by_mode() -> None:
+    """Each torsion mode's twist and twist rate carry its label (the participation labels
+    that name the roots: ``torsion-1`` for both of mode 1's states)."""
+    modes = uniform_vehicle(0, torsion_modes=2)
+    frame = roll_airframe(modes, None, FLIGHT.speed)
+    assert frame.state_names == ("p", "gamma_1", "gamma_2", "gamma_dot_1", "gamma_dot_2")
+    assert frame.state_labels == ("rigid", "torsion-1", "torsion-2", "torsion-1", "torsion-2")
+
+
+@pytest.mark.parametrize("speed", [0.0, -10.0])
+def test_roll_needs_a_positive_speed(speed: float) -> None:
+    with pytest.raises(ValueError, match="speed"):
+        roll_airframe(uniform_vehicle(0), None, speed)

@@ -126,3 +126,24 @@ def test_loaded_frequencies_fall_under_compression() -> None:
     assert np.all(loaded.real < modes.bending_frequency)
     zero = thrust_terms(vehicle.structure, replace(vehicle.propulsion, thrust=0.0), modes)
     np.testing.assert_allclose(loaded_frequencies(modes, zero).real, modes.bending_frequency)
+
+
+@pytest.mark.parametrize("follower", [False, True])
+def test_restrained_stiffness_is_the_loaded_one_the_model_uses(follower: bool) -> None:
+    """With thrust, the restrained problem's stiffness (``elastic_stiffness``, for
+    ``det(K - qbar A_e) = 0``) is the loaded stiffness the free-flight model's bending rows
+    use, ``zeta_dot' = -M^-1 (M w^2 + K_T) zeta + ...``: ``-M A0[zeta_dot, zeta]``, and it
+    differs from the unloaded ``M w^2`` by the thrust's own terms. Exact to rounding."""
+    vehicle, modes, aero = _built(_document(thrust=THRUST, follower=follower))
+    model = channel_model(vehicle, modes, aero, "pitch")
+    n = modes.n_bending
+    M = np.asarray(modes.bending_generalized_mass)
+    w = np.asarray(modes.bending_frequency)
+    rows = -M[:, None] * model.A0[2 + n : 2 + 2 * n, 2 : 2 + n]
+    scale = np.abs(rows).max()
+    np.testing.assert_allclose(model.elastic_stiffness, rows, rtol=0.0, atol=1e-12 * scale)
+    terms = thrust_terms(vehicle.structure, vehicle.propulsion, modes)
+    np.testing.assert_allclose(
+        model.elastic_stiffness - np.diag(M * w**2), terms.stiffness, rtol=0.0, atol=1e-12 * scale
+    )
+    assert np.abs(terms.stiffness).max() > 1e-6 * scale

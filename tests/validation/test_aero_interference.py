@@ -6,7 +6,13 @@ import numpy as np
 import pytest
 from scipy.fft import dct
 
-from servoelastic.aero.interference import interference, radius_ratio
+from servoelastic.aero.interference import (
+    K_body_wing,
+    interference,
+    k_body_wing,
+    k_wing_body,
+    radius_ratio,
+)
 
 TAU = [0.1, 0.2, 0.25, 0.3, 0.4, 0.5]
 K_WB_TABLE = [1.0770, 1.1616, 1.2065, 1.2528, 1.3493, 1.4503]
@@ -73,3 +79,60 @@ def test_against_crossflow_solution(tau: float) -> None:
     factors = interference(tau)
     assert _crossflow_panel_lift(tau, body_moves=True) == pytest.approx(factors.K_WB, abs=5e-4)
     assert _crossflow_panel_lift(tau, body_moves=False) == pytest.approx(factors.k_WB, abs=5e-4)
+
+
+def _k_WB_extended(tau: float) -> float:
+    """NACA Rep. 1307's eq. 23 for ``k_W(B)`` (``t = 1 / tau``) in numpy's extended
+    precision: its terms of order ``t^2`` cancel to order one, so its rounding error is
+    about ``eps / tau^2`` (eps 1.1e-19 here: 3e-10 at tau 2e-5)."""
+    one = np.longdouble(1)
+    pi = 4 * np.arctan(one)
+    t = one / np.longdouble(tau)
+    g = np.arcsin((t * t - one) / (t * t + one))
+    a = (t * t + one) ** 2 / (t * t * (t - one) ** 2)
+    b = (t + one) / (t * (t - one))
+    total = (
+        pi**2 / 4 * (t + one) ** 2 / t**2
+        + pi * a * g
+        - 2 * pi * b
+        + a * g * g
+        - 4 * b * g
+        + 8 / (t - one) ** 2 * np.log((t * t + one) / (2 * t))
+    )
+    return float(total / pi**2)
+
+
+@pytest.mark.skipif(
+    np.finfo(np.longdouble).eps > 1e-18, reason="no extended precision for the reference"
+)
+@pytest.mark.parametrize("tau", [2e-5, 5e-5, 9e-5])
+def test_k_WB_below_the_small_tau_switch_follows_the_closed_form(tau: float) -> None:
+    """Below ``tau = 1e-4`` ``k_W(B)`` is interpolated linearly to its limit 1 at
+    ``tau = 0`` (guarding the closed form's double-precision cancellation). Against eq. 23
+    in extended precision: the chord's own error is the curvature's, measured at about
+    ``6.5 tau (1e-4 - tau)`` (1.6e-8 at 5e-5), the reference's 3e-10 at most; tolerance
+    5e-8, against a difference of ``k`` from 1 of 1e-5 to 5e-5 (a sign or a factor wrong
+    in the chord moves ``k`` by that much or more)."""
+    assert k_wing_body(0.0) == 1.0
+    assert k_wing_body(tau) == pytest.approx(_k_WB_extended(tau), abs=5e-8)
+    assert 1.0 - k_wing_body(tau) > 0.5 * tau
+
+
+@pytest.mark.parametrize(("tau", "K_WB"), [(0.2, 1.1616), (0.5, 1.4503)])
+def test_k_BW_is_the_tables_K_WB_less_the_crossflow_k_WB(tau: float, K_WB: float) -> None:
+    """``k_B(W)``, the body's carryover of a fin deflection (it enters every control
+    force, ``k_W(B) + k_B(W)``), by the reverse-flow theorem ``k_B(W) = K_W(B) - k_W(B)``
+    (NACA Rep. 1307): against the table's ``K_W(B)`` (4 decimals) less the independent
+    crossflow solution's ``k_W(B)`` above; tolerance 5e-4 + 5e-5, the two sources' own."""
+    expected = K_WB - _crossflow_panel_lift(tau, body_moves=False)
+    assert interference(tau).k_BW == pytest.approx(expected, abs=5.5e-4)
+    assert interference(tau).k_BW > 0.05
+
+
+@pytest.mark.parametrize("tau", [0.0, 3e-5, 0.1, 0.35, 0.8])
+def test_the_single_factor_functions_are_the_bundles(tau: float) -> None:
+    """``K_body_wing`` and ``k_body_wing`` (public, one factor each) give the factors of
+    ``interference`` (which also clips a round-off negative ``K_B(W)`` near ``tau = 0``)."""
+    factors = interference(tau)
+    assert max(K_body_wing(tau), 0.0) == pytest.approx(factors.K_BW, abs=1e-15)
+    assert k_body_wing(tau) == pytest.approx(factors.k_BW, abs=1e-15)
