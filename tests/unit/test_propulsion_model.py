@@ -147,3 +147,45 @@ def test_restrained_stiffness_is_the_loaded_one_the_model_uses(follower: bool) -
         model.elastic_stiffness - np.diag(M * w**2), terms.stiffness, rtol=0.0, atol=1e-12 * scale
     )
     assert np.abs(terms.stiffness).max() > 1e-6 * scale
+
+
+@pytest.mark.parametrize("distribution", ["nose", "length"])
+def test_thrust_terms_do_not_depend_on_where_the_stations_start(distribution: str) -> None:
+    """Invariance: the same vehicle with every station (structure, point masses, grains,
+    nozzle) 0.7 m further aft has the same thrust terms (the drag at the nose or spread
+    over the length, measured from the first station, not from zero). The modes are solved
+    again on the shifted mesh, so each mode's sign is matched first. 1e-9 relative:
+    rounding of two eigensolutions."""
+    vehicle, modes, _ = _built(
+        _document(thrust=THRUST, drag=3000.0, drag_distribution=distribution, follower=True)
+    )
+    shift = 0.7
+    structure = replace(
+        vehicle.structure,
+        station=vehicle.structure.station + shift,
+        point_masses=tuple(
+            replace(p, station=p.station + shift) for p in vehicle.structure.point_masses
+        ),
+        propellant=tuple(
+            replace(g, start=g.start + shift, end=g.end + shift)
+            for g in vehicle.structure.propellant
+        ),
+    )
+    propulsion = replace(
+        vehicle.propulsion, nozzle_station=vehicle.propulsion.nozzle_station + shift
+    )
+    moved = free_free_modes(structure, vehicle.analysis.bending_modes)
+    here = thrust_terms(vehicle.structure, vehicle.propulsion, modes)
+    there = thrust_terms(structure, propulsion, moved)
+    sign = np.sign(modes.bending_shape(modes.first_station)[:, 0])
+    sign *= np.sign(moved.bending_shape(moved.first_station)[:, 0])
+    scale = np.abs(here.stiffness).max()
+    np.testing.assert_allclose(
+        there.stiffness * np.outer(sign, sign), here.stiffness, rtol=0.0, atol=1e-9 * scale
+    )
+    for a, b in (
+        (there.offset_moment, here.offset_moment),
+        (there.lateral_force, here.lateral_force),
+    ):
+        np.testing.assert_allclose(a * sign, b, rtol=0.0, atol=1e-9 * np.abs(b).max())
+    assert np.abs(here.offset_moment).max() > 0.0
