@@ -1,8 +1,10 @@
 """The command runs its BLAS on one thread unless the user chose a count
-(:func:`servoelastic.cli.entry.one_blas_thread_by_default`)."""
+(:func:`servoelastic.cli.entry.one_blas_thread_by_default`); ``main`` sets that, and the
+collector's thresholds, before the command table is imported."""
 
 from __future__ import annotations
 
+import gc
 import json
 import os
 import subprocess
@@ -11,7 +13,11 @@ import sys
 import pytest
 
 from servoelastic.cli import entry
-from servoelastic.cli.entry import BLAS_THREAD_VARIABLES, one_blas_thread_by_default
+from servoelastic.cli.entry import (
+    BLAS_THREAD_VARIABLES,
+    FULL_COLLECTION_EVERY,
+    one_blas_thread_by_default,
+)
 
 
 def test_sets_one_openblas_thread_where_none_is_chosen() -> None:
@@ -30,25 +36,32 @@ def test_leaves_a_chosen_count_alone(name: str) -> None:
 def test_main_sets_it_before_the_command_table_is_imported(
     monkeypatch: pytest.MonkeyPatch,
 ) -> None:
+    """``main`` prepares the process before the command table is imported: one BLAS
+    thread, and the collector's full collections made rarer
+    (:func:`servoelastic.cli.entry.fewer_full_collections`, from Python's default)."""
     for name in BLAS_THREAD_VARIABLES:  # set, then removed: restored after the test
         monkeypatch.setenv(name, "0")
         monkeypatch.delenv(name)
-    seen: list[str | None] = []
+    seen: list[tuple[str | None, tuple[int, int, int]]] = []
 
     def run_app() -> None:
-        seen.append(os.environ.get("OPENBLAS_NUM_THREADS"))
+        seen.append((os.environ.get("OPENBLAS_NUM_THREADS"), gc.get_threshold()))
         raise SystemExit(0)
 
     import servoelastic.cli.app as app
 
     monkeypatch.setattr(app, "run_app", run_app)
-    # the test process keeps its own signal handlers and collector thresholds
+    # the test process keeps its own signal handlers and, afterwards, its thresholds
     monkeypatch.setattr(entry.signals, "install", lambda: None)
-    monkeypatch.setattr(entry, "fewer_full_collections", lambda: False)
     monkeypatch.setattr(entry.signals, "ignore", lambda: None)
-    with pytest.raises(SystemExit):
-        entry.main()
-    assert seen == ["1"]
+    saved = gc.get_threshold()
+    gc.set_threshold(700, 10, 10)
+    try:
+        with pytest.raises(SystemExit):
+            entry.main()
+    finally:
+        gc.set_threshold(*saved)
+    assert seen == [("1", (700, 10, FULL_COLLECTION_EVERY))]
 
 
 def test_numpy_and_scipy_pools_load_with_one_thread() -> None:

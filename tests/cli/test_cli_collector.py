@@ -1,5 +1,6 @@
 """The command's process makes its automatic full garbage collections ten times rarer
-(:func:`servoelastic.cli.entry.fewer_full_collections`)."""
+(:func:`servoelastic.cli.entry.fewer_full_collections`; that ``main`` calls it before the
+command table is imported: ``tests/cli/test_cli_blas_threads.py``)."""
 
 from __future__ import annotations
 
@@ -13,7 +14,6 @@ from pathlib import Path
 
 import pytest
 
-from servoelastic.cli import entry
 from servoelastic.cli.entry import FULL_COLLECTION_EVERY, fewer_full_collections
 
 
@@ -39,26 +39,6 @@ def test_leaves_a_higher_threshold_or_a_disabled_collector_alone(
     gc.set_threshold(*chosen)
     assert fewer_full_collections() is False
     assert gc.get_threshold() == chosen
-
-
-def test_main_sets_it_before_the_command_table_is_imported(
-    monkeypatch: pytest.MonkeyPatch, thresholds: tuple[int, int, int]
-) -> None:
-    gc.set_threshold(700, 10, 10)
-    seen: list[tuple[int, int, int]] = []
-
-    def run_app() -> None:
-        seen.append(gc.get_threshold())
-        raise SystemExit(0)
-
-    import servoelastic.cli.app as app
-
-    monkeypatch.setattr(app, "run_app", run_app)
-    monkeypatch.setattr(entry.signals, "install", lambda: None)
-    monkeypatch.setattr(entry.signals, "ignore", lambda: None)
-    with pytest.raises(SystemExit):
-        entry.main()
-    assert seen == [(700, 10, FULL_COLLECTION_EVERY)]
 
 
 #: ``servoelastic run --no-plots --quiet`` through the console entry in a fresh
