@@ -1,5 +1,5 @@
 """Benchmark: the garbage collector's share of ``servoelastic run``: as the command sets
-the collector, with Python's thresholds, and with it paused while the command and the case
+the collector, with Python's settings, and with it paused while the command and the case
 load.
 
 Prints (no assertions, not a test), for ``--repeats`` rounds of child processes running
@@ -8,8 +8,12 @@ rotated each round):
 
 - ``command``: the collections made (``gc.callbacks``; full ones apart), their CPU time and
   the process's, with the thresholds the command sets
-  (:func:`servoelastic.cli.entry.fewer_full_collections`);
-- ``default``: the same with Python's thresholds (that call made a no-op);
+  (:func:`servoelastic.cli.entry.fewer_full_collections`) and what is alive at exit frozen
+  (:func:`servoelastic.cli.entry.freeze_at_exit`); then the CPU of the process's exit
+  (the process's CPU from ``getrusage`` less what it had used when the command returned:
+  the :mod:`atexit` handlers and the interpreter's final collections and teardown, which
+  ``gc.callbacks`` does not see);
+- ``default``: the same with Python's settings (those two calls made no-ops);
 - ``paused``: Python's thresholds, the automatic collections off while the ``run``
   command's module is imported and the case is loaded, and everything alive then frozen
   (``gc.freeze``) before the pipeline starts, the collector back on (the experiment of
@@ -27,6 +31,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import resource
 import statistics
 import subprocess
 import sys
@@ -68,6 +73,8 @@ if sys.argv[1] in ("default", "paused"):
     else:
         if hasattr(entry, "fewer_full_collections"):
             entry.fewer_full_collections = lambda: False
+        if hasattr(entry, "freeze_at_exit"):
+            entry.freeze_at_exit = lambda: None
 if sys.argv[1] == "paused":
     gc.disable()
     import servoelastic.job.pipeline as pipeline
@@ -91,22 +98,30 @@ print(json.dumps([made[0], full[0], spent[0], time.process_time(), where, alive]
 """
 
 
-Sample = tuple[int, int, float, float, list[list[object]], int]
+Sample = tuple[int, int, float, float, list[list[object]], int, float]
+
+
+def _children_cpu() -> float:
+    usage = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return usage.ru_utime + usage.ru_stime
 
 
 def sample(mode: str) -> Sample:
-    """Collections, the full ones, their CPU (s) and the process's CPU (s) of one run in
-    ``mode``; where each full collection ran (the innermost function of the package on the
-    stack, and its CPU, s), and the objects the collector tracks at the end."""
+    """Collections, the full ones, their CPU (s) and the process's CPU (s) until the
+    command returned, of one run in ``mode``; where each full collection ran (the innermost
+    function of the package on the stack, and its CPU, s), the objects the collector tracks
+    at the end, and the CPU (s) of the process's exit after that."""
     with tempfile.TemporaryDirectory() as tmp:
+        before = _children_cpu()
         out = subprocess.run(
             [sys.executable, "-c", CHILD, mode, tmp + "/out"],
             capture_output=True,
             text=True,
             check=True,
         )
+        whole = _children_cpu() - before
     made, full, spent, cpu, where, alive = json.loads(out.stderr.strip().splitlines()[-1])
-    return int(made), int(full), float(spent), float(cpu), where, int(alive)
+    return int(made), int(full), float(spent), float(cpu), where, int(alive), whole - cpu
 
 
 def main() -> None:
@@ -124,10 +139,13 @@ def main() -> None:
         full = statistics.median(v[1] for v in values)
         spent = statistics.median(v[2] for v in values)
         cpu = [v[3] for v in values]
+        exits = [v[6] for v in values]
         print(
             f"{mode:8s}: {made:.0f} collections ({full:.0f} full), {spent:.3f} s CPU in them "
             f"(median); the run {statistics.median(cpu):.2f} s CPU median, "
-            f"{' '.join(f'{c:.2f}' for c in cpu)}; {values[0][5]} objects tracked at the end"
+            f"{' '.join(f'{c:.2f}' for c in cpu)}; {values[0][5]} objects tracked at the end; "
+            f"exit {statistics.median(exits):.3f} s CPU median, "
+            f"{' '.join(f'{e:.3f}' for e in exits)}"
         )
         by_caller: dict[str, list[float]] = {}
         for name, cpu_in in values[0][4]:  # in the order they ran

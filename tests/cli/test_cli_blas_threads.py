@@ -38,14 +38,19 @@ def test_main_sets_it_before_the_command_table_is_imported(
 ) -> None:
     """``main`` prepares the process before the command table is imported: one BLAS
     thread, and the collector's full collections made rarer
-    (:func:`servoelastic.cli.entry.fewer_full_collections`, from Python's default)."""
+    (:func:`servoelastic.cli.entry.fewer_full_collections`, from Python's default), and
+    the collector's exit freeze registered (:func:`servoelastic.cli.entry.freeze_at_exit`;
+    its effect: ``tests/cli/test_cli_collector.py``)."""
     for name in BLAS_THREAD_VARIABLES:  # set, then removed: restored after the test
         monkeypatch.setenv(name, "0")
         monkeypatch.delenv(name)
-    seen: list[tuple[str | None, tuple[int, int, int]]] = []
+    seen: list[tuple[str | None, tuple[int, int, int], int]] = []
+    frozen_at_exit: list[bool] = []
 
     def run_app() -> None:
-        seen.append((os.environ.get("OPENBLAS_NUM_THREADS"), gc.get_threshold()))
+        seen.append(
+            (os.environ.get("OPENBLAS_NUM_THREADS"), gc.get_threshold(), len(frozen_at_exit))
+        )
         raise SystemExit(0)
 
     import servoelastic.cli.app as app
@@ -54,6 +59,8 @@ def test_main_sets_it_before_the_command_table_is_imported(
     # the test process keeps its own signal handlers and, afterwards, its thresholds
     monkeypatch.setattr(entry.signals, "install", lambda: None)
     monkeypatch.setattr(entry.signals, "ignore", lambda: None)
+    # and no exit freeze of its objects (registered, it would run when pytest exits)
+    monkeypatch.setattr(entry, "freeze_at_exit", lambda: frozen_at_exit.append(True))
     saved = gc.get_threshold()
     gc.set_threshold(700, 10, 10)
     try:
@@ -61,7 +68,7 @@ def test_main_sets_it_before_the_command_table_is_imported(
             entry.main()
     finally:
         gc.set_threshold(*saved)
-    assert seen == [("1", (700, 10, FULL_COLLECTION_EVERY))]
+    assert seen == [("1", (700, 10, FULL_COLLECTION_EVERY), 1)]
 
 
 def test_numpy_and_scipy_pools_load_with_one_thread() -> None:

@@ -1,6 +1,8 @@
 """The command's process makes its automatic full garbage collections ten times rarer
-(:func:`servoelastic.cli.entry.fewer_full_collections`; that ``main`` calls it before the
-command table is imported: ``tests/cli/test_cli_blas_threads.py``)."""
+(:func:`servoelastic.cli.entry.fewer_full_collections`) and freezes what is alive when it
+exits out of the interpreter's final collections
+(:func:`servoelastic.cli.entry.freeze_at_exit`); that ``main`` does both before the command
+table is imported: ``tests/cli/test_cli_blas_threads.py``."""
 
 from __future__ import annotations
 
@@ -81,3 +83,47 @@ def test_the_bundled_run_makes_no_automatic_full_collection(tmp_path: Path) -> N
 
     assert full_collections("command") == 0
     assert full_collections("default") >= 1
+
+
+#: The console entry in a fresh interpreter, with a handler registered before it (so it
+#: runs after the entry's: :mod:`atexit` runs them last in, first out) that prints how many
+#: objects are frozen out of the collector when the interpreter's final collections are
+#: about to run, and how often ``gc.freeze`` ran (counted through a wrapper; the entry is
+#: called twice, and its registration must be one). ``default`` replaces the entry's
+#: registration with a no-op.
+EXIT_CHILD = """
+import atexit, gc, json, sys
+calls = []
+real_freeze = gc.freeze
+def counted_freeze():
+    calls.append(1)
+    real_freeze()
+gc.freeze = counted_freeze
+atexit.register(lambda: print(json.dumps([gc.get_freeze_count(), len(calls)])))
+import servoelastic.cli.entry as entry
+if sys.argv[1] == "default":
+    entry.freeze_at_exit = lambda: None
+else:
+    entry.freeze_at_exit()  # a second registration below, in main: still one
+sys.argv = ["servoelastic", "--version"]
+entry.main()
+"""
+
+
+@pytest.mark.parametrize("mode", ["command", "default"])
+def test_what_is_alive_at_exit_is_frozen_once(mode: str) -> None:
+    """With the entry's registration, everything alive is frozen once when the command's
+    process exits (the objects of numpy-free start-up alone are thousands) and the command's
+    output and status are those of the command; without it nothing is frozen (so the test
+    can fail)."""
+    out = subprocess.run(
+        [sys.executable, "-c", EXIT_CHILD, mode], capture_output=True, text=True, check=True
+    )
+    lines = out.stdout.strip().splitlines()
+    assert lines[0].startswith("servoelastic ")  # the version line, flushed before exit
+    frozen, calls = json.loads(lines[-1])
+    if mode == "command":
+        assert calls == 1
+        assert frozen > 1000
+    else:
+        assert (frozen, calls) == (0, 0)

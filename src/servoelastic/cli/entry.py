@@ -1,5 +1,5 @@
 """The console-script entry point: signal handlers first, one BLAS thread, fewer full
-garbage collections, then the command table.
+garbage collections and none at exit, then the command table.
 
 Kept apart from :mod:`servoelastic.cli.app` so nothing heavy (typer, rich, numpy) is
 imported before the handlers are installed and the BLAS thread count is chosen.
@@ -7,6 +7,7 @@ imported before the handlers are installed and the BLAS thread count is chosen.
 
 from __future__ import annotations
 
+import atexit
 import gc
 import os
 import sys
@@ -87,11 +88,34 @@ def fewer_full_collections() -> bool:
     return True
 
 
+def freeze_at_exit() -> None:
+    """Freeze what is alive when the command's process exits out of the garbage collector.
+
+    When Python exits it clears the modules and runs full collections over what is left:
+    for the bundled ``servoelastic run``, the 114,000 objects that numpy, scipy, the case
+    schema, matplotlib and the results leave (``python benchmarks/bench_gc.py`` prints the
+    count), whose cycles it traverses and tears down one by one, only for the operating
+    system to take the process's memory back at once a moment later. That was 0.16-0.23 s
+    of CPU after the run had written its outputs, against 0.03 s with this
+    (``bench_gc.py``'s "exit"). ``gc.freeze``, registered with :mod:`atexit` (so it runs
+    after the command, after the handlers registered later, multiprocessing's among them,
+    and before the interpreter's final collections), moves them to the collector's
+    permanent generation, which those collections skip. Nothing is left unwritten: the
+    outputs are closed before the command returns, standard output and error are flushed
+    as usual, and Python does not promise to finalise the objects alive at exit in any
+    case. Registered once however often it is called; ``import servoelastic`` in a user's
+    own Python registers nothing.
+    """
+    atexit.unregister(gc.freeze)
+    atexit.register(gc.freeze)
+
+
 def main() -> None:
     """Run the ``servoelastic`` command; a SIGINT/SIGTERM at any moment exits 130/143."""
     signals.install()
     one_blas_thread_by_default()
     fewer_full_collections()
+    freeze_at_exit()
     try:
         from servoelastic.cli.app import run_app
 
@@ -121,6 +145,7 @@ __all__ = [
     "BLAS_THREAD_VARIABLES",
     "FULL_COLLECTION_EVERY",
     "fewer_full_collections",
+    "freeze_at_exit",
     "main",
     "one_blas_thread_by_default",
 ]
