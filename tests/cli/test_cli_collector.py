@@ -113,7 +113,7 @@ entry.main()
 @pytest.mark.parametrize("mode", ["command", "default"])
 def test_what_is_alive_at_exit_is_frozen_once(mode: str) -> None:
     """With the entry's registration, everything alive is frozen once when the command's
-    process exits (the objects of numpy-free start-up alone are thousands) and the command's
+    process exits (a `--version` start-up alone leaves thousands of objects) and the command's
     output and status are those of the command; without it nothing is frozen (so the test
     can fail)."""
     out = subprocess.run(

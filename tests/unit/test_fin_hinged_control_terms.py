@@ -23,9 +23,12 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
+from servoelastic.aero.model import aerodynamics
 from servoelastic.case import load_case
 from servoelastic.fins.aero import pressure_factors
-from servoelastic.model.fin_channels import flexible_fins, pitch_fin_terms
+from servoelastic.model.fin_channels import flexible_fins, pitch_body_rows, pitch_fin_terms
+from servoelastic.model.fin_coupling import fin_rows
+from servoelastic.model.pitch import pitch_airframe
 from servoelastic.structure.modes import free_free_modes
 from servoelastic.vehicle.fins import FinPlate
 
@@ -92,3 +95,39 @@ def test_the_rotor_turns_with_the_fin_and_the_section(hinged) -> None:
     slope = np.asarray(modes.bending_slope(np.array([fin.station]))).reshape(modes.n_bending)
     rotor = np.array([0.0, 1.0, *slope])
     np.testing.assert_allclose(terms.inertia - without.inertia, ROTOR * np.outer(r, rotor))
+
+
+def test_the_commanded_terms_join_the_rows_as_the_other_loads(hinged) -> None:
+    """In the channel's rows (``fin_rows``, accelerations of their own state, before ``E`` is
+    solved for), the spring's command and the strip lift taken off the body are scaled as
+    every other load: on a fin mode's row the generalised force over its generalised mass
+    (as the fin's own aerodynamic stiffness), on body row ``k`` by ``n_p / (D_k mult_k)``
+    (as the fin's elastic lift on the body); the rigid airframe's own command stays."""
+    fin, modes = hinged
+    speed, mach = 600.0, 2.0
+    vehicle = load_case(None)
+    aero = aerodynamics(vehicle.aerodynamics, vehicle.flight, modes.cg_station)
+    airframe = pitch_airframe(modes, aero, speed)
+    body = pitch_body_rows(modes, speed)
+    terms = pitch_fin_terms(fin, modes, speed, mach, "pitch", closed=True)
+    assert np.max(np.abs(terms.control_static)) > 0.0 and np.max(np.abs(terms.control_body)) > 0.0
+    rows = fin_rows(airframe, body, (terms,))
+    nb, n = airframe.A0.shape[0], terms.count
+    ie, ir = slice(nb, nb + n), slice(nb + n, nb + 2 * n)
+    cols = np.asarray(body.cols)
+    on_fin = 1.0 / terms.mass
+    on_body = terms.weight / (body.scale * body.mult)
+    # the scalings, read from the fin's own loads the rows carry
+    np.testing.assert_allclose(rows.A1[ir, ie], on_fin[:, None] * terms.stiffness, rtol=1e-14)
+    np.testing.assert_allclose(rows.A1[cols, ie], on_body[:, None] * terms.lift, rtol=1e-14)
+    # the command through the spring, on the fin's rows only (the airframe has no static part)
+    assert airframe.static_control is None and rows.static is not None
+    expected_static = np.zeros(rows.static.size)
+    expected_static[ir] = on_fin * terms.control_static
+    np.testing.assert_allclose(rows.static, expected_static, rtol=1e-14, atol=0.0)
+    # the commanded strip lift off the body, beside the rigid fins' command
+    added = rows.control.copy()
+    added[:nb] -= airframe.control
+    expected = np.zeros(rows.control.size)
+    expected[cols] = on_body * terms.control_body
+    np.testing.assert_allclose(added, expected, rtol=1e-12, atol=1e-12 * np.max(np.abs(expected)))

@@ -46,3 +46,21 @@ def test_one_aero_matrix_for_both_planes(monkeypatch) -> None:
         np.testing.assert_array_equal(getattr(separate, name), getattr(model, name))
     for name in ("A0", "A1", "B", "C"):
         np.testing.assert_array_equal(getattr(separate.loop, name), getattr(model.loop, name))
+
+
+def test_no_shared_matrix_at_zero_speed() -> None:
+    """At zero speed the shared matrix is not computed (its rate terms divide by the speed):
+    the pitch model's own error, naming the speed in m/s, and no division warning before it."""
+    import dataclasses
+    import warnings
+
+    import pytest
+
+    vehicle = load_case(None, ["flight.roll_rate=20"])
+    modes = free_free_modes(vehicle.structure, 3, 0)
+    aero = aerodynamics(vehicle.aerodynamics, vehicle.flight, modes.cg_station)
+    still = dataclasses.replace(vehicle.flight, speed=0.0)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # a division by zero would raise RuntimeWarning
+        with pytest.raises(ValueError, match=r"speed = 0\.0: the flight speed must be positive"):
+            pitch_yaw.pitch_yaw_airframe(modes, aero, still)
