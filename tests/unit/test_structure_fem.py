@@ -146,6 +146,49 @@ def test_energy_matches_matrix_quadratic_form() -> None:
     np.testing.assert_allclose(torsion.torsion_energy(s, mesh, y), y.T @ (kt @ y), rtol=1e-10)
 
 
+@pytest.mark.parametrize(
+    ("total", "intervals", "counts"),
+    [
+        (11, [1.0, 1.0, 1.0], [4, 4, 3]),  # two left after the floors: one each, in order
+        (12, [1.0, 2.0, 2.5], [2, 4, 6]),  # 2.18, 4.36, 5.45: remainders .18, .36, .45
+        (6, [0.1, 0.1, 5.9], [1, 1, 4]),  # the floor of one each taken back from the long one
+    ],
+)
+def test_elements_go_by_largest_remainders(total, intervals, counts) -> None:
+    """The intervals share the elements in proportion to their lengths, the ones left after
+    the floors going to the largest remainders, one each (docstring of ``build_mesh``)."""
+    got = fem._allocate(total, np.array(intervals))
+    assert got.tolist() == counts and int(got.sum()) == total
+
+
+def test_the_merge_gap_is_a_fraction_of_the_length_between_the_ends() -> None:
+    """``MERGE_GAP`` (1e-7) of the body's length, from its first to its last station: on a
+    body from 1.0 to 3.0 m (2e-7 m), a point mass 1e-7 m past a station shares its node and
+    one 3e-7 m past another keeps its own (a gap doubled, divided by the length, or taken
+    from the ends' sum instead of their difference moves one of them)."""
+    assert fem.MERGE_GAP == 1e-7
+    s = _beam(
+        station=np.array([1.0, 1.6, 2.5, 3.0]),
+        mass_per_length=np.array([2.0, 5.0, 3.0, 3.0]),
+        bending_stiffness=np.array([1e4, 4e4, 2e4, 2e4]),
+        torsional_stiffness=np.array([5e3, 1e4, 8e3, 8e3]),
+        roll_inertia_per_length=np.array([0.01, 0.03, 0.02, 0.02]),
+        point_masses=(PointMass(1.6 + 1e-7, 1.0), PointMass(2.5 + 3e-7, 0.5)),
+    )
+    np.testing.assert_array_equal(fem.key_stations(s), [1.0, 1.6, 2.5, 2.5 + 3e-7, 3.0])
+
+
+def test_a_station_finds_its_node_within_twice_the_merge_gap() -> None:
+    """``node_index`` takes a station within ``2 MERGE_GAP`` of the length (first to last
+    node) of a node as that node, where a merged key station lies, and refuses one further:
+    on a mesh from 1.0 to 3.0 m, 4e-7 m."""
+    mesh = fem.Mesh(nodes=np.array([1.0, 1.5, 2.2, 3.0]))
+    assert fem.node_index(mesh, 2.2 + 3e-7) == 2
+    assert fem.node_index(mesh, 1.5 - 3e-7) == 1
+    with pytest.raises(ValueError, match=r"^station 2\.2000005\d* m is not a node of the mesh$"):
+        fem.node_index(mesh, 2.2 + 5e-7)
+
+
 def test_close_key_stations_share_a_node() -> None:
     """A point mass 1e-8 L from the nose or from a table station is put on that node
     (a sliver element would ruin the conditioning); frequencies are unaffected."""
@@ -160,3 +203,12 @@ def test_close_key_stations_share_a_node() -> None:
         free_free_modes(exact, 3, 2).bending_frequency,
         rtol=1e-7,
     )
+
+
+def test_torsion_dofs_sit_at_the_nodes_and_the_element_middles() -> None:
+    """The quadratic torsion elements' dofs, in order: each node, then its element's middle
+    (only the starting vectors of the torsion solve use these stations, so the modes alone
+    would not notice a wrong one)."""
+    mesh = fem.Mesh(nodes=np.array([1.0, 2.0, 4.0, 4.5]))
+    assert torsion.torsion_size(mesh) == 7
+    np.testing.assert_array_equal(torsion.dof_stations(mesh), [1.0, 1.5, 2.0, 3.0, 4.0, 4.25, 4.5])
