@@ -67,3 +67,49 @@ def test_a_singular_stiffness_is_one_plain_line() -> None:
         r"check that the bending and torsional stiffness \(N m\^2\) are > 0",
     ):
         solve(np.ones(free.size))
+
+
+def test_the_banded_lu_fallback_solves_the_held_stiffness(monkeypatch) -> None:
+    """Where no Cholesky factorisation works, the banded LU (partial pivoting) solves the
+    stiffness held at the nose: its band storage against a dense solve, on a bending
+    stiffness of bandwidth 3 (every diagonal of the band is used)."""
+    structure = _soft_nose(1e-3)
+    stiffness, _ = bending_matrices(structure, build_mesh(structure, 20))
+
+    def fails(*args, **kwargs):
+        raise np.linalg.LinAlgError("not positive definite (forced by the test)")
+
+    monkeypatch.setattr(scipy.linalg, "cholesky_banded", fails)
+    solve, free = eigen._held_solver(sparse.csr_array(stiffness), 2, 3)
+    np.testing.assert_array_equal(free, np.arange(2, stiffness.shape[0]))  # held at the nose
+    load = np.random.default_rng(3).standard_normal((free.size, 2))
+    dense = stiffness.toarray()[np.ix_(free, free)]
+    x = solve(load)
+    # backward stable: the residual is rounding of |K| |x| (a wrong diagonal of the band is
+    # a residual of order one); the solution agrees with a dense solve to the conditioning
+    residual = np.abs(dense @ x - load).max() / (np.abs(dense).max() * np.abs(x).max())
+    assert residual < 1e-13
+    np.testing.assert_allclose(x, np.linalg.solve(dense, load), rtol=1e-7, atol=0.0)
+
+
+def test_every_elastic_mode_of_a_coarse_mesh_can_be_asked_for() -> None:
+    """Two elements have 6 bending dofs, 2 rigid modes and so 4 elastic ones: all 4 are
+    found (as many starting vectors as modes, the dense path) and a fifth is refused."""
+    structure = _soft_nose(1.0)
+    result = free_free_modes(structure, 4, 0, elements=2)
+    assert result.bending_frequency.size == 4 and np.all(np.diff(result.bending_frequency) > 0)
+    with pytest.raises(ValueError, match=r"^5 modes asked for; the mesh has 4 elastic modes$"):
+        free_free_modes(structure, 5, 0, elements=2)
+
+
+def test_the_dense_path_gives_the_subspace_iterations_modes() -> None:
+    """On one 30-element mesh (60 elastic bending modes), 4 modes come from the subspace
+    iteration and 12 from the dense solve (the subspace would be over a third of the
+    space): their 4 lowest frequencies agree to the iteration's convergence."""
+    structure = _soft_nose(0.2)
+    few = free_free_modes(structure, 4, 0, elements=30)
+    many = free_free_modes(structure, 12, 0, elements=30)
+    width = 12 + max(12, 8)  # structure.modes._start_vectors' columns
+    assert eigen.DENSE_FRACTION * width >= 60 > eigen.DENSE_FRACTION * (4 + 8)
+    np.testing.assert_allclose(many.bending_frequency[:4], few.bending_frequency, rtol=1e-9)
+    assert np.all(np.diff(many.bending_frequency) > 0)
