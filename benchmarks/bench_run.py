@@ -83,18 +83,20 @@ def reap_orphans() -> None:
             return
 
 
-def child_cpu(args: list[str]) -> tuple[float, float]:
-    """CPU time (s, user + system, whole process tree) and wall time (s) of
-    ``python -m servoelastic ARGS`` as a child process."""
-    cpu, wall, _ = child_usage(args)
-    return cpu, wall
+def run_usage(options: list[str], blas_threads: int | None = None) -> tuple[float, float, int]:
+    """:func:`child_usage` of ``servoelastic run --out DIR OPTIONS``, ``DIR`` in a fresh
+    temporary directory removed afterwards."""
+    with tempfile.TemporaryDirectory() as tmp:
+        return child_usage(["run", "--out", str(Path(tmp) / "out"), *options], blas_threads)
 
 
 def child_usage(
     args: list[str], blas_threads: int | None = None, module: str = "servoelastic"
 ) -> tuple[float, float, int]:
-    """:func:`child_cpu` and the voluntary context switches of the process tree (each a
-    wait: for I/O, a lock, a child; preemption by other work is involuntary).
+    """CPU time (s, user + system, whole process tree), wall time (s) and the voluntary
+    context switches of the process tree (each a wait: for I/O, a lock, a child;
+    preemption by other work is involuntary) of ``python -m servoelastic ARGS`` as a
+    child process.
 
     ``blas_threads`` sets ``OPENBLAS_NUM_THREADS`` for the child; ``None`` leaves every
     BLAS thread variable unset (the command's own default). ``module`` is run with
@@ -176,8 +178,7 @@ def main() -> None:
     for name, extra in variants:
         best, fastest = np.inf, np.inf
         for _ in range(repeats):
-            with tempfile.TemporaryDirectory() as tmp:
-                cpu, wall = child_cpu(["run", "--out", str(Path(tmp) / "out"), *extra])
+            cpu, wall, _ = run_usage(extra)
             best, fastest = min(best, cpu), min(fastest, wall)
         cpus[name] = best
         print(
@@ -200,8 +201,7 @@ def bracketed(rounds: int) -> None:
     ratios = []
     for i in range(rounds):
         before = reference_cpu()
-        with tempfile.TemporaryDirectory() as tmp:
-            cpu, _ = child_cpu(["run", "--out", str(Path(tmp) / "out")])
+        cpu = run_usage([])[0]
         after = reference_cpu()
         ratios.append(cpu / (0.5 * (before + after)))
         print(
@@ -235,9 +235,7 @@ def blas(pairs: int) -> None:
         imports[0].append(child_usage([], threads, code)[0])
         imports[1].append(child_usage([], 1, code)[0])
         for many_or_one, count in ((runs[0], threads), (runs[1], None)):
-            with tempfile.TemporaryDirectory() as tmp:
-                out = ["run", "--no-plots", "--out", str(Path(tmp) / "out")]
-                many_or_one.append(child_usage(out, count)[0])
+            many_or_one.append(run_usage(["--no-plots"], count)[0])
     for what, (many, one) in (("import numpy, scipy.linalg", imports), ("run --no-plots", runs)):
         print(
             f"{what}: {threads} BLAS threads {np.median(many):.3f} s CPU, one "
@@ -260,13 +258,8 @@ def spin(repeats: int) -> None:
     spinning run over the fastest plain one)."""
     plains, spins, ratios, walls, waits = [], [], [], [], 0
     for _ in range(max(repeats, SPIN_PAIRS)):
-        with tempfile.TemporaryDirectory() as tmp:
-            plain, _ = child_cpu(["run", "--out", str(Path(tmp) / "out"), "--no-plots"])
-        with tempfile.TemporaryDirectory() as tmp:
-            out = str(Path(tmp) / "out")
-            cpu, wall, waits = child_usage(
-                ["run", "--out", out, "--no-plots", "--set", "flight.roll_rate=20"]
-            )
+        plain = run_usage(["--no-plots"])[0]
+        cpu, wall, waits = run_usage(["--no-plots", "--set", "flight.roll_rate=20"])
         plains.append(plain)
         spins.append(cpu)
         ratios.append(cpu / plain)
