@@ -8,7 +8,7 @@ at ``flight.roll_rate = 20`` rad/s (``spin``) and with ``bench_fins.bench_vehicl
 8-mode coupled G10 plate on its fins (``fins``). Also prints, per run (BLAS at one
 thread, after one warm-up run): the pipeline's CPU, the CPU of naming the rows
 (``margins.study.name_crossings``, every study) and the eigenproblems the continuations
-solve (``margins.continuation._roots``, the stacked ``eigvals`` of ``A + f gain B C``).
+solve (``margins.chains._roots``, the stacked ``eigvals`` of ``A + f gain B C``).
 Nothing is asserted.
 
 Run: ``python benchmarks/margin_rows.py PREFIX [plain spin fins]`` writes
@@ -66,10 +66,10 @@ def vehicle(name: str) -> object:
 
 def counted() -> dict[str, float]:
     """Count the naming's CPU and the continuations' eigenproblems from now on."""
-    from servoelastic.margins import continuation, study
+    from servoelastic.margins import chains, study
 
     count = {"naming": 0.0, "eigenproblems": 0.0}
-    name_crossings, roots = study.name_crossings, continuation._roots
+    name_crossings, roots = study.name_crossings, chains._roots
 
     def timed(*args: object, **kwargs: object) -> object:
         t0 = time.process_time()
@@ -83,7 +83,7 @@ def counted() -> dict[str, float]:
         return roots(loop, factors)  # type: ignore[arg-type]
 
     study.name_crossings = timed  # type: ignore[assignment]
-    continuation._roots = solved  # type: ignore[assignment]
+    chains._roots = solved  # type: ignore[assignment]
     return count
 
 

@@ -1,7 +1,7 @@
 """The continuation's per-pass kernels against their plain forms, exactly.
 
 ``nearest_chain`` reads each step's test from the path's distance array
-(``continuation._chain_unclear``) instead of reordering the roots and calling
+(``chains._chain_unclear``) instead of reordering the roots and calling
 ``unclear_steps`` on the chain; a shared path gives its rows one ``argmin`` of the distances
 (``nearest_old``); ``_inner`` splits a step in Python floats. Independent computation: the
 chain put in column 0 by hand and ``unclear_steps`` on it, the chain walked back by hand,
@@ -14,7 +14,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from servoelastic.margins import continuation
+from servoelastic.margins import chains, continuation
 from servoelastic.margins.continuation import CLEAR_RATIO, SPLIT, nearest_chain, unclear_steps
 
 
@@ -112,12 +112,12 @@ def test_inner_splits_as_numpy_does() -> None:
     ends += [(float(a), float(a) + d) for a in range(6) for d in (1.0, 2.0, 3.0, 5.0)]
     for a, b in ends:
         x = np.array([a, b])  # the path's positions are numpy floats
-        assert continuation._inner(x[0], x[1]) == _inner_numpy(x[0], x[1]), (a, b)
+        assert chains._inner(x[0], x[1]) == _inner_numpy(x[0], x[1]), (a, b)
     # the halves: a step of 2 lattice steps is split at its middle point, 3 at the nearer-even
-    assert continuation._inner(np.float64(0.0), np.float64(2.0)) == [1]
-    assert continuation._inner(np.float64(0.0), np.float64(3.0)) == [2]  # 1.5 -> 2
-    assert continuation._inner(np.float64(1.0), np.float64(4.0)) == [2]  # 2.5 -> 2
-    assert continuation._inner(np.float64(4.0), np.float64(5.0)) == []
+    assert chains._inner(np.float64(0.0), np.float64(2.0)) == [1]
+    assert chains._inner(np.float64(0.0), np.float64(3.0)) == [2]  # 1.5 -> 2
+    assert chains._inner(np.float64(1.0), np.float64(4.0)) == [2]  # 2.5 -> 2
+    assert chains._inner(np.float64(4.0), np.float64(5.0)) == []
 
 
 def _spinning_rows():

@@ -15,7 +15,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from servoelastic.margins import continuation
+from servoelastic.margins import chains, continuation
 from servoelastic.margins import crossing_roots as cr
 from servoelastic.margins.frequency_response import open_loop
 from servoelastic.margins.margins import loop_margins
@@ -66,18 +66,18 @@ def test_cached_points_give_the_uncached_starts(monkeypatch: pytest.MonkeyPatch)
     vehicle, model = _coupled()
     qs = vehicle.analysis.dynamic_pressure.values()[4::8]
     solved = [0]
-    real = continuation._roots
+    real = chains._roots
 
     def counted(loop, factors):
         solved[0] += len(factors)
         return real(loop, factors)
 
-    monkeypatch.setattr(continuation, "_roots", counted)
+    monkeypatch.setattr(chains, "_roots", counted)
     cached = _starts(model, qs)
     with_cache = solved[0]
 
     def afresh(self, factors):
-        return continuation._roots(self.loop, np.asarray(factors))
+        return chains._roots(self.loop, np.asarray(factors))
 
     solved[0] = 0
     monkeypatch.setattr(continuation.SolvedRoots, "roots", afresh)
@@ -101,7 +101,7 @@ def test_a_refined_path_reuses_its_points() -> None:
     solved.roots(coarse)
     assert solved.solved == coarse.size
     finer = lattice[::3]
-    np.testing.assert_array_equal(solved.roots(finer), continuation._roots(loop, finer))
+    np.testing.assert_array_equal(solved.roots(finer), chains._roots(loop, finer))
     assert solved.solved == finer.size  # lattice[::9] is in lattice[::3]: not solved again
     # a gain factor and a phase factor of the same value are different matrices (real and
     # complex): not the same entry

@@ -14,10 +14,12 @@ such step split in :data:`SPLIT`; a row whose root is clear at every step of its
 its start from there (the rule: a root that moves by less than :data:`CLEAR_RATIO` of its
 distance to every other root, either way, is the same branch at both ends of the step, so
 every clear path follows the same branch). Where an unclear step is already a step of the
-lattice, the row is continued on the whole lattice; the points already solved are not
-solved again (:class:`SolvedRoots`: the same factor, bit for bit, is the same matrix and so
-the same eigenvalues), so falling back to the definition costs only the lattice points the
-path did not hold.
+lattice, the row takes the tracker's own pairing of that step, which the four lattice
+points around it decide (:func:`~servoelastic.margins.chains.lattice_step_pairing`), and
+goes on with its chain of nearest roots elsewhere (:func:`_windowed_root`): the
+definition's start from those points instead of every lattice point. The points already
+solved are not solved again (:class:`SolvedRoots`: the same factor, bit for bit, is the
+same matrix and so the same eigenvalues).
 
 :func:`continued_roots` follows the rows of one loop on one shared path: the rows of a
 margin study's point all continue the same family (``A + f gain B C`` for the gain rows,
@@ -28,11 +30,23 @@ conjugate of a lag on a real loop, and joins the lags' path (``mirrored``).
 
 from __future__ import annotations
 
-import math
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 
 import numpy as np
 
+from servoelastic.margins.chains import (
+    CLEAR_RATIO,
+    DECIDING_POINTS,
+    SPLIT,
+    Factors,
+    SolvedRoots,
+    _inner,
+    fine_points,
+    lattice_step_pairing,
+    nearest_chain,
+    tracked_roots,
+    unclear_steps,
+)
 from servoelastic.margins.frequency_response import OpenLoop
 
 #: A continuation is first tried on every ``COARSE``-th point of its lattice (steps this
@@ -43,155 +57,6 @@ from servoelastic.margins.frequency_response import OpenLoop
 #: on the fine steps and a few tens this way. Halving (``SPLIT = 2``) adds only the points
 #: an unclear step needs (docs/performance.md, "Margin names on the fine lattice").
 COARSE = 32
-SPLIT = 2
-CLEAR_RATIO = 0.25
-
-#: ``factor_of(t)``: the loop-term factors (gain factors, phase rotations) along the path.
-Factors = Callable[[np.ndarray], np.ndarray]
-
-
-def tracked_roots(loop: OpenLoop, factors: np.ndarray) -> np.ndarray:
-    """Roots (1/s) of ``A + factors[k] gain B C`` in branch order (sweep tracker)."""
-    return _tracked(_roots(loop, factors))
-
-
-def _roots(loop: OpenLoop, factors: np.ndarray) -> np.ndarray:
-    """Roots (1/s) of ``A + factors[k] gain B C`` in LAPACK's order, shape (k, n)."""
-    loop_product = loop.gain * np.outer(loop.B, loop.C)
-    stack = loop.A[None] + factors[:, None, None] * loop_product[None]
-    return np.asarray(np.linalg.eigvals(stack).astype(complex))
-
-
-def _tracked(values: np.ndarray) -> np.ndarray:
-    from servoelastic.stability.tracking import track
-
-    return np.asarray(np.take_along_axis(values, track(values), axis=-1))
-
-
-class SolvedRoots:
-    """The roots of one loop's ``A + f gain B C`` already solved, by the bits of ``f``.
-
-    The matrix of a factor is built from the factor alone, element by element, so one
-    factor (its dtype and bytes) is one matrix and its eigenvalues are the same numbers
-    whichever path holds it: a refined path, a row's own path, its lattice
-    (``tests/unit/test_margins_continuation_cache.py``). The lattices themselves are kept,
-    so the same lattice is the same factors. ``solved`` counts the eigenproblems solved.
-    """
-
-    def __init__(self, loop: OpenLoop) -> None:
-        self.loop = loop
-        self.solved = 0
-        self._rows: dict[bytes, np.ndarray] = {}
-        self._lattices: dict[tuple[Factors, float, int], np.ndarray] = {}
-
-    def roots(self, factors: np.ndarray) -> np.ndarray:
-        """:func:`_roots` of ``factors``, solving only the factors not solved before."""
-        factors = np.asarray(factors)
-        tag = factors.dtype.str.encode()
-        keys = [tag + f.tobytes() for f in factors]
-        new = {k: i for i, k in enumerate(keys) if k not in self._rows}
-        if new:
-            values = _roots(self.loop, factors[list(new.values())])
-            self._rows.update(zip(new, values, strict=True))
-            self.solved += len(new)
-        return np.stack([self._rows[k] for k in keys])
-
-    def tracked(self, factors: np.ndarray) -> np.ndarray:
-        """:func:`tracked_roots` of ``factors``."""
-        return _tracked(self.roots(factors))
-
-    def lattice(self, factor_of: Factors, span: float, points: int) -> np.ndarray:
-        """``factor_of(linspace(0, span, points))``, computed once."""
-        key = (factor_of, float(span), int(points))
-        if key not in self._lattices:
-            self._lattices[key] = np.asarray(factor_of(np.linspace(0.0, span, points)))
-        return self._lattices[key]
-
-
-def unclear_steps(tracked: np.ndarray, j: int) -> np.ndarray:
-    """The steps ``k`` (point ``k`` to ``k+1``) of branch ``j`` that are not unambiguous: it
-    moves by at least :data:`CLEAR_RATIO` of the distance from its last root to some other
-    root of the next point, or from its new root to some other root of the last point."""
-    if tracked.shape[1] < 2:
-        return np.zeros(0, dtype=np.intp)
-    # the rule is :func:`_chain_unclear`'s, on the chain that stays in column j (|x - y|
-    # and |y - x| are the same floats, so these are the distances it measured itself)
-    dist = np.abs(tracked[:-1, :, None] - tracked[1:, None, :])
-    return _chain_unclear(dist, np.full(tracked.shape[0], j, dtype=np.intp))
-
-
-def nearest_chain(
-    values: np.ndarray, dist: np.ndarray, omega: float, nearest_old: np.ndarray | None = None
-) -> tuple[complex, np.ndarray]:
-    """The chain of nearest roots from the root nearest ``j omega`` (rad/s) at the last
-    point of ``values`` back to the first: its root there, and its unclear steps.
-
-    Parameters
-    ----------
-    values : ndarray, shape (k, n), complex
-        Roots (1/s) at the path's points, in any order at each point (LAPACK's).
-    dist : ndarray, shape (k - 1, n, n)
-        ``|values[s, a] - values[s + 1, b]|`` (1/s) for each step ``s``.
-    omega : float
-        The crossing frequency, rad/s.
-    nearest_old : ndarray of int, shape (k - 1, n), optional
-        ``argmin(dist, axis=1)``, each root's nearest at the point before (or that of a
-        longer path whose first ``k`` points these are: the rows of a shared path).
-
-    Returns
-    -------
-    start : complex
-        The chain's root at the first point.
-    unclear : ndarray of int
-        The steps of the chain that are not clear (:func:`unclear_steps`, on the chain).
-
-    Notes
-    -----
-    Where a branch's every step is clear, it is this chain: a clear step moves the root by
-    less than a quarter of its distance to every other root, at either end, so its two
-    roots are each other's nearest; the tracker's branch that ends at the root is therefore
-    this chain wherever the tracker's branch is clear, and a clear chain is the branch the
-    tracker should follow. The chain needs no tracking of the other roots (one distance
-    array per pass, shared by a path's rows), and its unclear steps are refined as the
-    tracker's were. The test of each step reads its distances from ``dist`` (the same
-    numbers :func:`unclear_steps` computes on the chain).
-    """
-    k = values.shape[0]
-    index = np.empty(k, dtype=np.intp)
-    index[-1] = int(np.argmin(np.abs(values[-1] - 1j * omega)))
-    if k == 1:
-        return complex(values[0, index[0]]), np.zeros(0, dtype=np.intp)
-    if nearest_old is None:
-        nearest_old = np.argmin(dist, axis=1)  # (k - 1, n): each root's nearest before
-    chain = int(index[-1])
-    for s in range(k - 2, -1, -1):
-        chain = int(nearest_old[s, chain])
-        index[s] = chain
-    return complex(values[0, index[0]]), _chain_unclear(dist[: k - 1], index)
-
-
-def _chain_unclear(dist: np.ndarray, index: np.ndarray) -> np.ndarray:
-    """:func:`unclear_steps` of the chain of roots ``index[s]`` at each point ``s`` (its
-    distances ``dist``, shape (k - 1, n, n), as in :func:`nearest_chain`)."""
-    steps, n = dist.shape[0], dist.shape[1]
-    if n < 2:
-        return np.zeros(0, dtype=np.intp)
-    s = np.arange(steps)
-    old, new = index[:-1], index[1:]
-    from_old = dist[s, old, :].copy()  # |old root - every root of the next point|
-    to_new = dist[s, :, new].copy()  # |every root of the last point - new root|
-    move = from_old[s, new]
-    from_old[s, new] = np.inf  # the other roots only
-    to_new[s, old] = np.inf
-    ahead = np.min(from_old, axis=1)
-    behind = np.min(to_new, axis=1)
-    return np.flatnonzero(~(move < CLEAR_RATIO * np.minimum(ahead, behind)))
-
-
-def fine_points(span: float, step: float) -> int:
-    """Points of the lattice of a row at ``span``: equal steps of at most ``step``, at
-    least two."""
-    return max(int(np.ceil(abs(span) / step)), 2) + 1
 
 
 def continued_root(
@@ -211,8 +76,9 @@ def continued_root(
     the followed branch is unambiguous (:func:`unclear_steps`) the start is kept; the
     unclear steps longer than a lattice step are split in :data:`SPLIT` at lattice points
     and the branch is tracked again, until it is clear. Where an unclear step is already a
-    lattice step the continuation is redone on the whole lattice, the definition
-    (:func:`_fine_root`). One row of :func:`continued_roots`.
+    lattice step the tracker's own pairing of that step decides it (:func:`_windowed_root`):
+    the start of the definition, the whole lattice tracked (:func:`_fine_root`). One row of
+    :func:`continued_roots`.
     """
     return continued_roots(loop, factor_of, [span], step, [omega], solved, mirrored)[0]
 
@@ -234,13 +100,15 @@ def continued_roots(
     from 0 to its end: its start is kept where its followed root is clear there; the unclear
     steps of the rows not yet clear are split (the unclear steps of one row, for a single
     row). A row whose unclear step is already a lattice step takes its own path, alone;
-    alone, its whole lattice. ``solved``: the roots already solved of this loop (shared by
-    every path of a loop's rows, and with their lattices).
+    alone, the tracker's pairing at such steps (:func:`_windowed_root`). ``solved``: the
+    roots already solved of this loop (shared by every path of a loop's rows, and with
+    their lattices).
 
     ``mirrored``: the family is its own mirror, ``factor_of(-t) = conj(factor_of(t))`` on a
     real loop (a phase rotation), so the roots at ``-t`` are the conjugates of those at
     ``t``: a row at ``t < 0`` is the conjugate of the row at ``|t|`` and ``-omega``, and
-    joins the positive path (:func:`_mirrored_start`); not on its fallbacks.
+    joins the positive path (:func:`_mirrored_start`), alone too, unless its mirrored start
+    is not clear.
     """
     solved = SolvedRoots(loop) if solved is None else solved
     out: list[complex | None] = [None] * len(spans)
@@ -253,12 +121,13 @@ def continued_roots(
         rows = [i for i, (t, _) in enumerate(run) if (t >= 0.0) == (sign > 0.0)]
         if rows:
             _shared_path(solved, factor_of, run, step, rows, out, {i for i in rows if flip[i]})
-    # the rows left: alone on their own paths; a row alone, its whole lattice
+    # the rows left: alone on their own paths; a row alone, the tracker's own steps at
+    # its unclear lattice steps
     if len(spans) == 1:
+        if out[0] is not None:
+            return [out[0]]
         return [
-            out[0]
-            if out[0] is not None
-            else _fine_root(solved.loop, factor_of, float(spans[0]), step, float(omegas[0]), solved)
+            _windowed_root(solved, factor_of, float(spans[0]), step, float(omegas[0]), mirrored)
         ]
     return [
         value
@@ -346,16 +215,62 @@ def _end_at(ends: dict[int, float], position: float) -> int:
     return next(i for i, e in ends.items() if e == position)
 
 
-def _inner(a: float, b: float) -> list[int]:
-    """The lattice points that split the step from position ``a`` to ``b`` in
-    :data:`SPLIT` (the integers nearest its ``SPLIT - 1`` inner divisions, strictly
-    inside); empty for a step with no lattice point inside, a lattice step."""
-    lo, hi = math.floor(a) + 1, math.ceil(b) - 1
-    if lo > hi:
-        return []
-    # float arithmetic as numpy's on each division (IEEE, half to even in round)
-    cuts = [float(a) + (float(b) - float(a)) * j / SPLIT for j in range(1, SPLIT)]
-    return sorted({min(max(round(c), lo), hi) for c in cuts})
+def _windowed_root(
+    solved: SolvedRoots,
+    factor_of: Factors,
+    span: float,
+    step: float,
+    omega: float,
+    mirrored: bool = False,
+) -> complex:
+    """The start of a row left unclear on its own path (:func:`continued_root`): its chain
+    of nearest roots on the clear steps, the tracker's own pairing
+    (:func:`lattice_step_pairing`) on its unclear lattice steps.
+
+    The path starts as :func:`_shared_path`'s (every :data:`COARSE`-th lattice point); an
+    unclear step longer than a lattice step is split in :data:`SPLIT`, an unclear lattice
+    step takes the tracker's pairing from the four lattice points that decide it, until
+    every other step is clear. Where the chain is clear it is the tracker's branch
+    (:func:`nearest_chain`), and where it is not, the tracker's pairing is the whole
+    lattice's: the start of :func:`_fine_root` (the whole lattice tracked), from the points
+    around the unclear steps instead of every lattice point. A mirrored lead (``mirrored``,
+    ``span < 0``) is continued as the conjugate of its lag, as on the shared path, and on
+    its own lattice where that start is not clear (:func:`_mirrored_start`).
+    """
+    if mirrored and span < 0.0:
+        start = _windowed_root(solved, factor_of, -span, step, -omega)
+        nominal = solved.roots(solved.lattice(factor_of, -span, fine_points(span, step))[:1])
+        found = _mirrored_start(nominal[0], start)
+        if found is not None:
+            return found
+    fine = fine_points(span, step)
+    lattice = solved.lattice(factor_of, span, fine)
+    n = fine - 1
+    coarse = max(int(np.ceil(abs(span) / (COARSE * step))), 2)
+    points = {int(k) for k in np.round(np.linspace(0.0, n, coarse + 1))}
+    pairings: dict[int, np.ndarray] = {}
+    while True:
+        x = np.array(sorted(points))
+        values = solved.roots(lattice[x])
+        dist = np.abs(values[:-1, :, None] - values[1:, None, :])
+        nearest_old = np.argmin(dist, axis=1)
+        decided = np.zeros(x.size - 1, dtype=bool)
+        for s in np.flatnonzero(np.diff(x) == 1):
+            if int(x[s]) in pairings:
+                nearest_old[s] = pairings[int(x[s])]
+                decided[s] = True
+        start, unclear = nearest_chain(values, dist, omega, nearest_old)
+        unclear = unclear[~decided[unclear]]
+        if unclear.size == 0:
+            return start
+        for s in unclear:
+            inner = _inner(float(x[s]), float(x[s + 1]))
+            if inner:
+                points.update(inner)
+                continue
+            p = int(x[s])
+            pairings[p] = lattice_step_pairing(solved, lattice, p)
+            points.update(range(max(p - DECIDING_POINTS, 0), p + 2))
 
 
 def _fine_root(

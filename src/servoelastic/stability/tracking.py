@@ -46,14 +46,23 @@ def _correlation_cost(left: np.ndarray, right: np.ndarray) -> np.ndarray:
     return np.asarray(1.0 - np.minimum(corr, 1.0))
 
 
-def _assign(cost: np.ndarray) -> IntArray:
-    """Row-wise minimum where it is a permutation, Hungarian algorithm elsewhere."""
+def _assign(cost: np.ndarray, raw: IntArray | None = None) -> IntArray:
+    """Row-wise minimum where it is a permutation, Hungarian algorithm elsewhere.
+
+    ``raw[b, k, i]``: the root (as solved) that row ``i`` of step ``k`` stands for (the
+    corrector passes' rows are branches); the Hungarian algorithm is given the rows in
+    that order, so that where two assignments cost the same (two roots equal to rounding)
+    the one taken depends on the roots alone, not on the order the branches came in: the
+    pairing of a step is then decided by the points around it alone
+    (:data:`servoelastic.margins.chains.DECIDING_POINTS`).
+    """
     n = cost.shape[-1]
     match = np.argmin(cost, axis=-1)
     bad = np.any(np.sort(match, axis=-1) != np.arange(n), axis=-1)
     for b, k in zip(*np.nonzero(bad), strict=True):
-        rows, cols = linear_sum_assignment(cost[b, k])
-        match[b, k, rows] = cols
+        by_root = np.arange(n) if raw is None else np.argsort(raw[b, k])
+        rows, cols = linear_sum_assignment(cost[b, k][by_root])
+        match[b, k, by_root[rows]] = cols
     return np.asarray(match, dtype=np.intp)
 
 
@@ -147,7 +156,7 @@ def track(
         # the first step has no previous one to predict from (its "prediction" is the root
         # itself, a distance-only match): keep the first pass's cost there
         cost[:, :1] = first_step
-        new = _compose(_assign(cost), order)
+        new = _compose(_assign(cost, order[:, :-1]), order)
         if np.array_equal(new, order):
             break
         order = new
