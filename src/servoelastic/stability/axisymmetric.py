@@ -164,6 +164,70 @@ class DeflatedHalf:
         y = np.matmul(self.lift[None], xi)  # unit: the lift is an isometry
         return full_roots(values), np.concatenate([y, y.conj()], axis=-1)
 
+    def tracked(
+        self, q: FloatArray, real: BlockSolver, step: int
+    ) -> tuple[NDArray[np.complex128], NDArray[np.complex128]]:
+        """Tracked roots (nq, m) of the deflated real pencil on the grid ``q`` (Pa, at least
+        two points), each branch followed on the half-size form, and the unit eigenvectors
+        (m, m) at ``q[0]``: branch ``j`` is root ``j`` of ``real(0, 1)`` (the real pencil's
+        roots and vectors at ``q[0]``, LAPACK's order), as :func:`.tracking.track_in_blocks`
+        of the real pencil in blocks of ``step`` points numbers them.
+
+        The first step (``q[0]`` to ``q[1]``) is the tracker's on the real roots and those
+        of the form with their conjugates, as without it: it puts each real root at
+        ``q[0]`` on a root ``s`` of ``M`` or on a conjugate. From ``q[1]`` on, the roots of
+        ``M`` alone are tracked (their eigenvectors ``xi``: ``|y_i^H y_j| = |xi_i^H xi_j|``
+        under the isometric lift), after the real roots the first step put on them, in
+        blocks starting where the real tracking's start; a branch on a conjugate is the
+        conjugate of its twin's. The roots of ``M`` and their conjugates are two families
+        that no branch leaves (``M``'s roots are continuous in ``qbar``): the tracker is
+        not asked to tell one family's root from a coincident one of the other (the
+        double real roots of the two planes), and its cost arrays are a quarter of the
+        size (``tests/unit/test_spin_half_tracking.py``).
+        """
+        from servoelastic.stability.tracking import track, track_in_blocks
+
+        first_values, first_vectors = real(0, 1)
+        if first_vectors is None:
+            raise ValueError("the real solve of the first point gives no eigenvectors")
+        values0, vectors0 = first_values[0], first_vectors[0]
+        h = self.H0.shape[0]
+        s1, xi1 = self._eig(q[1:2])
+        y1 = np.matmul(self.lift, xi1[0])
+        pair = track(
+            np.stack([values0, full_roots(s1[0])]),
+            np.stack([vectors0, np.concatenate([y1, y1.conj()], axis=-1)]),
+        )[1]
+        # the root at q[0] of each root of M at q[1] (its branch's start)
+        on_m = np.flatnonzero(pair < h)
+        start = np.empty(h, dtype=np.intp)
+        start[pair[on_m]] = on_m
+
+        def solve(a: int, b: int) -> Solved:
+            values = [values0[start][None], s1][max(a, 0) : min(b, 2)]
+            vectors = [xi1, xi1][max(a, 0) : min(b, 2)]
+            if b > 2:
+                more, more_vectors = self._eig(q[max(a, 2) : b])
+                values.append(more)
+                vectors.append(more_vectors)
+            return np.concatenate(values), np.concatenate(vectors)
+
+        half, _ = track_in_blocks(solve, q.size, step, ordered_start=True)
+        out = np.empty((q.size, 2 * h), dtype=complex)
+        out[0] = values0
+        conj = pair >= h
+        out[1:, ~conj] = half[1:, pair[~conj]]
+        out[1:, conj] = half[1:, pair[conj] - h].conj()
+        return out, vectors0
+
+    def _eig(self, q: FloatArray) -> tuple[NDArray[np.complex128], NDArray[np.complex128]]:
+        """Roots (k, h) and unit eigenvectors (k, h, h) of ``M`` at ``q`` (k,), as
+        :meth:`solve` computes them."""
+        stack = q[:, None, None] * self.H1[None]
+        stack += self.H0[None]
+        values, xi = np.linalg.eig(stack)
+        return np.asarray(values, dtype=complex), np.asarray(xi, dtype=complex)
+
     def after_first(self, real: BlockSolver, q: FloatArray, with_vectors: bool) -> BlockSolver:
         """A block solver for :func:`.tracking.track_in_blocks` on the grid ``q`` (Pa):
         the first point by ``real`` (the real solve), every other by :meth:`solve`."""

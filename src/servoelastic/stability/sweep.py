@@ -218,8 +218,9 @@ def tracked_roots(
     most :data:`TRACK_BYTES`; without eigenvectors the tracking uses eigenvalue distance
     only (the cheap path of gain studies). With ``half`` (the pencil's half-size complex
     form, :func:`.axisymmetric.deflated_half`) every point but the first is solved in that
-    form; the first is solved as without it, so the branch order and the first point's
-    roots and eigenvectors are the real solve's, to the bit.
+    form, and with eigenvectors each branch is tracked on it after the first step; the first
+    is solved as without it, so the branch order and the first point's roots and
+    eigenvectors are the real solve's, to the bit.
     """
     m = deflation.A0.shape[0]
     if m == 0:  # every root structural
@@ -234,6 +235,8 @@ def tracked_roots(
             return raw_values.astype(complex), raw_vectors.astype(complex)
         return np.linalg.eigvals(stack).astype(complex), None
 
+    if half is not None and with_vectors:  # each branch on the form (DeflatedHalf.tracked)
+        return half.tracked(q, solve, block_points(m, True))
     # blocks of bounded bytes: the eigenvectors of one block only, never of the whole grid
     solver = solve if half is None else half.after_first(solve, q, with_vectors)
     roots, first = track_in_blocks(solver, q.size, block_points(m, with_vectors))

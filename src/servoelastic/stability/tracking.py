@@ -173,6 +173,7 @@ def track_in_blocks(
     nq: int,
     step: int,
     orders: list[IntArray] | None = None,
+    ordered_start: bool = False,
 ) -> tuple[NDArray[np.complex128], NDArray[np.complex128] | None]:
     """Tracked roots of a grid solved and tracked block by block (bounded memory).
 
@@ -190,6 +191,8 @@ def track_in_blocks(
         ``solve`` returned for it (``(..., points, n)``; concatenated along the points they
         are the whole grid's ``order``: branch ``j`` at point ``k`` is root
         ``order[k, j]`` of point ``k`` as solved).
+    ordered_start : bool
+        The grid's first two points are already in branch order (:func:`track`).
 
     Returns
     -------
@@ -207,7 +210,7 @@ def track_in_blocks(
     """
     pieces: list[NDArray[np.complex128]] = []
     first_vectors = None
-    for piece, first, order in tracked_pieces(solve, nq, step):
+    for piece, first, order in tracked_pieces(solve, nq, step, ordered_start):
         pieces.append(piece)
         if first is not None:
             first_vectors = first
@@ -220,11 +223,13 @@ def tracked_pieces(
     solve: Callable[[int, int], tuple[NDArray[np.complex128], NDArray[np.complex128] | None]],
     nq: int,
     step: int,
+    ordered_start: bool = False,
 ) -> Iterator[tuple[NDArray[np.complex128], NDArray[np.complex128] | None, IntArray]]:
     """:func:`track_in_blocks` one block at a time, solved only when asked for: yields each
     block's new tracked roots ``(..., points, n)``, the first point's eigenvectors in branch
     order (with the first block, when ``solve`` gives vectors; else ``None``) and the block's
-    new branch order; concatenated, the pieces are :func:`track_in_blocks`'s roots."""
+    new branch order; concatenated, the pieces are :func:`track_in_blocks`'s roots.
+    ``ordered_start``: the first two points are already in branch order."""
     step = max(int(step), OVERLAP)
     carry: tuple[NDArray[np.complex128], NDArray[np.complex128] | None] | None = None
     start = 0
@@ -235,7 +240,7 @@ def tracked_pieces(
             values = np.concatenate([carry[0], values], axis=-2)
             if vectors is not None and carry[1] is not None:
                 vectors = np.concatenate([carry[1], vectors], axis=-3)
-        order = track(values, vectors, ordered_start=carry is not None)
+        order = track(values, vectors, ordered_start=carry is not None or ordered_start)
         tracked = np.take_along_axis(values, order, axis=-1)
         tracked_vectors = None
         first_vectors = None
