@@ -17,8 +17,10 @@ an equivalent mutant (a bound that no input reaches exactly, a dead field, a tol
 read each one.
 
 Run: ``python benchmarks/code_mutants.py FILE [FILE ...] --tests TEST [TEST ...]
-[--workers N] [--out results.jsonl]`` with FILE relative to ``src/servoelastic`` (e.g.
-``fins/aero.py``) and TEST paths relative to the repository. Prints one line per mutant
+[--workers N] [--out results.jsonl] [--timeout S]`` with FILE relative to
+``src/servoelastic`` (e.g. ``fins/aero.py``) and TEST paths relative to the repository; a
+mutant whose tests run past ``S`` seconds (300 by default) is killed: a loop it made
+endless. Prints one line per mutant
 and the survivors at the end. docs/fins.md ("Single-line bugs") quotes a run of it.
 """
 
@@ -102,8 +104,11 @@ def copy_tree(into: Path) -> None:
     shutil.copy(ROOT / "pyproject.toml", into / "pyproject.toml")
 
 
-def run_file(relative: str, tests: list[str], out: Path | None, part: int, parts: int) -> list:
-    """Every ``parts``-th mutant of ``relative`` (from ``part``) on its own copy."""
+def run_file(
+    relative: str, tests: list[str], out: Path | None, part: int, parts: int, timeout: float
+) -> list:
+    """Every ``parts``-th mutant of ``relative`` (from ``part``) on its own copy; a mutant
+    whose tests run past ``timeout`` seconds (a loop that no longer ends) is killed too."""
     results = []
     with tempfile.TemporaryDirectory() as tmp:
         copy = Path(tmp)
@@ -116,14 +121,18 @@ def run_file(relative: str, tests: list[str], out: Path | None, part: int, parts
                 continue
             text, line, what = mutant(source, index, kind)
             path.write_text(text)
-            done = subprocess.run(
-                [sys.executable, "-m", "pytest", "-x", "-q", "-p", "no:cacheprovider", *tests],
-                cwd=copy,
-                env=env,
-                capture_output=True,
-                text=True,
-            )
-            status = "killed" if done.returncode != 0 else "survived"
+            try:
+                done = subprocess.run(
+                    [sys.executable, "-m", "pytest", "-x", "-q", "-p", "no:cacheprovider", *tests],
+                    cwd=copy,
+                    env=env,
+                    capture_output=True,
+                    text=True,
+                    timeout=timeout,
+                )
+                status = "killed" if done.returncode != 0 else "survived"
+            except subprocess.TimeoutExpired:
+                status = "killed (timed out)"
             record = [relative, line, kind, what, status]
             print(f"{relative}:{line} {what}: {status}", flush=True)
             results.append(record)
@@ -140,13 +149,19 @@ def main() -> None:
     parser.add_argument("--tests", nargs="+", required=True)
     parser.add_argument("--workers", type=int, default=1, help="processes (copies) at once")
     parser.add_argument("--out", type=Path, default=None, help="JSON lines, appended")
+    parser.add_argument(
+        "--timeout", type=float, default=300.0, help="s per mutant's tests (then killed)"
+    )
     args = parser.parse_args()
     jobs = [(f, part) for f in args.files for part in range(args.workers)]
     with ThreadPoolExecutor(args.workers) as pool:
         results = [
             r
             for rs in pool.map(
-                lambda job: run_file(job[0], args.tests, args.out, job[1], args.workers), jobs
+                lambda job: run_file(
+                    job[0], args.tests, args.out, job[1], args.workers, args.timeout
+                ),
+                jobs,
             )
             for r in rs
         ]
