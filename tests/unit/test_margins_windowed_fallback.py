@@ -9,7 +9,7 @@ choice between assignments of equal cost no longer depends on the order the bran
 in (``tracking._assign``). Independent check: the whole lattice tracked, step by step and
 row by row. The case is the bundled example spinning at 20 rad/s (the coupled
 ``pitch_yaw`` loop, 32 states): its phase rows at 270 and 300 kPa are the ones the study
-leaves unclear at a lattice step, two whirl roots 0.04 1/s apart; the gain lattice at
+leaves unclear at a lattice step, where two whirl roots pass close; the gain lattice at
 450 kPa holds two roots at zero to rounding, whose pairing is a tie at many steps.
 """
 

@@ -13,8 +13,8 @@ distance between two roots and fails. The cases: the bundled example at 2, 5, 20
 rad/s (the coupled ``pitch_yaw`` channel, 32 states), on the run's grid and in blocks of 7
 points (the seams of ``track_in_blocks``). At 2 and 5 rad/s the real pencil tracked on the
 run's grid itself puts the rigid whirls' branches on the other family's roots where they
-near the real axis at about 395 kPa (its linear prediction overshoots a root that slows
-down); the finer grid, and the form, do not.
+near the real axis, from between 390 and 400 kPa on (its linear prediction overshoots a
+root that slows down); the finer grid, and the form, do not.
 """
 
 from __future__ import annotations
@@ -72,9 +72,20 @@ def test_the_seams_of_short_blocks_change_nothing(spinning, monkeypatch) -> None
 
 def test_the_check_tells_a_branch_on_the_other_familys_root(spinning) -> None:
     """The check can fail: at 2 and 5 rad/s the real pencil tracked on the run's grid puts
-    the rigid whirls on each other's conjugates from about 395 kPa on (off by more than
-    1e-5 of the spectral radius); at 20 and 60 rad/s it is the finer grid's too."""
+    the rigid whirls (nutation and precession) on each other's conjugates from between 390
+    and 400 kPa on (off by more than 1e-5 of the spectral radius); at 20 and 60 rad/s it is
+    the finer grid's too."""
     model, q = spinning
-    coarse = _offset(sweep_roots(model, q, half_size=False).roots, _finer_real(model, q))
+    real = sweep_roots(model, q, half_size=False)
+    finer = _finer_real(model, q)
+    coarse = _offset(real.roots, finer)
     rate = model.roll_rate
-    assert coarse > 1e-5 if abs(rate) < 10.0 else coarse < 1e-9, (rate, coarse)
+    if abs(rate) >= 10.0:
+        assert coarse < 1e-9, (rate, coarse)
+        return
+    assert coarse > 1e-5, (rate, coarse)
+    off = np.abs(real.roots - finer) > 1e-5 * np.max(np.abs(finer), axis=1, keepdims=True)
+    first = int(np.flatnonzero(off.any(axis=1))[0])
+    assert 3.9e5 <= q[first] <= 4.0e5, q[first]
+    names = {real.branch_labels[j].removesuffix(" (conj)") for j in np.flatnonzero(off.any(0))}
+    assert names == {"nutation", "precession"}, names
