@@ -89,8 +89,14 @@ def unclear_steps(tracked: np.ndarray, j: int) -> np.ndarray:
         return np.zeros(0, dtype=np.intp)
     # the rule is :func:`_chain_unclear`'s, on the chain that stays in column j (|x - y|
     # and |y - x| are the same floats, so these are the distances it measured itself)
-    dist = np.abs(tracked[:-1, :, None] - tracked[1:, None, :])
+    dist = step_distances(tracked)
     return _chain_unclear(dist, np.full(tracked.shape[0], j, dtype=np.intp))
+
+
+def step_distances(values: np.ndarray) -> np.ndarray:
+    """``|values[s, a] - values[s + 1, b]|`` (1/s), shape (k - 1, n, n), of roots
+    ``values`` (k, n) at the points of a path: every root to every root of the next point."""
+    return np.asarray(np.abs(values[:-1, :, None] - values[1:, None, :]))
 
 
 def nearest_chain(
@@ -211,6 +217,7 @@ __all__ = [
     "fine_points",
     "lattice_step_pairing",
     "nearest_chain",
+    "step_distances",
     "tracked_roots",
     "unclear_steps",
 ]

@@ -44,6 +44,7 @@ from servoelastic.margins.chains import (
     fine_points,
     lattice_step_pairing,
     nearest_chain,
+    step_distances,
     tracked_roots,
     unclear_steps,
 )
@@ -179,8 +180,7 @@ def _shared_path(
     end_factors = {
         i: np.asarray(factor_of(np.array([t])))[0] for i, t in zip(rows, spans, strict=True)
     }
-    coarse = max(int(np.ceil(far / (COARSE * step))), 2)
-    points = {int(k) for k in np.round(np.linspace(0.0, n, coarse + 1))}
+    points = _coarse_points(far, step, n)
     pending = list(rows)
     while pending:
         x = np.array(sorted(points | {e for i, e in ends.items() if e != round(e)}))
@@ -192,7 +192,7 @@ def _shared_path(
             factors[j] = end_factors[_end_at(ends, x[j])]
         values = solved.roots(factors)
         # distances of every root to every root of the next point, for every row's chain
-        dist = np.abs(values[:-1, :, None] - values[1:, None, :])
+        dist = step_distances(values)
         nearest_old = np.argmin(dist, axis=1)
         split: set[int] = set()
         still = []
@@ -209,6 +209,13 @@ def _shared_path(
             # rows with an unclear lattice step leave the shared path (their own path below)
         pending = still
         points |= split
+
+
+def _coarse_points(span: float, step: float, n: int) -> set[int]:
+    """The first points of a path on a lattice of ``n`` steps to ``span``: every
+    :data:`COARSE`-th lattice step of at most ``step``, at least two steps."""
+    coarse = max(int(np.ceil(abs(span) / (COARSE * step))), 2)
+    return {int(k) for k in np.round(np.linspace(0.0, n, coarse + 1))}
 
 
 def _end_at(ends: dict[int, float], position: float) -> int:
@@ -246,13 +253,12 @@ def _windowed_root(
     fine = fine_points(span, step)
     lattice = solved.lattice(factor_of, span, fine)
     n = fine - 1
-    coarse = max(int(np.ceil(abs(span) / (COARSE * step))), 2)
-    points = {int(k) for k in np.round(np.linspace(0.0, n, coarse + 1))}
+    points = _coarse_points(span, step, n)
     pairings: dict[int, np.ndarray] = {}
     while True:
         x = np.array(sorted(points))
         values = solved.roots(lattice[x])
-        dist = np.abs(values[:-1, :, None] - values[1:, None, :])
+        dist = step_distances(values)
         nearest_old = np.argmin(dist, axis=1)
         decided = np.zeros(x.size - 1, dtype=bool)
         for s in np.flatnonzero(np.diff(x) == 1):

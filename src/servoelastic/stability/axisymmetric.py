@@ -156,11 +156,10 @@ class DeflatedHalf:
         """Roots (k, m) and, with ``with_vectors``, unit eigenvectors (k, m, m) of the
         deflated real pencil at the dynamic pressures ``q`` (k,), Pa: the roots ``s`` of
         the complex form, then their conjugates."""
-        stack = q[:, None, None] * self.H1[None]
-        stack += self.H0[None]
         if not with_vectors:
-            return full_roots(np.asarray(np.linalg.eigvals(stack), dtype=complex)), None
-        values, xi = np.linalg.eig(stack)
+            eigvals = np.linalg.eigvals(self._stack(q))
+            return full_roots(np.asarray(eigvals, dtype=complex)), None
+        values, xi = self._eig(q)
         y = np.matmul(self.lift[None], xi)  # unit: the lift is an isometry
         return full_roots(values), np.concatenate([y, y.conj()], axis=-1)
 
@@ -221,12 +220,15 @@ class DeflatedHalf:
         return out, vectors0
 
     def _eig(self, q: FloatArray) -> tuple[NDArray[np.complex128], NDArray[np.complex128]]:
-        """Roots (k, h) and unit eigenvectors (k, h, h) of ``M`` at ``q`` (k,), as
-        :meth:`solve` computes them."""
+        """Roots (k, h) and unit eigenvectors (k, h, h) of ``M`` at ``q`` (k,)."""
+        values, xi = np.linalg.eig(self._stack(q))
+        return np.asarray(values, dtype=complex), np.asarray(xi, dtype=complex)
+
+    def _stack(self, q: FloatArray) -> NDArray[np.complex128]:
+        """``H0 + qbar H1`` at each of ``q`` (k,), Pa: shape (k, h, h)."""
         stack = q[:, None, None] * self.H1[None]
         stack += self.H0[None]
-        values, xi = np.linalg.eig(stack)
-        return np.asarray(values, dtype=complex), np.asarray(xi, dtype=complex)
+        return np.asarray(stack)
 
     def after_first(self, real: BlockSolver, q: FloatArray, with_vectors: bool) -> BlockSolver:
         """A block solver for :func:`.tracking.track_in_blocks` on the grid ``q`` (Pa):
