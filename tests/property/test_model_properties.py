@@ -65,8 +65,21 @@ def test_realisation_and_series_reproduce_the_response(
     assert np.allclose(chain.frequency_response(s), value(a) * value(b), rtol=1e-7, atol=atol)
 
 
+def _matched(a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``a`` and ``b`` (roots, 1/s) in the order of the pairing that makes them nearest
+    (an assignment, ``scipy.optimize.linear_sum_assignment`` on ``|a_i - b_j|``). Sorting
+    them instead (``np.sort_complex``, by real part first) puts roots whose real parts are
+    round-off about zero in different orders: a near-zero pair at +-6e-7j against a
+    real root at 1e-14 compares the pair's member with the root."""
+    from scipy.optimize import linear_sum_assignment
+
+    rows, cols = linear_sum_assignment(np.abs(a[:, None] - b[None, :]))
+    return a[rows], b[cols]
+
+
 @settings(max_examples=25, deadline=None)
 @given(st.floats(0.05, 20.0), st.floats(0.0, 1e6), st.floats(-0.2, 0.2))
+@example(scale=2.0, qbar=1e-8, gain=1e-8)  # near-zero roots that sort in different orders
 def test_mode_shape_scaling_does_not_change_the_poles(
     scale: float, qbar: float, gain: float
 ) -> None:
@@ -83,7 +96,7 @@ def test_mode_shape_scaling_does_not_change_the_poles(
         loop = seed_loop("pitch" if build is build_pitch_model else "roll", gain=gain)
         a = np.linalg.eigvals(build(MODES, AERO, FLIGHT, loop).state_matrix(qbar))
         b = np.linalg.eigvals(build(scaled, AERO, FLIGHT, loop).state_matrix(qbar))
-        assert np.allclose(np.sort_complex(a), np.sort_complex(b), rtol=1e-7, atol=1e-6)
+        assert np.allclose(*_matched(a, b), rtol=1e-7, atol=1e-6)
 
 
 @settings(max_examples=25, deadline=None)
